@@ -1,0 +1,58 @@
+# The paper's experiment (MADDPGX, simple_tag). Defaults and allowed values: src/maddpgx/config.py.
+env:
+  num_predators: 3
+  num_prey: 1
+  num_obstacles: 2
+  max_cycles: 25
+  shaped_reward: true
+  continuous_actions: false
+
+train:
+  episodes: 25000
+  seeds: [0, 1, 2, 3, 4, 5, 6, 7]
+  lr: 0.01
+  gamma: 0.95
+  tau: 0.01
+  batch_size: 1024
+  hidden: 64
+  buffer_size: 1000000
+  update_every: 100
+  warmup_steps: 25600
+  grad_clip: 0.5
+  logits_l2: 0.001
+  noise_std: 0.1
+  device: cpu
+
+# A "pred_X" configuration: the predators run MADDPGX with subtype X, the prey MADDPG;
+# "prey_X" the reverse; "normal" is MADDPG on both sides.
+configs:
+  normal:
+    predator: {algo: maddpg}
+    prey: {algo: maddpg}
+  pred:
+    predator: {algo: maddpgx}
+    prey: {algo: maddpg}
+  prey:
+    predator: {algo: maddpg}
+    prey: {algo: maddpgx}
+  pred_dropout_actor:
+    predator: {algo: maddpgx, dropout: actor, dropout_p: 0.5}
+    prey: {algo: maddpg}
+  prey_dropout_actor:
+    predator: {algo: maddpg}
+    prey: {algo: maddpgx, dropout: actor, dropout_p: 0.5}
+  pred_dropout_critic:
+    predator: {algo: maddpgx, dropout: critic, dropout_p: 0.5}
+    prey: {algo: maddpg}
+  prey_dropout_critic:
+    predator: {algo: maddpg}
+    prey: {algo: maddpgx, dropout: critic, dropout_p: 0.5}
+  pred_online:
+    predator: {algo: maddpgx, approximator: {update: online}}
+    prey: {algo: maddpg}
+  pred_online_all:
+    predator: {algo: maddpgx, approximator: {update: online, track: all}}
+    prey: {algo: maddpg}
+  prey_online:
+    predator: {algo: maddpg}
+    prey: {algo: maddpgx, approximator: {update: online}}

@@ -1,0 +1,108 @@
+"""MADDPGX's opponent approximator (paper section 3, Algorithm 1).
+
+Agent i keeps one network N_{e_i,j} per tracked agent j, an MLP like the actor's,
+mapping an observation (agent i's own, or agent j's with ``input: tracked``) to
+agent j's action. It is trained with cross-entropy against the action j took
+(MSE for continuous actions). Its output, detached, is appended to i's actor input:
+for discrete actions the predicted action probabilities, for continuous the
+predicted action.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import torch
+import torch.nn.functional as F
+
+from maddpgx.config import ApproximatorParams
+from maddpgx.networks import StackedMLP
+
+
+def tracked_agents(owner: int, teams: Sequence[str], track: str) -> list[int]:
+    """Indices of the agents that agent ``owner`` approximates, in the fixed agent order."""
+    if track == "all":
+        return [j for j in range(len(teams)) if j != owner]
+    return [j for j in range(len(teams)) if teams[j] != teams[owner]]
+
+
+class OpponentApproximator:
+    def __init__(
+        self,
+        owner: int,
+        tracked: list[int],
+        params: ApproximatorParams,
+        obs_dims: Sequence[int],
+        act_dim: int,
+        hidden: int,
+        lr: float,
+        continuous: bool,
+        generators: Sequence[torch.Generator],
+    ) -> None:
+        self.owner = owner
+        self.tracked = tracked
+        self.params = params
+        self.continuous = continuous
+        self.act_dim = act_dim
+        self.nets = [
+            StackedMLP(generators, self._in_dim(j, obs_dims), hidden, act_dim) for j in tracked
+        ]
+        self.optimizer = torch.optim.Adam([p for n in self.nets for p in n.parameters()], lr=lr)
+
+    @property
+    def out_dim(self) -> int:
+        return len(self.tracked) * self.act_dim
+
+    def _in_dim(self, j: int, obs_dims: Sequence[int]) -> int:
+        return obs_dims[self.owner] if self.params.input == "own" else obs_dims[j]
+
+    def _input(self, j: int, obs: Sequence[torch.Tensor]) -> torch.Tensor:
+        return obs[self.owner] if self.params.input == "own" else obs[j]
+
+    def raw(self, obs: Sequence[torch.Tensor]) -> list[torch.Tensor]:
+        """Per tracked agent: logits (discrete) or predicted action in [0, 1] (continuous)."""
+        outs = [net(self._input(j, obs)) for j, net in zip(self.tracked, self.nets)]
+        if self.continuous:
+            outs = [(torch.tanh(o) + 1.0) * 0.5 for o in outs]
+        return outs
+
+    @torch.no_grad()
+    def predict(self, obs: Sequence[torch.Tensor]) -> torch.Tensor:
+        """m_i: the concatenated approximations ``[S, B, K * act_dim]``, detached."""
+        outs = self.raw(obs)
+        if not self.continuous:
+            outs = [torch.softmax(o, dim=-1) for o in outs]
+        return torch.cat(outs, dim=-1)
+
+    def loss(self, obs: Sequence[torch.Tensor], actions: Sequence[torch.Tensor]) -> torch.Tensor:
+        """Summed over tracked agents and seeds, mean over the batch (seeds stay independent)."""
+        total = torch.zeros((), device=obs[0].device)
+        for j, out in zip(self.tracked, self.raw(obs)):
+            taken = actions[j]
+            if self.continuous:
+                per_seed = (out - taken).pow(2).mean(dim=(1, 2))
+            else:
+                s, b, a = out.shape
+                ce = F.cross_entropy(out.reshape(s * b, a), taken.argmax(-1).reshape(s * b), reduction="none")
+                per_seed = ce.view(s, b).mean(1)
+            total = total + per_seed.sum()
+        return total
+
+    def update(self, obs: Sequence[torch.Tensor], actions: Sequence[torch.Tensor]) -> float:
+        self.optimizer.zero_grad(set_to_none=True)
+        loss = self.loss(obs, actions)
+        loss.backward()
+        self.optimizer.step()
+        return float(loss.detach())
+
+    @torch.no_grad()
+    def accuracy(self, obs: Sequence[torch.Tensor], actions: Sequence[torch.Tensor]) -> torch.Tensor:
+        """Per seed and tracked agent ``[S, K]``: share of argmax predictions equal to the taken action."""
+        accs = [
+            (out.argmax(-1) == actions[j].argmax(-1)).float().mean(1)
+            for j, out in zip(self.tracked, self.raw(obs))
+        ]
+        return torch.stack(accs, dim=1)
+
+    def state_dict(self) -> dict[str, object]:
+        return {"nets": [n.state_dict() for n in self.nets], "optimizer": self.optimizer.state_dict()}

@@ -1,0 +1,25 @@
+"""What every stage script shares: one-line errors and exit status 2 for bad input."""
+
+from __future__ import annotations
+
+import sys
+from collections.abc import Callable
+
+from maddpgx.config import ParamsError
+from maddpgx.logs import LogError
+
+USER_ERRORS = (ParamsError, LogError)
+
+
+def guarded(main: Callable[[], None]) -> Callable[[], int]:
+    """Wrap a stage's main: a user error prints ``error: ...`` on stderr and returns 2."""
+
+    def wrapper() -> int:
+        try:
+            main()
+        except USER_ERRORS as exc:
+            print(f"error: {exc}", file=sys.stderr)
+            return 2
+        return 0
+
+    return wrapper

@@ -1,0 +1,161 @@
+"""The one typed model of params.yaml, and the only place defaults live.
+
+Every stage calls :func:`load_params` before it writes anything. Validation is
+strict: unknown keys are errors (a typo such as ``learning_rate`` must never fall
+back silently to a default), and a bad value raises :class:`ParamsError` with a
+one-line message naming the key path and what is allowed.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated, Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from ruamel.yaml import YAML
+from ruamel.yaml.error import MarkedYAMLError, YAMLError
+
+Algo = Literal["maddpg", "maddpgx", "random"]
+Dropout = Literal["none", "actor", "critic", "both"]
+
+
+class ParamsError(ValueError):
+    """A params file that cannot be used; the message is one line for the user."""
+
+
+class _Strict(BaseModel):
+    # strict: no "5" for 5, no 1 for True; extra="forbid": unknown keys are errors.
+    model_config = ConfigDict(extra="forbid", strict=True, frozen=True)
+
+
+PositiveInt = Annotated[int, Field(gt=0)]
+UnitOpen = Annotated[float, Field(gt=0.0, le=1.0)]
+
+
+class EnvParams(_Strict):
+    """MPE simple_tag. The keys are exactly the arguments of ``maddpgx.env.make_env``."""
+
+    num_predators: PositiveInt = 3
+    num_prey: PositiveInt = 1
+    num_obstacles: Annotated[int, Field(ge=0)] = 2
+    max_cycles: PositiveInt = 25
+    shaped_reward: bool = True
+    continuous_actions: bool = False
+
+
+class TrainParams(_Strict):
+    """Shared by every configuration: the paper's and original MADDPG's defaults."""
+
+    episodes: PositiveInt = 25_000
+    seeds: Annotated[list[Annotated[int, Field(ge=0, lt=2**31)]], Field(min_length=1)] = [
+        0, 1, 2, 3, 4, 5, 6, 7,
+    ]
+    lr: Annotated[float, Field(gt=0.0, le=1.0)] = 0.01
+    gamma: Annotated[float, Field(ge=0.0, le=1.0)] = 0.95
+    tau: UnitOpen = 0.01
+    batch_size: PositiveInt = 1024
+    hidden: PositiveInt = 64
+    buffer_size: PositiveInt = 1_000_000
+    update_every: PositiveInt = 100
+    warmup_steps: Annotated[int, Field(ge=0)] = 25_600
+    grad_clip: Annotated[float, Field(gt=0.0)] = 0.5
+    # Original MADDPG's actor regulariser: 1e-3 * mean(logits^2). Without it policies
+    # collapse to one action at lr 0.01.
+    logits_l2: Annotated[float, Field(ge=0.0)] = 1e-3
+    # Std of the Gaussian exploration noise, continuous actions only.
+    noise_std: Annotated[float, Field(ge=0.0)] = 0.1
+    device: Literal["cpu", "cuda"] = "cpu"
+
+    @model_validator(mode="after")
+    def _check(self) -> TrainParams:
+        if len(set(self.seeds)) != len(self.seeds):
+            raise ValueError("seeds must be distinct")
+        if self.batch_size > self.buffer_size:
+            raise ValueError("batch_size must not exceed buffer_size")
+        return self
+
+
+class ApproximatorParams(_Strict):
+    """MADDPGX's opponent approximator (paper section 3)."""
+
+    # replay: trained from the replay minibatch in each update round;
+    # online: one step at every env step on the actions just observed (the paper's "V").
+    update: Literal["replay", "online"] = "replay"
+    # enemies: the other team's agents; all: allies too (the paper's "All").
+    track: Literal["enemies", "all"] = "enemies"
+    # own: the approximator reads the approximating agent's observation;
+    # tracked: it reads the tracked agent's observation.
+    input: Literal["own", "tracked"] = "own"
+
+
+class SideParams(_Strict):
+    """What one team (predators or prey) runs."""
+
+    algo: Algo = "maddpg"
+    dropout: Dropout = "none"
+    dropout_p: Annotated[float, Field(ge=0.0, lt=1.0)] = 0.5
+    approximator: ApproximatorParams = ApproximatorParams()
+
+
+class RunConfig(_Strict):
+    """One configuration of the grid: a side for the predators and one for the prey."""
+
+    predator: SideParams
+    prey: SideParams
+
+
+class Params(_Strict):
+    env: EnvParams
+    train: TrainParams
+    configs: Annotated[dict[str, RunConfig], Field(min_length=1)]
+
+    def config(self, name: str) -> RunConfig:
+        """The named configuration, or a ParamsError listing the ones that exist."""
+        if name not in self.configs:
+            known = ", ".join(sorted(self.configs))
+            raise ParamsError(f"--config {name!r} is not a configuration in params.yaml; known: {known}")
+        return self.configs[name]
+
+
+def _phrase(err: dict[str, Any], source: str) -> str:
+    path = ".".join(str(p) for p in err["loc"]) or "(top level)"
+    kind = err["type"]
+    if kind == "missing":
+        return f"{source}: {path} is missing"
+    if kind == "extra_forbidden":
+        return f"{source}: {path} is not a known key"
+    msg = err["msg"].replace("Input should be", "must be").replace("Value error, ", "")
+    if kind == "value_error":
+        return f"{source}: {path}: {msg}"
+    return f"{source}: {path} {msg}, got {err['input']!r}"
+
+
+def parse_params(raw: Any, source: str = "params.yaml") -> Params:
+    """Validate an already-loaded mapping."""
+    if not isinstance(raw, dict):
+        raise ParamsError(f"{source}: the top level must be a mapping with env, train and configs")
+    try:
+        return Params.model_validate(raw)
+    except ValidationError as exc:
+        raise ParamsError(_phrase(exc.errors()[0], source)) from None
+
+
+def read_yaml(path: str | Path) -> Any:
+    """Load a YAML file as YAML 1.2 (as DVC does: ``1e-3`` is a float)."""
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except OSError as exc:
+        raise ParamsError(f"{path}: cannot be read ({exc.strerror})") from None
+    try:
+        return YAML(typ="safe", pure=True).load(text)
+    except MarkedYAMLError as exc:
+        mark = exc.problem_mark
+        where = f" line {mark.line + 1}, column {mark.column + 1}" if mark is not None else ""
+        raise ParamsError(f"{path}:{where}: YAML syntax error: {exc.problem}") from None
+    except YAMLError as exc:
+        raise ParamsError(f"{path}: YAML syntax error: {exc}") from None
+
+
+def load_params(path: str | Path = "params.yaml") -> Params:
+    return parse_params(read_yaml(path), source=str(path))

@@ -1,0 +1,171 @@
+"""MPE simple_tag from mpe2 with the paper's reward shaping, and a batched interface.
+
+* :func:`make_env` builds a PettingZoo ``ParallelEnv``; ``shaped_reward=True`` uses
+  :class:`ShapedTagScenario`, a subclass of mpe2's scenario that turns on the shaped
+  branch mpe2 hard-codes off (paper eq. 15-16). The installed package is not touched.
+* :class:`BatchedTagEnv` steps B worlds for the trainer: ``reset(seeds)`` and
+  ``step(actions)`` on arrays. This backend loops over B mpe2 envs; a faster backend
+  must drop in behind the same interface.
+
+Seeds: world b is reset once with ``derive_seed(run_seed_b, "env")``; later resets
+pass no seed and so continue that world's own numpy Generator, as mpe2 does.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+from gymnasium.utils import EzPickle
+from mpe2._mpe_utils.simple_env import SimpleEnv
+from mpe2._mpe_utils.simple_env import make_env as _wrap_aec
+from mpe2.simple_tag.simple_tag import Scenario
+from pettingzoo import ParallelEnv
+from pettingzoo.utils.conversions import aec_to_parallel
+
+from maddpgx.config import EnvParams
+from maddpgx.rng import derive_seed
+
+PREDATOR, PREY = "predator", "prey"
+
+
+def _bound(x: float) -> float:
+    # mpe2's boundary penalty for the prey, unchanged.
+    if x < 0.9:
+        return 0
+    if x < 1.0:
+        return (x - 0.9) * 10
+    return min(np.exp(2 * x - 2), 10)
+
+
+class ShapedTagScenario(Scenario):
+    """mpe2's simple_tag scenario with ``shape = True``.
+
+    The terms are added in mpe2's own order (shaping first, then collisions, then
+    the boundary penalty) so that the floats are those of mpe2's shaped branch.
+    """
+
+    def agent_reward(self, agent: Any, world: Any) -> float:
+        rew = 0
+        adversaries = self.adversaries(world)
+        # Prey: +0.1 * distance to each predator.
+        for adv in adversaries:
+            rew += 0.1 * np.sqrt(np.sum(np.square(agent.state.p_pos - adv.state.p_pos)))
+        if agent.collide:
+            for a in adversaries:
+                if self.is_collision(a, agent):
+                    rew -= 10
+        for p in range(world.dim_p):
+            rew -= _bound(abs(agent.state.p_pos[p]))
+        return rew
+
+    def adversary_reward(self, agent: Any, world: Any) -> float:
+        rew = 0
+        agents = self.good_agents(world)
+        adversaries = self.adversaries(world)
+        # Every predator: the team term -0.1 * sum over predators of the min distance to a prey.
+        for adv in adversaries:
+            rew -= 0.1 * min(
+                np.sqrt(np.sum(np.square(a.state.p_pos - adv.state.p_pos))) for a in agents
+            )
+        if agent.collide:
+            for ag in agents:
+                for adv in adversaries:
+                    if self.is_collision(ag, adv):
+                        rew += 10
+        return rew
+
+
+class TagRawEnv(SimpleEnv, EzPickle):
+    """simple_tag as mpe2's ``raw_env`` builds it, with a choice of scenario."""
+
+    def __init__(
+        self,
+        num_predators: int = 3,
+        num_prey: int = 1,
+        num_obstacles: int = 2,
+        max_cycles: int = 25,
+        shaped_reward: bool = True,
+        continuous_actions: bool = False,
+        render_mode: str | None = None,
+    ) -> None:
+        EzPickle.__init__(
+            self, num_predators, num_prey, num_obstacles, max_cycles,
+            shaped_reward, continuous_actions, render_mode,
+        )
+        scenario = ShapedTagScenario() if shaped_reward else Scenario()
+        world = scenario.make_world(num_prey, num_predators, num_obstacles)
+        SimpleEnv.__init__(
+            self, scenario=scenario, world=world, render_mode=render_mode,
+            max_cycles=max_cycles, continuous_actions=continuous_actions,
+        )
+        self.metadata["name"] = "maddpgx_simple_tag"
+
+
+def make_env(render_mode: str | None = None, **env_params: Any) -> ParallelEnv:
+    """A PettingZoo ParallelEnv from exactly the keys of params.yaml's ``env:`` section."""
+    params = EnvParams.model_validate(env_params)
+    aec = _wrap_aec(TagRawEnv)(render_mode=render_mode, **params.model_dump())
+    return aec_to_parallel(aec)
+
+
+def team_of(agent_name: str) -> str:
+    return PREDATOR if agent_name.startswith("adversary") else PREY
+
+
+def count_touches(world: Any, scenario: Any) -> int:
+    """Predator-prey pairs in contact in the world's current state."""
+    preys, predators = scenario.good_agents(world), scenario.adversaries(world)
+    return sum(scenario.is_collision(a, b) for a in predators for b in preys)
+
+
+class BatchedTagEnv:
+    """B simple_tag worlds stepped together (the ``mpe2`` backend: a loop over B envs).
+
+    ``reset`` returns observations per agent as float32 arrays ``[B, obs_dim]``;
+    ``step`` takes actions ``[B, N]`` (discrete indices) or ``[B, N, 5]`` (continuous
+    in [0, 1]) in the fixed agent order, and returns observations, rewards ``[B, N]``
+    (float64) and touches ``[B]`` (int64, predator-prey contacts after the step).
+    """
+
+    def __init__(self, params: EnvParams, batch: int) -> None:
+        self.params = params
+        self.envs = [make_env(**params.model_dump()) for _ in range(batch)]
+        first = self.envs[0]
+        self.agents: list[str] = list(first.possible_agents)
+        self.teams: list[str] = [team_of(a) for a in self.agents]
+        self.obs_dims: list[int] = [first.observation_space(a).shape[0] for a in self.agents]
+        space = first.action_space(self.agents[0])
+        self.act_dim: int = int(space.shape[0]) if params.continuous_actions else int(space.n)
+        self.batch = batch
+
+    def reset(self, seeds: Sequence[int] | None = None) -> list[np.ndarray]:
+        """Reset every world; ``seeds`` (one per world) re-seeds, None continues each world's RNG."""
+        if seeds is not None and len(seeds) != self.batch:
+            raise ValueError(f"reset needs {self.batch} seeds, got {len(seeds)}")
+        per_env = [
+            env.reset(seed=None if seeds is None else int(seeds[b]))[0]
+            for b, env in enumerate(self.envs)
+        ]
+        return self._stack(per_env)
+
+    def step(self, actions: np.ndarray) -> tuple[list[np.ndarray], np.ndarray, np.ndarray]:
+        rewards = np.zeros((self.batch, len(self.agents)), dtype=np.float64)
+        touches = np.zeros(self.batch, dtype=np.int64)
+        per_env = []
+        for b, env in enumerate(self.envs):
+            obs, rew, _, _, _ = env.step({a: actions[b, i] for i, a in enumerate(self.agents)})
+            per_env.append(obs)
+            rewards[b] = [rew[a] for a in self.agents]
+            raw = env.unwrapped
+            touches[b] = count_touches(raw.world, raw.scenario)
+        return self._stack(per_env), rewards, touches
+
+    def _stack(self, per_env: list[dict[str, np.ndarray]]) -> list[np.ndarray]:
+        return [np.stack([o[a] for o in per_env]).astype(np.float32) for a in self.agents]
+
+
+def env_seeds(run_seeds: Sequence[int]) -> list[int]:
+    """The first-reset seed of each run's world (see the module docstring)."""
+    return [derive_seed(s, "env") for s in run_seeds]

@@ -1,0 +1,238 @@
+"""MADDPG (Lowe et al. 2017; paper section 2.6) and MADDPGX (paper section 3), for S seeds at once.
+
+Read it beside the paper's Algorithm 1. Every network has a leading seed
+dimension; losses are a per-seed mean over the minibatch summed over seeds, so each
+seed's gradient is its own. Agents are kept in mpe2's fixed order, which is also
+the order of the centralised critic's input ``x = (o_1..o_N), (a_1..a_N)``.
+
+Choices the paper leaves open (also in the README):
+* discrete actions use straight-through Gumbel-softmax (tau = 1) for exploration and
+  in the actor loss; target actions are the one-hot argmax of the target actors;
+* there is no done-masking: the 25-step limit is a truncation;
+* all target networks are updated after every agent's update, as in Algorithm 1;
+* target actors of MADDPGX agents read approximations of o' from the current
+  approximator (the approximator has no target copy);
+* dropout is active in gradient updates only (actor loss, critic loss), off when
+  acting and in target networks.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import torch
+import torch.nn.functional as F
+
+from maddpgx.approximator import OpponentApproximator, tracked_agents
+from maddpgx.config import RunConfig, SideParams, TrainParams
+from maddpgx.networks import StackedMLP, clip_grad_norm_per_seed, init_generators, soft_update
+from maddpgx.replay import Batch, ReplayBuffer
+from maddpgx.rng import CounterRNG
+
+
+@dataclass(frozen=True)
+class EnvSpec:
+    agents: list[str]
+    teams: list[str]
+    obs_dims: list[int]
+    act_dim: int
+    continuous: bool
+
+
+class Agent:
+    """One agent's actor, critic, targets, optimizers and (MADDPGX) approximator."""
+
+    def __init__(
+        self, index: int, side: SideParams, spec: EnvSpec, train: TrainParams, run_seeds: Sequence[int]
+    ) -> None:
+        self.index = index
+        self.name = spec.agents[index]
+        self.side = side
+        self.spec = spec
+        self.continuous = spec.continuous
+        n = len(spec.agents)
+        dev = train.device
+
+        def gens(net_id: int) -> list[torch.Generator]:
+            return init_generators(run_seeds, index * 16 + net_id)
+
+        self.explore_rng = CounterRNG(run_seeds, "explore", index, device=dev)
+        self.random_rng = CounterRNG(run_seeds, "random_agent", index, device=dev)
+        self.replay_rng = CounterRNG(run_seeds, "replay", index, device=dev)
+        self.actor_dropout_rng = CounterRNG(run_seeds, "dropout", index, 0, device=dev)
+        self.critic_dropout_rng = CounterRNG(run_seeds, "dropout", index, 1, device=dev)
+        self.noise_std = train.noise_std
+        self.learns = side.algo != "random"
+        self.approximator: OpponentApproximator | None = None
+        if not self.learns:
+            return
+
+        if side.algo == "maddpgx":
+            tracked = tracked_agents(index, spec.teams, side.approximator.track)
+            self.approximator = OpponentApproximator(
+                index, tracked, side.approximator, spec.obs_dims, spec.act_dim,
+                train.hidden, train.lr, spec.continuous, gens(2),
+            )
+        m_dim = self.approximator.out_dim if self.approximator else 0
+        p_actor = side.dropout_p if side.dropout in ("actor", "both") else 0.0
+        p_critic = side.dropout_p if side.dropout in ("critic", "both") else 0.0
+        critic_in = sum(spec.obs_dims) + n * spec.act_dim
+        self.actor = StackedMLP(gens(0), spec.obs_dims[index] + m_dim, train.hidden, spec.act_dim, p_actor).to(dev)
+        self.critic = StackedMLP(gens(1), critic_in, train.hidden, 1, p_critic).to(dev)
+        self.target_actor = self.actor.target_copy()
+        self.target_critic = self.critic.target_copy()
+        self.actor_opt = torch.optim.Adam(self.actor.parameters(), lr=train.lr)
+        self.critic_opt = torch.optim.Adam(self.critic.parameters(), lr=train.lr)
+
+    # -- policies -------------------------------------------------------------------
+    def actor_input(self, obs: Sequence[torch.Tensor]) -> torch.Tensor:
+        """(o_i, m_i): the agent's observation and, for MADDPGX, the detached approximations."""
+        if self.approximator is None:
+            return obs[self.index]
+        return torch.cat([obs[self.index], self.approximator.predict(obs)], dim=-1)
+
+    def random_action(self, shape: Sequence[int]) -> torch.Tensor:
+        """Uniform random actions ``[S, *shape, act_dim]``; ``shape`` excludes the seed dimension."""
+        if self.continuous:
+            return self.random_rng.uniform(*shape, self.spec.act_dim)
+        index = self.random_rng.integers(self.spec.act_dim, *shape)
+        return F.one_hot(index, self.spec.act_dim).float()
+
+    @torch.no_grad()
+    def explore(self, obs: Sequence[torch.Tensor]) -> tuple[torch.Tensor, torch.Tensor]:
+        """Exploring action ``[S, B, act_dim]`` (one-hot or in [0, 1]) and its policy entropy ``[S, B]``."""
+        shape = obs[0].shape[:2]
+        if not self.learns:
+            # Uniform over the discrete actions; no such number for continuous ones.
+            h = float("nan") if self.continuous else math.log(self.spec.act_dim)
+            entropy = torch.full(shape, h, device=obs[0].device)
+            return self.random_action(shape[1:]), entropy
+        out = self.actor(self.actor_input(obs))  # no dropout when acting
+        if self.continuous:
+            noise = self.explore_rng.normal(*out.shape[1:]) * self.noise_std
+            action = ((torch.tanh(out) + 1.0) * 0.5 + noise).clamp(0.0, 1.0)
+            return action, torch.full(shape, float("nan"), device=out.device)
+        # Gumbel-max = a sample of softmax(logits); the one-hot is what the buffer stores.
+        index = (out + self.explore_rng.gumbel(*out.shape[1:])).argmax(-1)
+        log_p = torch.log_softmax(out, dim=-1)
+        entropy = -(log_p.exp() * log_p).sum(-1)
+        return F.one_hot(index, self.spec.act_dim).float(), entropy
+
+    @torch.no_grad()
+    def target_action(self, next_obs: Sequence[torch.Tensor]) -> torch.Tensor:
+        """mu'_i(o'_i, m'_i): one-hot argmax (discrete) or the deterministic action (continuous)."""
+        if not self.learns:
+            return self.random_action(next_obs[0].shape[1:2])
+        out = self.target_actor(self.actor_input(next_obs))
+        if self.continuous:
+            return (torch.tanh(out) + 1.0) * 0.5
+        return F.one_hot(out.argmax(-1), self.spec.act_dim).float()
+
+    def policy_action(self, obs: Sequence[torch.Tensor]) -> tuple[torch.Tensor, torch.Tensor]:
+        """Differentiable action for the actor loss, and the pre-activation output (logits)."""
+        rng = self.actor_dropout_rng if self.actor.dropout_p > 0 else None
+        out = self.actor(self.actor_input(obs), rng)
+        if self.continuous:
+            return (torch.tanh(out) + 1.0) * 0.5, out
+        soft = torch.softmax(out + self.explore_rng.gumbel(*out.shape[1:]), dim=-1)
+        hard = F.one_hot(soft.argmax(-1), self.spec.act_dim).float()
+        return hard + soft - soft.detach(), out  # straight-through
+
+    def q(self, critic: StackedMLP, obs: Sequence[torch.Tensor], actions: Sequence[torch.Tensor], dropout: bool) -> torch.Tensor:
+        rng = self.critic_dropout_rng if dropout and critic.dropout_p > 0 else None
+        return critic(torch.cat([*obs, *actions], dim=-1), rng).squeeze(-1)
+
+    def parameters_of(self, net: str) -> list[torch.nn.Parameter]:
+        return list(getattr(self, net).parameters())
+
+    def state_dict(self) -> dict[str, object]:
+        if not self.learns:
+            return {}
+        state: dict[str, object] = {
+            "actor": self.actor.state_dict(),
+            "critic": self.critic.state_dict(),
+            "target_actor": self.target_actor.state_dict(),
+            "target_critic": self.target_critic.state_dict(),
+        }
+        if self.approximator is not None:
+            state["approximator"] = self.approximator.state_dict()
+        return state
+
+
+class Learner:
+    """Every agent of one configuration: acting, online approximator steps, update rounds."""
+
+    def __init__(self, config: RunConfig, train: TrainParams, spec: EnvSpec, run_seeds: Sequence[int]) -> None:
+        self.train = train
+        self.spec = spec
+        sides = {"predator": config.predator, "prey": config.prey}
+        self.agents = [Agent(i, sides[team], spec, train, run_seeds) for i, team in enumerate(spec.teams)]
+
+    def act(self, obs: Sequence[torch.Tensor]) -> tuple[list[torch.Tensor], torch.Tensor]:
+        """Exploring actions per agent ``[S, act_dim]`` and policy entropies ``[S, N]`` for one env step."""
+        batched = [o.unsqueeze(1) for o in obs]
+        results = [a.explore(batched) for a in self.agents]
+        actions = [r[0].squeeze(1) for r in results]
+        entropy = torch.stack([r[1].squeeze(1) for r in results], dim=1)
+        return actions, entropy
+
+    def observe(self, obs: Sequence[torch.Tensor], actions: Sequence[torch.Tensor]) -> None:
+        """Online approximators (the paper's "V") take one step on the actions just taken."""
+        batched_obs = [o.unsqueeze(1) for o in obs]
+        batched_act = [a.unsqueeze(1) for a in actions]
+        for agent in self.agents:
+            if agent.approximator is not None and agent.approximator.params.update == "online":
+                agent.approximator.update(batched_obs, batched_act)
+
+    def update(self, buffer: ReplayBuffer) -> dict[str, float]:
+        """One update round: each learning agent samples its own minibatch and updates; then all targets."""
+        stats: dict[str, float] = {}
+        learning = [a for a in self.agents if a.learns]
+        for agent in learning:
+            idx = agent.replay_rng.integers(buffer.size, self.train.batch_size)
+            stats.update(self._update_agent(agent, buffer.sample(idx)))
+        for agent in learning:
+            soft_update(agent.target_actor, agent.actor, self.train.tau)
+            soft_update(agent.target_critic, agent.critic, self.train.tau)
+        return stats
+
+    def _update_agent(self, agent: Agent, batch: Batch) -> dict[str, float]:
+        i, tp = agent.index, self.train
+        stats: dict[str, float] = {}
+
+        # 1. Approximator from the replay minibatch (MADDPGX, update: replay).
+        if agent.approximator is not None and agent.approximator.params.update == "replay":
+            stats[f"{agent.name}/approx_loss"] = agent.approximator.update(batch.obs, batch.actions)
+
+        # 2. Critic: y = r_i + gamma * Q'_i(x', mu'_1(o'_1), ..., mu'_N(o'_N)); no done-mask.
+        with torch.no_grad():
+            next_actions = [a.target_action(batch.next_obs) for a in self.agents]
+            y = batch.rewards[..., i] + tp.gamma * agent.q(agent.target_critic, batch.next_obs, next_actions, dropout=False)
+        q = agent.q(agent.critic, batch.obs, batch.actions, dropout=True)
+        critic_loss = (q - y).pow(2).mean(1).sum()
+        agent.critic_opt.zero_grad(set_to_none=True)
+        critic_loss.backward()
+        clip_grad_norm_per_seed(agent.parameters_of("critic"), tp.grad_clip)
+        agent.critic_opt.step()
+
+        # 3. Actor: gradient only through agent i's fresh action; the others' from the buffer.
+        action_i, logits = agent.policy_action(batch.obs)
+        actions = [a.detach() for a in batch.actions]
+        actions[i] = action_i
+        q_pi = agent.q(agent.critic, batch.obs, actions, dropout=True)
+        actor_loss = (-q_pi.mean(1) + tp.logits_l2 * logits.pow(2).mean(dim=(1, 2))).sum()
+        actor_params = agent.parameters_of("actor")
+        grads = torch.autograd.grad(actor_loss, actor_params)  # the critic's parameters get none
+        for p, g in zip(actor_params, grads):
+            p.grad = g
+        clip_grad_norm_per_seed(actor_params, tp.grad_clip)
+        agent.actor_opt.step()
+
+        stats[f"{agent.name}/critic_loss"] = float(critic_loss.detach())
+        stats[f"{agent.name}/actor_loss"] = float(actor_loss.detach())
+        return stats
+
+    def state_dict(self) -> dict[str, object]:
+        return {a.name: a.state_dict() for a in self.agents}

@@ -1,0 +1,68 @@
+"""The per-episode reward log: the primary data of the project.
+
+Long format, one row per (seed, episode, agent), in that order. The schema is
+written explicitly (no pandas metadata, so the bytes depend only on the data) and
+checked on every read.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pandas as pd
+import pyarrow as pa
+import pyarrow.parquet as pq
+
+from maddpgx.atomic import atomic_path
+
+SCHEMA = pa.schema(
+    [
+        pa.field("seed", pa.int64(), nullable=False),
+        pa.field("episode", pa.int64(), nullable=False),  # 0-based
+        pa.field("agent", pa.string(), nullable=False),  # mpe2's name
+        pa.field("team", pa.string(), nullable=False),  # predator | prey
+        pa.field("reward", pa.float64(), nullable=False),  # summed over the episode
+        pa.field("touches", pa.int64(), nullable=False),  # predator-prey contacts in the episode
+        # Mean over the episode's steps of the acting distribution's entropy (nats);
+        # NaN for continuous actions. ~0 means the policy has collapsed to one action.
+        pa.field("policy_entropy", pa.float64(), nullable=False),
+    ]
+)
+TEAMS = ("predator", "prey")
+
+
+class LogError(ValueError):
+    """A reward log that cannot be used; the message names the file."""
+
+
+def write_log(df: pd.DataFrame, path: str | Path) -> None:
+    table = pa.Table.from_pandas(df[SCHEMA.names], schema=SCHEMA, preserve_index=False)
+    table = table.replace_schema_metadata(None)
+    with atomic_path(path) as tmp:
+        pq.write_table(table, tmp, compression="zstd")
+
+
+def read_log(path: str | Path) -> pd.DataFrame:
+    """Read and check a log; any problem raises :class:`LogError` naming the file."""
+    path = Path(path)
+    if not path.is_file():
+        raise LogError(f"{path}: reward log not found")
+    try:
+        table = pq.read_table(path)
+    except (pa.ArrowException, OSError) as exc:
+        raise LogError(f"{path}: not a readable Parquet file ({exc})") from None
+    got = table.schema.remove_metadata()
+    if not got.equals(SCHEMA):
+        want = ", ".join(f"{f.name}: {f.type}" for f in SCHEMA)
+        have = ", ".join(f"{f.name}: {f.type}" for f in got)
+        raise LogError(f"{path}: wrong schema; expected ({want}), found ({have})")
+    if table.num_rows == 0:
+        raise LogError(f"{path}: the log is empty")
+    df = table.to_pandas()
+    bad = set(df["team"]) - set(TEAMS)
+    if bad:
+        raise LogError(f"{path}: unknown team names {sorted(bad)}")
+    per_episode = df.groupby(["seed", "episode"]).size()
+    if per_episode.nunique() != 1:
+        raise LogError(f"{path}: episodes with differing agent counts")
+    return df

@@ -1,0 +1,103 @@
+"""MLPs whose parameters carry a leading stack dimension (one slice per seed).
+
+``StackedMLP`` computes S independent two-hidden-layer ReLU networks with one
+``baddbmm`` per layer: input ``[S, B, in]``, output ``[S, B, out]``. Slice s is
+initialised from seed s's own generator, exactly as ``nn.Linear`` would
+(U(-1/sqrt(fan_in), 1/sqrt(fan_in)) for weights and biases).
+"""
+
+from __future__ import annotations
+
+import copy
+from collections.abc import Sequence
+
+import torch
+from torch import nn
+
+from maddpgx.rng import CounterRNG
+
+
+def init_generators(run_seeds: Sequence[int], stream_extra: int) -> list[torch.Generator]:
+    """One torch Generator per run seed for initialising one network."""
+    from maddpgx.rng import derive_seed
+
+    gens = []
+    for s in run_seeds:
+        g = torch.Generator()
+        g.manual_seed(derive_seed(s, "init", stream_extra))
+        gens.append(g)
+    return gens
+
+
+class StackedMLP(nn.Module):
+    """S copies of ``in -> hidden -> hidden -> out`` with ReLU, optional dropout after fc1 and fc2.
+
+    Dropout is applied only when a mask RNG is passed to ``forward`` (gradient
+    updates); acting and target networks pass none, so dropout is off there.
+    """
+
+    def __init__(
+        self,
+        generators: Sequence[torch.Generator],
+        in_dim: int,
+        hidden: int,
+        out_dim: int,
+        dropout_p: float = 0.0,
+    ) -> None:
+        super().__init__()
+        dims = [(in_dim, hidden), (hidden, hidden), (hidden, out_dim)]
+        self.weights = nn.ParameterList()
+        self.biases = nn.ParameterList()
+        for fan_in, fan_out in dims:
+            bound = fan_in**-0.5
+            w = torch.stack([_uniform((fan_in, fan_out), bound, g) for g in generators])
+            b = torch.stack([_uniform((1, fan_out), bound, g) for g in generators])
+            self.weights.append(nn.Parameter(w))
+            self.biases.append(nn.Parameter(b))
+        self.dropout_p = dropout_p
+        self.hidden = hidden
+
+    def forward(self, x: torch.Tensor, dropout_rng: CounterRNG | None = None) -> torch.Tensor:
+        last = len(self.weights) - 1
+        for i, (w, b) in enumerate(zip(self.weights, self.biases)):
+            x = torch.baddbmm(b, x, w)
+            if i < last:
+                x = torch.relu(x)
+                if dropout_rng is not None and self.dropout_p > 0.0:
+                    keep = dropout_rng.uniform(*x.shape[1:]) >= self.dropout_p
+                    x = x * keep / (1.0 - self.dropout_p)
+        return x
+
+    def target_copy(self) -> StackedMLP:
+        """A frozen copy for use as a target network."""
+        target = copy.deepcopy(self)
+        for p in target.parameters():
+            p.requires_grad_(False)
+        return target
+
+
+def _uniform(shape: tuple[int, int], bound: float, g: torch.Generator) -> torch.Tensor:
+    return (torch.rand(shape, generator=g) * 2.0 - 1.0) * bound
+
+
+@torch.no_grad()
+def soft_update(target: nn.Module, source: nn.Module, tau: float) -> None:
+    """Polyak averaging: target <- tau * source + (1 - tau) * target."""
+    for t, s in zip(target.parameters(), source.parameters()):
+        t.lerp_(s, tau)
+
+
+@torch.no_grad()
+def clip_grad_norm_per_seed(params: Sequence[torch.Tensor], max_norm: float) -> torch.Tensor:
+    """Clip each seed's gradient (over all of a network's parameters) to ``max_norm``.
+
+    ``torch.nn.utils.clip_grad_norm_`` would take one norm over all seeds and so
+    couple them. Returns the per-seed norms before clipping.
+    """
+    grads = [p.grad for p in params if p.grad is not None]
+    sq = torch.stack([g.pow(2).flatten(1).sum(1) for g in grads]).sum(0)
+    norms = sq.sqrt()
+    coef = (max_norm / (norms + 1e-6)).clamp(max=1.0)
+    for g in grads:
+        g.mul_(coef.view(-1, *([1] * (g.ndim - 1))))
+    return norms

@@ -1,0 +1,89 @@
+"""Per-seed random streams, with no global state.
+
+Every random number a run draws comes from its own run seed, so seed s's run does
+not depend on which other seeds share the batch:
+
+* numpy / torch seeds for set-up (network init, env worlds) come from
+  :func:`derive_seed`, a ``SeedSequence`` of ``(run_seed, stream id)``;
+* random numbers in the hot path (exploration, dropout masks, replay sampling,
+  random agents) come from :class:`CounterRNG`: a stateless counter-based hash
+  ``u = hash(key_s, counter, element index)``. One call draws for all seeds at
+  once, with no Python loop over seeds, and its whole state is one integer.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+import torch
+
+# Stream ids: appending is safe, renumbering changes every run's numbers.
+STREAMS = {
+    "env": 1,
+    "init": 2,
+    "explore": 3,
+    "dropout": 4,
+    "replay": 5,
+    "random_agent": 6,
+}
+
+_M32 = 0xFFFFFFFF
+
+
+def derive_seed(run_seed: int, stream: str, *extra: int) -> int:
+    """A 32-bit seed for ``stream`` of run ``run_seed`` (extra ints: e.g. agent index)."""
+    seq = np.random.SeedSequence([run_seed, STREAMS[stream], *extra])
+    return int(seq.generate_state(1, dtype=np.uint32)[0])
+
+
+def _mix32(x: torch.Tensor) -> torch.Tensor:
+    # "lowbias32" (C. Wellons): a 32-bit avalanche mixer, on int64 holding uint32 values.
+    x = x ^ (x >> 16)
+    x = (x * 0x7FEB352D) & _M32
+    x = x ^ (x >> 15)
+    x = (x * 0x846CA68B) & _M32
+    return x ^ (x >> 16)
+
+
+class CounterRNG:
+    """Uniform numbers for S seeds at once: ``draw(shape)`` returns ``[S, *shape]``.
+
+    Seed s's numbers depend only on its key, the call counter and the element's
+    index within its own slice, never on the other seeds in the batch.
+    """
+
+    def __init__(self, run_seeds: Sequence[int], stream: str, *extra: int, device: str = "cpu"):
+        keys = [derive_seed(s, stream, *extra) for s in run_seeds]
+        self.keys = torch.tensor(keys, dtype=torch.int64, device=device)
+        self.counter = 0
+
+    def _bits(self, shape: Sequence[int]) -> torch.Tensor:
+        n = int(np.prod(shape)) if len(shape) else 1
+        step = self.counter
+        self.counter += 1
+        base = _mix32(self.keys ^ _mix32(torch.tensor(step & _M32, device=self.keys.device)))
+        base = _mix32(base ^ ((step >> 32) * 0x9E3779B9 & _M32))
+        idx = torch.arange(n, dtype=torch.int64, device=self.keys.device)
+        bits = _mix32(_mix32((idx * 0x9E3779B1 & _M32) ^ base[:, None]) ^ 0x85EBCA6B)
+        return bits.reshape(len(self.keys), *shape)
+
+    def uniform(self, *shape: int) -> torch.Tensor:
+        """float32 in the open interval (0, 1): 24 random bits, offset by half a step."""
+        return ((self._bits(shape) >> 8).to(torch.float32) + 0.5) * (1.0 / 2**24)
+
+    def gumbel(self, *shape: int) -> torch.Tensor:
+        return -torch.log(-torch.log(self.uniform(*shape)))
+
+    def normal(self, *shape: int) -> torch.Tensor:
+        # Box-Muller on two independent draws.
+        u1, u2 = self.uniform(*shape), self.uniform(*shape)
+        return torch.sqrt(-2.0 * torch.log(u1)) * torch.cos(2.0 * torch.pi * u2)
+
+    def integers(self, high: torch.Tensor | int, *shape: int) -> torch.Tensor:
+        """Integers in [0, high) per seed (high: an int or a [S] tensor), int64."""
+        u = self.uniform(*shape).to(torch.float64)
+        high_t = torch.as_tensor(high, dtype=torch.float64, device=u.device)
+        if high_t.ndim == 1:
+            high_t = high_t.view(-1, *([1] * len(shape)))
+        return torch.minimum((u * high_t).long(), high_t.long() - 1)

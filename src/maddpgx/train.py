@@ -1,0 +1,114 @@
+"""Train one configuration over all its seeds in lockstep, and produce its reward log.
+
+One process, one batched env of S worlds (one per run seed), one learner whose
+networks, optimizers and buffer carry a leading seed dimension. The schedule is
+original MADDPG's: an update round every ``update_every`` env steps once the
+buffer holds ``warmup_steps`` transitions.
+"""
+
+from __future__ import annotations
+
+import sys
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+import torch
+from tqdm import tqdm
+
+from maddpgx.config import Params
+from maddpgx.env import BatchedTagEnv, env_seeds
+from maddpgx.learner import EnvSpec, Learner
+from maddpgx.replay import ReplayBuffer
+
+
+@dataclass
+class TrainResult:
+    log: pd.DataFrame
+    models: dict[str, object]  # state_dicts per agent, tensors stacked over seeds
+    learner: Learner
+
+
+def _to_tensors(obs: list[np.ndarray], device: str) -> list[torch.Tensor]:
+    return [torch.from_numpy(o).to(device) for o in obs]
+
+
+def _env_actions(actions: list[torch.Tensor], continuous: bool) -> np.ndarray:
+    """What the env receives: ``[S, N]`` indices, or ``[S, N, act_dim]`` in [0, 1]."""
+    stacked = torch.stack(actions, dim=1).cpu()
+    return stacked.numpy().astype(np.float32) if continuous else stacked.argmax(-1).numpy()
+
+
+def train_config(params: Params, name: str, progress: bool | None = None) -> TrainResult:
+    """Train configuration ``name``; ``progress=None`` shows a bar only on a TTY."""
+    config = params.config(name)
+    tp, ep = params.train, params.env
+    seeds, dev = tp.seeds, tp.device
+    if dev == "cuda" and not torch.cuda.is_available():
+        raise RuntimeError("train.device is cuda but no CUDA device is available")
+    env = BatchedTagEnv(ep, len(seeds))
+    spec = EnvSpec(env.agents, env.teams, env.obs_dims, env.act_dim, ep.continuous_actions)
+    learner = Learner(config, tp, spec, seeds)
+    capacity = min(tp.buffer_size, tp.episodes * ep.max_cycles)
+    buffer = ReplayBuffer(len(seeds), capacity, spec.obs_dims, spec.act_dim, dev)
+
+    n_agents = len(spec.agents)
+    rewards = np.zeros((tp.episodes, len(seeds), n_agents), dtype=np.float64)
+    touches = np.zeros((tp.episodes, len(seeds)), dtype=np.int64)
+    entropy = np.zeros((tp.episodes, len(seeds), n_agents), dtype=np.float64)
+    prey = [i for i, t in enumerate(spec.teams) if t == "prey"]
+    pred = [i for i, t in enumerate(spec.teams) if t == "predator"]
+
+    disable = None if progress is None else not progress
+    bar = tqdm(range(tp.episodes), desc=name, unit="ep", disable=disable, file=sys.stderr)
+    steps = 0
+    obs_np = env.reset(env_seeds(seeds))
+    for episode in bar:
+        if episode > 0:
+            obs_np = env.reset()
+        obs = _to_tensors(obs_np, dev)
+        ep_entropy = torch.zeros(len(seeds), n_agents, device=dev)
+        for _ in range(ep.max_cycles):
+            actions, step_entropy = learner.act(obs)
+            next_np, step_rewards, step_touches = env.step(_env_actions(actions, spec.continuous))
+            next_obs = _to_tensors(next_np, dev)
+            buffer.add(obs, actions, torch.from_numpy(step_rewards).float().to(dev), next_obs)
+            learner.observe(obs, actions)
+            steps += 1
+            if steps % tp.update_every == 0 and buffer.size >= max(tp.warmup_steps, tp.batch_size):
+                learner.update(buffer)
+            rewards[episode] += step_rewards
+            touches[episode] += step_touches
+            ep_entropy += step_entropy
+            obs = next_obs
+        entropy[episode] = (ep_entropy / ep.max_cycles).cpu().numpy()
+        if not bar.disable and episode % 10 == 0:
+            recent = rewards[max(0, episode - 99) : episode + 1]
+            bar.set_postfix(prey=f"{recent[..., prey].sum(-1).mean():.1f}",
+                            pred=f"{recent[..., pred].sum(-1).mean():.1f}")
+    bar.close()
+    return TrainResult(_as_frame(rewards, touches, entropy, seeds, spec), learner.state_dict(), learner)
+
+
+def _as_frame(
+    rewards: np.ndarray, touches: np.ndarray, entropy: np.ndarray, seeds: list[int], spec: EnvSpec
+) -> pd.DataFrame:
+    """Long format, rows ordered by seed, episode, agent (the fixed agent order)."""
+    n_ep, n_seed, n_agent = rewards.shape
+    order = (1, 0, 2)  # -> [seed, episode, agent]
+    return pd.DataFrame(
+        {
+            "seed": np.repeat(np.asarray(seeds, dtype=np.int64), n_ep * n_agent),
+            "episode": np.tile(np.repeat(np.arange(n_ep, dtype=np.int64), n_agent), n_seed),
+            "agent": np.tile(np.asarray(spec.agents, dtype=object), n_ep * n_seed),
+            "team": np.tile(np.asarray(spec.teams, dtype=object), n_ep * n_seed),
+            "reward": rewards.transpose(order).reshape(-1),
+            "touches": np.repeat(touches.T.reshape(-1), n_agent),
+            "policy_entropy": entropy.transpose(order).reshape(-1),
+        }
+    )
+
+
+def run(params: Params, name: str, progress: bool | None = False) -> pd.DataFrame:
+    """Train configuration ``name`` and return its reward log (for notebooks and tests)."""
+    return train_config(params, name, progress=progress).log

@@ -1,0 +1,39 @@
+"""DVC stage train@<config>: train one configuration over train.seeds.
+
+Writes data/runs/<config>.parquet (the reward log) and data/models/<config>.pt
+(final state_dicts, loadable with torch.load(weights_only=True)).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+import torch
+
+from maddpgx.atomic import atomic_path
+from maddpgx.cli import guarded
+from maddpgx.config import load_params
+from maddpgx.logs import write_log
+from maddpgx.train import train_config
+
+
+@guarded
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--config", required=True, help="a key of params.yaml's configs")
+    parser.add_argument("--params", default="params.yaml")
+    parser.add_argument("--runs-dir", default="data/runs")
+    parser.add_argument("--models-dir", default="data/models")
+    args = parser.parse_args()
+
+    params = load_params(args.params)
+    params.config(args.config)  # an unknown name fails here, before anything runs
+    result = train_config(params, args.config)
+    write_log(result.log, f"{args.runs_dir}/{args.config}.parquet")
+    with atomic_path(f"{args.models_dir}/{args.config}.pt") as tmp:
+        torch.save({"seeds": params.train.seeds, "agents": result.models}, tmp)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

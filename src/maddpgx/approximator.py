@@ -44,9 +44,7 @@ class OpponentApproximator:
         self.params = params
         self.continuous = continuous
         self.act_dim = act_dim
-        self.nets = [
-            StackedMLP(generators, self._in_dim(j, obs_dims), hidden, act_dim) for j in tracked
-        ]
+        self.nets = [StackedMLP(generators, self._in_dim(j, obs_dims), hidden, act_dim) for j in tracked]
         self.optimizer = torch.optim.Adam([p for n in self.nets for p in n.parameters()], lr=lr)
 
     @property
@@ -61,7 +59,7 @@ class OpponentApproximator:
 
     def raw(self, obs: Sequence[torch.Tensor]) -> list[torch.Tensor]:
         """Per tracked agent: logits (discrete) or predicted action in [0, 1] (continuous)."""
-        outs = [net(self._input(j, obs)) for j, net in zip(self.tracked, self.nets)]
+        outs = [net(self._input(j, obs)) for j, net in zip(self.tracked, self.nets, strict=True)]
         if self.continuous:
             outs = [(torch.tanh(o) + 1.0) * 0.5 for o in outs]
         return outs
@@ -77,7 +75,7 @@ class OpponentApproximator:
     def loss(self, obs: Sequence[torch.Tensor], actions: Sequence[torch.Tensor]) -> torch.Tensor:
         """Summed over tracked agents and seeds, mean over the batch (seeds stay independent)."""
         total = torch.zeros((), device=obs[0].device)
-        for j, out in zip(self.tracked, self.raw(obs)):
+        for j, out in zip(self.tracked, self.raw(obs), strict=True):
             taken = actions[j]
             if self.continuous:
                 per_seed = (out - taken).pow(2).mean(dim=(1, 2))
@@ -100,7 +98,7 @@ class OpponentApproximator:
         """Per seed and tracked agent ``[S, K]``: share of argmax predictions equal to the taken action."""
         accs = [
             (out.argmax(-1) == actions[j].argmax(-1)).float().mean(1)
-            for j, out in zip(self.tracked, self.raw(obs))
+            for j, out in zip(self.tracked, self.raw(obs), strict=True)
         ]
         return torch.stack(accs, dim=1)
 

@@ -48,7 +48,14 @@ class TrainParams(_Strict):
 
     episodes: PositiveInt = 25_000
     seeds: Annotated[list[Annotated[int, Field(ge=0, lt=2**31)]], Field(min_length=1)] = [
-        0, 1, 2, 3, 4, 5, 6, 7,
+        0,
+        1,
+        2,
+        3,
+        4,
+        5,
+        6,
+        7,
     ]
     lr: Annotated[float, Field(gt=0.0, le=1.0)] = 0.01
     gamma: Annotated[float, Field(ge=0.0, le=1.0)] = 0.95

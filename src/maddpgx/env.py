@@ -66,9 +66,7 @@ class ShapedTagScenario(Scenario):
         adversaries = self.adversaries(world)
         # Every predator: the team term -0.1 * sum over predators of the min distance to a prey.
         for adv in adversaries:
-            rew -= 0.1 * min(
-                np.sqrt(np.sum(np.square(a.state.p_pos - adv.state.p_pos))) for a in agents
-            )
+            rew -= 0.1 * min(np.sqrt(np.sum(np.square(a.state.p_pos - adv.state.p_pos))) for a in agents)
         if agent.collide:
             for ag in agents:
                 for adv in adversaries:
@@ -91,14 +89,24 @@ class TagRawEnv(SimpleEnv, EzPickle):
         render_mode: str | None = None,
     ) -> None:
         EzPickle.__init__(
-            self, num_predators, num_prey, num_obstacles, max_cycles,
-            shaped_reward, continuous_actions, render_mode,
+            self,
+            num_predators,
+            num_prey,
+            num_obstacles,
+            max_cycles,
+            shaped_reward,
+            continuous_actions,
+            render_mode,
         )
         scenario = ShapedTagScenario() if shaped_reward else Scenario()
         world = scenario.make_world(num_prey, num_predators, num_obstacles)
         SimpleEnv.__init__(
-            self, scenario=scenario, world=world, render_mode=render_mode,
-            max_cycles=max_cycles, continuous_actions=continuous_actions,
+            self,
+            scenario=scenario,
+            world=world,
+            render_mode=render_mode,
+            max_cycles=max_cycles,
+            continuous_actions=continuous_actions,
         )
         self.metadata["name"] = "maddpgx_simple_tag"
 
@@ -144,10 +152,7 @@ class BatchedTagEnv:
         """Reset every world; ``seeds`` (one per world) re-seeds, None continues each world's RNG."""
         if seeds is not None and len(seeds) != self.batch:
             raise ValueError(f"reset needs {self.batch} seeds, got {len(seeds)}")
-        per_env = [
-            env.reset(seed=None if seeds is None else int(seeds[b]))[0]
-            for b, env in enumerate(self.envs)
-        ]
+        per_env = [env.reset(seed=None if seeds is None else int(seeds[b]))[0] for b, env in enumerate(self.envs)]
         return self._stack(per_env)
 
     def step(self, actions: np.ndarray) -> tuple[list[np.ndarray], np.ndarray, np.ndarray]:

@@ -72,8 +72,15 @@ class Agent:
         if side.algo == "maddpgx":
             tracked = tracked_agents(index, spec.teams, side.approximator.track)
             self.approximator = OpponentApproximator(
-                index, tracked, side.approximator, spec.obs_dims, spec.act_dim,
-                train.hidden, train.lr, spec.continuous, gens(2),
+                index,
+                tracked,
+                side.approximator,
+                spec.obs_dims,
+                spec.act_dim,
+                train.hidden,
+                train.lr,
+                spec.continuous,
+                gens(2),
             )
         m_dim = self.approximator.out_dim if self.approximator else 0
         p_actor = side.dropout_p if side.dropout in ("actor", "both") else 0.0
@@ -140,7 +147,9 @@ class Agent:
         hard = F.one_hot(soft.argmax(-1), self.spec.act_dim).float()
         return hard + soft - soft.detach(), out  # straight-through
 
-    def q(self, critic: StackedMLP, obs: Sequence[torch.Tensor], actions: Sequence[torch.Tensor], dropout: bool) -> torch.Tensor:
+    def q(
+        self, critic: StackedMLP, obs: Sequence[torch.Tensor], actions: Sequence[torch.Tensor], dropout: bool
+    ) -> torch.Tensor:
         rng = self.critic_dropout_rng if dropout and critic.dropout_p > 0 else None
         return critic(torch.cat([*obs, *actions], dim=-1), rng).squeeze(-1)
 
@@ -199,40 +208,50 @@ class Learner:
         return stats
 
     def _update_agent(self, agent: Agent, batch: Batch) -> dict[str, float]:
-        i, tp = agent.index, self.train
+        # Algorithm 1's order: approximator, then critic, then actor (on the updated critic).
         stats: dict[str, float] = {}
-
-        # 1. Approximator from the replay minibatch (MADDPGX, update: replay).
         if agent.approximator is not None and agent.approximator.params.update == "replay":
             stats[f"{agent.name}/approx_loss"] = agent.approximator.update(batch.obs, batch.actions)
+        stats[f"{agent.name}/critic_loss"] = self.critic_step(agent, batch)
+        stats[f"{agent.name}/actor_loss"] = self.actor_step(agent, batch)
+        return stats
 
-        # 2. Critic: y = r_i + gamma * Q'_i(x', mu'_1(o'_1), ..., mu'_N(o'_N)); no done-mask.
+    def critic_target(self, agent: Agent, batch: Batch) -> torch.Tensor:
+        """y = r_i + gamma * Q'_i(x', mu'_1(o'_1), ..., mu'_N(o'_N)), all target networks, no grad.
+
+        No done-mask: the episode limit is a truncation, not a terminal state.
+        """
         with torch.no_grad():
             next_actions = [a.target_action(batch.next_obs) for a in self.agents]
-            y = batch.rewards[..., i] + tp.gamma * agent.q(agent.target_critic, batch.next_obs, next_actions, dropout=False)
-        q = agent.q(agent.critic, batch.obs, batch.actions, dropout=True)
-        critic_loss = (q - y).pow(2).mean(1).sum()
-        agent.critic_opt.zero_grad(set_to_none=True)
-        critic_loss.backward()
-        clip_grad_norm_per_seed(agent.parameters_of("critic"), tp.grad_clip)
-        agent.critic_opt.step()
+            q_next = agent.q(agent.target_critic, batch.next_obs, next_actions, dropout=False)
+            return batch.rewards[..., agent.index] + self.train.gamma * q_next
 
-        # 3. Actor: gradient only through agent i's fresh action; the others' from the buffer.
+    def critic_step(self, agent: Agent, batch: Batch) -> float:
+        y = self.critic_target(agent, batch)
+        q = agent.q(agent.critic, batch.obs, batch.actions, dropout=True)
+        loss = (q - y).pow(2).mean(1).sum()
+        agent.critic_opt.zero_grad(set_to_none=True)
+        loss.backward()
+        clip_grad_norm_per_seed(agent.parameters_of("critic"), self.train.grad_clip)
+        agent.critic_opt.step()
+        return float(loss.detach())
+
+    def actor_step(self, agent: Agent, batch: Batch) -> float:
+        """Gradient only through agent i's fresh action; the others' actions come from the buffer."""
         action_i, logits = agent.policy_action(batch.obs)
         actions = [a.detach() for a in batch.actions]
-        actions[i] = action_i
+        actions[agent.index] = action_i
         q_pi = agent.q(agent.critic, batch.obs, actions, dropout=True)
-        actor_loss = (-q_pi.mean(1) + tp.logits_l2 * logits.pow(2).mean(dim=(1, 2))).sum()
-        actor_params = agent.parameters_of("actor")
-        grads = torch.autograd.grad(actor_loss, actor_params)  # the critic's parameters get none
-        for p, g in zip(actor_params, grads):
+        # Original MADDPG's regulariser on the actor's pre-activation outputs.
+        loss = (-q_pi.mean(1) + self.train.logits_l2 * logits.pow(2).mean(dim=(1, 2))).sum()
+        params = agent.parameters_of("actor")
+        grads = torch.autograd.grad(loss, params)  # the critic's parameters get none
+        agent.actor_opt.zero_grad(set_to_none=True)
+        for p, g in zip(params, grads, strict=True):
             p.grad = g
-        clip_grad_norm_per_seed(actor_params, tp.grad_clip)
+        clip_grad_norm_per_seed(params, self.train.grad_clip)
         agent.actor_opt.step()
-
-        stats[f"{agent.name}/critic_loss"] = float(critic_loss.detach())
-        stats[f"{agent.name}/actor_loss"] = float(actor_loss.detach())
-        return stats
+        return float(loss.detach())
 
     def state_dict(self) -> dict[str, object]:
         return {a.name: a.state_dict() for a in self.agents}

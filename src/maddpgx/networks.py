@@ -59,7 +59,7 @@ class StackedMLP(nn.Module):
 
     def forward(self, x: torch.Tensor, dropout_rng: CounterRNG | None = None) -> torch.Tensor:
         last = len(self.weights) - 1
-        for i, (w, b) in enumerate(zip(self.weights, self.biases)):
+        for i, (w, b) in enumerate(zip(self.weights, self.biases, strict=True)):
             x = torch.baddbmm(b, x, w)
             if i < last:
                 x = torch.relu(x)
@@ -83,7 +83,7 @@ def _uniform(shape: tuple[int, int], bound: float, g: torch.Generator) -> torch.
 @torch.no_grad()
 def soft_update(target: nn.Module, source: nn.Module, tau: float) -> None:
     """Polyak averaging: target <- tau * source + (1 - tau) * target."""
-    for t, s in zip(target.parameters(), source.parameters()):
+    for t, s in zip(target.parameters(), source.parameters(), strict=True):
         t.lerp_(s, tau)
 
 

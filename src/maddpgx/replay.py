@@ -21,9 +21,7 @@ class Batch:
 class ReplayBuffer:
     """Ring buffer of (x, a, r, x') for S seeds; there is no done flag (episodes only truncate)."""
 
-    def __init__(
-        self, num_seeds: int, capacity: int, obs_dims: Sequence[int], act_dim: int, device: str
-    ) -> None:
+    def __init__(self, num_seeds: int, capacity: int, obs_dims: Sequence[int], act_dim: int, device: str) -> None:
         self.capacity = capacity
         self.size = 0
         self.pos = 0

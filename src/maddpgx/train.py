@@ -84,8 +84,9 @@ def train_config(params: Params, name: str, progress: bool | None = None) -> Tra
         entropy[episode] = (ep_entropy / ep.max_cycles).cpu().numpy()
         if not bar.disable and episode % 10 == 0:
             recent = rewards[max(0, episode - 99) : episode + 1]
-            bar.set_postfix(prey=f"{recent[..., prey].sum(-1).mean():.1f}",
-                            pred=f"{recent[..., pred].sum(-1).mean():.1f}")
+            bar.set_postfix(
+                prey=f"{recent[..., prey].sum(-1).mean():.1f}", pred=f"{recent[..., pred].sum(-1).mean():.1f}"
+            )
     bar.close()
     return TrainResult(_as_frame(rewards, touches, entropy, seeds, spec), learner.state_dict(), learner)
 

@@ -1,0 +1,177 @@
+"""MADDPG's update, checked piece by piece; MADDPGX's approximator; dropout in updates."""
+
+from __future__ import annotations
+
+import copy
+
+import numpy as np
+import torch
+import torch.nn.functional as F
+
+from maddpgx.approximator import OpponentApproximator, tracked_agents
+from maddpgx.config import ApproximatorParams
+from maddpgx.env import BatchedTagEnv, env_seeds
+from maddpgx.learner import EnvSpec, Learner
+from maddpgx.networks import init_generators
+from maddpgx.replay import ReplayBuffer
+
+from .conftest import tiny_params
+
+
+def _setup(config: str = "pred", steps: int = 200, seeds=(0, 1)):
+    params = tiny_params(seeds=list(seeds))
+    env = BatchedTagEnv(params.env, len(seeds))
+    spec = EnvSpec(env.agents, env.teams, env.obs_dims, env.act_dim, False)
+    learner = Learner(params.config(config), params.train, spec, list(seeds))
+    buffer = ReplayBuffer(len(seeds), steps, spec.obs_dims, spec.act_dim, "cpu")
+    obs = [torch.from_numpy(o) for o in env.reset(env_seeds(list(seeds)))]
+    for t in range(steps):
+        if t and t % 25 == 0:
+            obs = [torch.from_numpy(o) for o in env.reset()]
+        actions, _ = learner.act(obs)
+        nxt, rew, _ = env.step(torch.stack(actions, 1).argmax(-1).numpy())
+        nxt = [torch.from_numpy(o) for o in nxt]
+        buffer.add(obs, actions, torch.from_numpy(rew).float(), nxt)
+        obs = nxt
+    batch = buffer.sample(learner.agents[0].replay_rng.integers(buffer.size, 32))
+    return learner, buffer, batch
+
+
+def _snapshot(learner: Learner) -> dict[str, torch.Tensor]:
+    out = {}
+    for agent in learner.agents:
+        if not agent.learns:
+            continue
+        for net in ("actor", "critic", "target_actor", "target_critic"):
+            for k, v in getattr(agent, net).state_dict().items():
+                out[f"{agent.name}.{net}.{k}"] = v.clone()
+    return out
+
+
+def test_actor_step_moves_only_its_own_actor():
+    learner, _, batch = _setup()
+    before = _snapshot(learner)
+    learner.actor_step(learner.agents[1], batch)
+    after = _snapshot(learner)
+    changed = {k.rsplit(".", 2)[0] for k in before if not torch.equal(before[k], after[k])}
+    assert changed == {"adversary_1.actor"}
+
+
+def test_critic_step_moves_only_its_own_critic():
+    learner, _, batch = _setup()
+    before = _snapshot(learner)
+    learner.critic_step(learner.agents[3], batch)
+    after = _snapshot(learner)
+    changed = {k.rsplit(".", 2)[0] for k in before if not torch.equal(before[k], after[k])}
+    assert changed == {"agent_0.critic"}
+
+
+def test_target_uses_target_networks_under_no_grad():
+    learner, _, batch = _setup()
+    agent = learner.agents[0]
+    y = learner.critic_target(agent, batch)
+    assert not y.requires_grad
+    # Changing the online actors and critic leaves the target unchanged ...
+    with torch.no_grad():
+        for a in learner.agents:
+            for p in [*a.actor.parameters(), *a.critic.parameters()]:
+                p.add_(torch.randn_like(p))
+    assert torch.equal(learner.critic_target(agent, batch), y)
+    # ... changing a target actor of another agent, or the agent's target critic, changes it.
+    with torch.no_grad():
+        for p in learner.agents[3].target_actor.parameters():
+            p.mul_(-3.0)
+    y2 = learner.critic_target(agent, batch)
+    assert not torch.equal(y2, y)
+    with torch.no_grad():
+        for p in agent.target_critic.parameters():
+            p.add_(1.0)
+    assert not torch.equal(learner.critic_target(agent, batch), y2)
+    # y = r_i + gamma * Q' exactly, with no done-mask.
+    learner.critic_step(agent, batch)
+    assert all(p.grad is None for p in agent.target_critic.parameters())
+
+
+def test_critic_input_is_the_fixed_agent_order():
+    learner, _, batch = _setup()
+    agent = learner.agents[2]
+    seen = []
+    handle = agent.critic.register_forward_pre_hook(lambda m, args: seen.append(args[0].detach()))
+    learner.critic_step(agent, batch)
+    handle.remove()
+    x = seen[0]
+    expected = torch.cat([*batch.obs, *batch.actions], dim=-1)
+    assert torch.equal(x, expected)
+    dims = [o.shape[-1] for o in batch.obs]
+    assert dims == [16, 16, 16, 14]
+    start = sum(dims)
+    for k in range(4):
+        assert torch.equal(x[..., start + 5 * k : start + 5 * (k + 1)], batch.actions[k])
+
+
+def test_actor_gradient_flows_only_through_own_action():
+    learner, _, batch = _setup("normal")
+    agent = learner.agents[0]
+    action_i, _ = agent.policy_action(batch.obs)
+    actions = list(batch.actions)
+    actions[0] = action_i
+    agent.q(agent.critic, batch.obs, actions, dropout=False).sum().backward()
+    assert all(p.grad is None for other in learner.agents[1:] for p in other.actor.parameters())
+    assert all(p.grad is not None and torch.count_nonzero(p.grad) > 0 for p in agent.actor.parameters())
+
+
+def test_tracked_agents():
+    teams = ["predator", "predator", "predator", "prey"]
+    assert tracked_agents(0, teams, "enemies") == [3]
+    assert tracked_agents(3, teams, "enemies") == [0, 1, 2]
+    assert tracked_agents(1, teams, "all") == [0, 2, 3]
+
+
+def test_approximator_learns_a_fixed_deterministic_opponent():
+    """Predator 0 approximates a prey whose policy is a fixed function of its own observation."""
+    rng = np.random.default_rng(0)
+    s, n = 2, 4096
+    obs_dims = [16, 16, 16, 14]
+    obs = [torch.from_numpy(rng.uniform(-1, 1, (s, n, d)).astype(np.float32)) for d in obs_dims]
+    # The prey's rule reads relative positions that predator 0 also sees (obs[0][12:14] = prey - pred0).
+    rel = obs[0][..., 12:14]
+    prey_action = torch.where(
+        rel[..., 0].abs() > rel[..., 1].abs(), torch.where(rel[..., 0] > 0, 2, 1), torch.where(rel[..., 1] > 0, 4, 3)
+    )
+    actions = [torch.zeros(s, n, 5) for _ in obs_dims]
+    actions[3] = F.one_hot(prey_action, 5).float()
+    approx = OpponentApproximator(
+        0, [3], ApproximatorParams(), obs_dims, 5, 64, 0.01, False, init_generators([0, 1], 99)
+    )
+    train, test = slice(0, 3072), slice(3072, n)
+    for step in range(400):
+        idx = torch.from_numpy(rng.integers(0, 3072, (256,)))
+        approx.update([o[:, train][:, idx] for o in obs], [a[:, train][:, idx] for a in actions])
+    acc = approx.accuracy([o[:, test] for o in obs], [a[:, test] for a in actions])
+    assert acc.shape == (2, 1)
+    assert float(acc.min()) >= 0.9, acc
+
+
+def test_online_approximator_steps_every_env_step():
+    learner, _, batch = _setup("pred_online_all", steps=30)
+    agent = learner.agents[0]
+    assert agent.approximator is not None and agent.approximator.tracked == [1, 2, 3]
+    before = copy.deepcopy(agent.approximator.nets[2].state_dict())
+    obs = [o[:, 0] for o in batch.obs]
+    actions = [a[:, 0] for a in batch.actions]
+    learner.observe(obs, actions)
+    after = agent.approximator.nets[2].state_dict()
+    assert any(not torch.equal(before[k], after[k]) for k in before)
+    assert not learner.agents[3].learns  # the random prey has nothing to update
+
+
+def test_update_round_uses_dropout_only_where_configured():
+    learner, buffer, _ = _setup("pred_dropout_actor")
+    pred, prey = learner.agents[0], learner.agents[3]
+    assert pred.actor.dropout_p == 0.5 and pred.critic.dropout_p == 0.0
+    before = pred.actor_dropout_rng.counter
+    learner.update(buffer)
+    assert pred.actor_dropout_rng.counter > before  # masks were drawn in the update
+    acting_before = pred.actor_dropout_rng.counter
+    learner.act([o[:, 0] for o in buffer.sample(torch.zeros(2, 1, dtype=torch.long)).obs])
+    assert pred.actor_dropout_rng.counter == acting_before  # ... and none when acting

@@ -1,0 +1,48 @@
+"""Stacked networks: per-seed independence, dropout only when asked, per-seed clipping."""
+
+from __future__ import annotations
+
+import torch
+
+from maddpgx.networks import StackedMLP, clip_grad_norm_per_seed, init_generators
+from maddpgx.rng import CounterRNG
+
+
+def test_slice_depends_only_on_its_seed():
+    a = StackedMLP(init_generators([5, 9], 0), 6, 8, 3)
+    b = StackedMLP(init_generators([9], 0), 6, 8, 3)
+    for pa, pb in zip(a.parameters(), b.parameters(), strict=True):
+        assert torch.equal(pa[1], pb[0])
+    x = torch.randn(2, 4, 6)
+    assert torch.equal(a(x)[1], b(x[1:])[0])
+
+
+def test_dropout_active_only_with_a_mask_rng():
+    net = StackedMLP(init_generators([0, 1], 0), 6, 32, 3, dropout_p=0.5)
+    rng = CounterRNG([0, 1], "dropout")
+    x = torch.randn(2, 10, 6)
+    assert not torch.equal(net(x, rng), net(x, rng)), "two training forwards should differ"
+    assert torch.equal(net(x), net(x)), "two acting forwards should agree"
+    no_dropout = StackedMLP(init_generators([0, 1], 0), 6, 32, 3, dropout_p=0.0)
+    assert torch.equal(no_dropout(x, rng), no_dropout(x))
+
+
+def test_counter_rng_is_per_seed_and_uniform():
+    both = CounterRNG([3, 4], "explore").uniform(1000)
+    alone = CounterRNG([4], "explore").uniform(1000)
+    assert torch.equal(both[1], alone[0])
+    assert not torch.equal(both[0], both[1])
+    u = CounterRNG([7], "explore").uniform(200_000)
+    assert 0.0 < float(u.min()) and float(u.max()) < 1.0
+    assert abs(float(u.mean()) - 0.5) < 0.005
+    counts = torch.bincount(CounterRNG([7], "replay").integers(5, 100_000)[0], minlength=5)
+    assert int(counts.min()) > 19_000
+
+
+def test_grad_clip_is_per_seed():
+    w = torch.nn.Parameter(torch.zeros(2, 3))
+    w.grad = torch.tensor([[3.0, 4.0, 0.0], [0.03, 0.04, 0.0]])
+    norms = clip_grad_norm_per_seed([w], 0.5)
+    assert torch.allclose(norms, torch.tensor([5.0, 0.05]))
+    assert torch.allclose(w.grad[0].norm(), torch.tensor(0.5), atol=1e-6)
+    assert torch.allclose(w.grad[1], torch.tensor([0.03, 0.04, 0.0]))  # under the limit: untouched

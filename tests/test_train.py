@@ -1,0 +1,98 @@
+"""Training end to end: seed independence, determinism, the stage script and its outputs."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pandas as pd
+import pytest
+import torch
+import yaml
+
+from maddpgx.logs import read_log, write_log
+from maddpgx.train import run
+
+from .conftest import tiny_params, tiny_raw
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def test_log_layout(tiny):
+    log = run(tiny, "pred")
+    assert list(log.columns) == ["seed", "episode", "agent", "team", "reward", "touches", "policy_entropy"]
+    assert len(log) == 2 * 8 * 4
+    first = log.iloc[:4]
+    assert list(first.agent) == ["adversary_0", "adversary_1", "adversary_2", "agent_0"]
+    assert list(first.team) == ["predator"] * 3 + ["prey"]
+    assert (log.groupby(["seed", "episode"]).touches.nunique() == 1).all()
+    # The shaped predator reward is a team reward: the three predators get the same sum.
+    preds = log[log.team == "predator"].groupby(["seed", "episode"]).reward.nunique()
+    assert (preds == 1).all()
+
+
+@pytest.mark.parametrize("config", ["normal", "pred_dropout_actor", "pred_online_all"])
+def test_seed_independent_of_batch(config):
+    """Seed 1 trained with seed 0 beside it gives the same log as seed 1 alone."""
+    both = run(tiny_params(seeds=[0, 1]), config)
+    alone = run(tiny_params(seeds=[1]), config)
+    ours = both[both.seed == 1].reset_index(drop=True)
+    warm = ours.episode < 64 // 25  # episodes finished before the first update round
+    assert warm.any()
+    pd.testing.assert_frame_equal(ours[warm], alone[warm], check_exact=True)
+    # After learning starts, rewards and touches stay bit-identical here (a seed's bmm slice does
+    # not see the others); the float32 entropy diagnostic differs by round-off (SIMD tails).
+    cols = ["seed", "episode", "agent", "team", "reward", "touches"]
+    pd.testing.assert_frame_equal(ours[cols], alone[cols], check_exact=True)
+    assert (ours.policy_entropy - alone.policy_entropy).abs().max() < 1e-5
+
+
+def test_same_params_give_identical_parquet(tiny, tmp_path):
+    for name in ("a", "b"):
+        write_log(run(tiny, "prey_dropout_critic"), tmp_path / f"{name}.parquet")
+    assert (tmp_path / "a.parquet").read_bytes() == (tmp_path / "b.parquet").read_bytes()
+
+
+def test_continuous_actions_run():
+    raw = tiny_raw(episodes=4)
+    raw["env"]["continuous_actions"] = True
+    from maddpgx.config import parse_params
+
+    log = run(parse_params(raw), "pred_online_all")
+    assert log.reward.notna().all()
+    assert log[log.team == "predator"].policy_entropy.isna().all()
+
+
+def test_stage_script_writes_log_and_models(tmp_path):
+    (tmp_path / "params.yaml").write_text(yaml.safe_dump(tiny_raw(episodes=4)))
+    proc = subprocess.run(
+        [sys.executable, str(ROOT / "stages" / "train.py"), "--config", "pred"],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert proc.returncode == 0, proc.stderr
+    log = read_log(tmp_path / "data/runs/pred.parquet")
+    assert len(log) == 2 * 4 * 4
+    models = torch.load(tmp_path / "data/models/pred.pt", weights_only=True)
+    assert models["seeds"] == [0, 1]
+    actor = models["agents"]["adversary_0"]["actor"]
+    assert actor["weights.0"].shape == (2, 16 + 5, 16)  # own obs + the prey's approximated action
+    assert "approximator" in models["agents"]["adversary_0"]
+    assert models["agents"]["agent_0"]["actor"]["weights.0"].shape == (2, 14, 16)
+
+
+def test_stage_script_unknown_config(tmp_path):
+    (tmp_path / "params.yaml").write_text(yaml.safe_dump(tiny_raw()))
+    proc = subprocess.run(
+        [sys.executable, str(ROOT / "stages" / "train.py"), "--config", "nope"],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert proc.returncode == 2
+    assert "'nope'" in proc.stderr and "normal" in proc.stderr and "Traceback" not in proc.stderr
+    assert not (tmp_path / "data").exists()

@@ -144,7 +144,7 @@ def test_approximator_learns_a_fixed_deterministic_opponent():
         0, [3], ApproximatorParams(), obs_dims, 5, 64, 0.01, False, init_generators([0, 1], 99)
     )
     train, test = slice(0, 3072), slice(3072, n)
-    for step in range(400):
+    for _ in range(400):
         idx = torch.from_numpy(rng.integers(0, 3072, (256,)))
         approx.update([o[:, train][:, idx] for o in obs], [a[:, train][:, idx] for a in actions])
     acc = approx.accuracy([o[:, test] for o in obs], [a[:, test] for a in actions])
@@ -169,6 +169,7 @@ def test_update_round_uses_dropout_only_where_configured():
     learner, buffer, _ = _setup("pred_dropout_actor")
     pred, prey = learner.agents[0], learner.agents[3]
     assert pred.actor.dropout_p == 0.5 and pred.critic.dropout_p == 0.0
+    assert prey.actor.dropout_p == 0.0 and pred.target_actor.dropout_p == 0.5  # targets get no mask RNG
     before = pred.actor_dropout_rng.counter
     learner.update(buffer)
     assert pred.actor_dropout_rng.counter > before  # masks were drawn in the update

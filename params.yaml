@@ -56,3 +56,17 @@ configs:
   prey_online:
     predator: {algo: maddpg}
     prey: {algo: maddpgx, approximator: {update: online}}
+
+# The downstream stages. Which configurations fill which column of the paper's tables.
+report:
+  paper_tables: data/paper/tables.csv
+  tables:
+    - {number: 1, metric: prey_above_zero, columns: [pred_dropout_actor, pred, normal, prey, prey_dropout_actor]}
+    - {number: 2, metric: prey_above_predator_sum, columns: [pred_dropout_actor, pred, normal, prey, prey_dropout_actor]}
+    - {number: 3, metric: prey_above_zero, columns: [pred_dropout_critic, pred, normal, prey, prey_dropout_critic]}
+    - {number: 4, metric: prey_above_predator_sum, columns: [pred_dropout_critic, pred, normal, prey, prey_dropout_critic]}
+    - {number: 5, metric: prey_above_zero, columns: [pred_online_all, pred_online, pred, normal, prey, prey_online]}
+    - {number: 6, metric: prey_above_predator_sum, columns: [pred_online_all, pred_online, pred, normal, prey, prey_online]}
+  rolling_window: 500
+  bootstrap_resamples: 10000
+  bootstrap_seed: 0

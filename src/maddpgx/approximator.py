@@ -104,3 +104,8 @@ class OpponentApproximator:
 
     def state_dict(self) -> dict[str, object]:
         return {"nets": [n.state_dict() for n in self.nets], "optimizer": self.optimizer.state_dict()}
+
+    def load_state_dict(self, state: dict[str, object]) -> None:
+        for net, net_state in zip(self.nets, state["nets"], strict=True):  # type: ignore[call-overload]
+            net.load_state_dict(net_state)
+        self.optimizer.load_state_dict(state["optimizer"])  # type: ignore[arg-type]

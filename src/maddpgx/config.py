@@ -111,10 +111,49 @@ class RunConfig(_Strict):
     prey: SideParams
 
 
+Metric = Literal["prey_above_zero", "prey_above_predator_sum"]
+
+
+class TableSpec(_Strict):
+    """One of the paper's tables: which count it shows and which configurations fill its columns."""
+
+    number: PositiveInt
+    metric: Metric
+    columns: Annotated[list[str], Field(min_length=1)]
+
+
+class ReportParams(_Strict):
+    """The downstream stages: tables, claims, plots."""
+
+    paper_tables: str = "data/paper/tables.csv"
+    tables: Annotated[list[TableSpec], Field(min_length=1)]
+    # Learning curves: rolling mean over this many episodes (shortened for short runs).
+    rolling_window: PositiveInt = 500
+    bootstrap_resamples: Annotated[int, Field(ge=100)] = 10_000
+    bootstrap_seed: Annotated[int, Field(ge=0)] = 0
+
+
 class Params(_Strict):
     env: EnvParams
     train: TrainParams
     configs: Annotated[dict[str, RunConfig], Field(min_length=1)]
+    report: ReportParams | None = None
+
+    @model_validator(mode="after")
+    def _tables_name_configs(self) -> Params:
+        if self.report is not None:
+            for k, table in enumerate(self.report.tables):
+                for name in table.columns:
+                    if name not in self.configs:
+                        raise ValueError(
+                            f"report.tables[{k}] (table {table.number}) names {name!r}, which is not a key of configs"
+                        )
+        return self
+
+    def require_report(self) -> ReportParams:
+        if self.report is None:
+            raise ParamsError("params.yaml: report is missing (the downstream stages need it)")
+        return self.report
 
     def config(self, name: str) -> RunConfig:
         """The named configuration, or a ParamsError listing the ones that exist."""

@@ -128,6 +128,24 @@ class Agent:
         return F.one_hot(index, self.spec.act_dim).float(), entropy
 
     @torch.no_grad()
+    def greedy(self, obs: Sequence[torch.Tensor]) -> torch.Tensor:
+        """The trained policy without exploration (random agents stay random)."""
+        if not self.learns:
+            return self.random_action(obs[0].shape[1:2])
+        out = self.actor(self.actor_input(obs))
+        if self.continuous:
+            return (torch.tanh(out) + 1.0) * 0.5
+        return F.one_hot(out.argmax(-1), self.spec.act_dim).float()
+
+    def load_state_dict(self, state: dict[str, object]) -> None:
+        if not self.learns:
+            return
+        for net in ("actor", "critic", "target_actor", "target_critic"):
+            getattr(self, net).load_state_dict(state[net])
+        if self.approximator is not None:
+            self.approximator.load_state_dict(state["approximator"])
+
+    @torch.no_grad()
     def target_action(self, next_obs: Sequence[torch.Tensor]) -> torch.Tensor:
         """mu'_i(o'_i, m'_i): one-hot argmax (discrete) or the deterministic action (continuous)."""
         if not self.learns:
@@ -255,3 +273,7 @@ class Learner:
 
     def state_dict(self) -> dict[str, object]:
         return {a.name: a.state_dict() for a in self.agents}
+
+    def load_state_dict(self, state: dict[str, object]) -> None:
+        for agent in self.agents:
+            agent.load_state_dict(state[agent.name])  # type: ignore[arg-type]

@@ -28,7 +28,6 @@ STREAMS = {
     "random_agent": 6,
 }
 
-_M32 = 0xFFFFFFFF
 
 
 def derive_seed(run_seed: int, stream: str, *extra: int) -> int:
@@ -37,40 +36,60 @@ def derive_seed(run_seed: int, stream: str, *extra: int) -> int:
     return int(seq.generate_state(1, dtype=np.uint32)[0])
 
 
-def _mix32(x: torch.Tensor) -> torch.Tensor:
-    # "lowbias32" (C. Wellons): a 32-bit avalanche mixer, on int64 holding uint32 values.
-    x = x ^ (x >> 16)
-    x = (x * 0x7FEB352D) & _M32
-    x = x ^ (x >> 15)
-    x = (x * 0x846CA68B) & _M32
+_S15, _S16 = np.uint32(15), np.uint32(16)
+_C1, _C2 = np.uint32(0x7FEB352D), np.uint32(0x846CA68B)
+_GOLDEN = 0x9E3779B9
+
+
+def _mix32(x: np.ndarray) -> np.ndarray:
+    # "lowbias32" (C. Wellons): a 32-bit avalanche mixer; uint32 array products wrap modulo 2**32.
+    x = x ^ (x >> _S16)
+    x = x * _C1
+    x = x ^ (x >> _S15)
+    x = x * _C2
+    return x ^ (x >> _S16)
+
+
+def _mix32_int(x: int) -> int:
+    """The same mixer on one Python int (for the call counter, which all seeds share)."""
+    x &= 0xFFFFFFFF
+    x ^= x >> 16
+    x = (x * 0x7FEB352D) & 0xFFFFFFFF
+    x ^= x >> 15
+    x = (x * 0x846CA68B) & 0xFFFFFFFF
     return x ^ (x >> 16)
 
 
 class CounterRNG:
-    """Uniform numbers for S seeds at once: ``draw(shape)`` returns ``[S, *shape]``.
+    """Uniform numbers for S seeds at once: ``uniform(*shape)`` returns ``[S, *shape]``.
 
     Seed s's numbers depend only on its key, the call counter and the element's
-    index within its own slice, never on the other seeds in the batch.
+    index within its own slice, never on the other seeds in the batch. The hash
+    runs in numpy (cheap on small arrays); results are torch tensors on ``device``.
     """
 
     def __init__(self, run_seeds: Sequence[int], stream: str, *extra: int, device: str = "cpu"):
-        keys = [derive_seed(s, stream, *extra) for s in run_seeds]
-        self.keys = torch.tensor(keys, dtype=torch.int64, device=device)
+        self.keys = np.array([derive_seed(s, stream, *extra) for s in run_seeds], dtype=np.uint32)
+        self.device = device
         self.counter = 0
+        self._index_hash: dict[int, np.ndarray] = {}
 
-    def _bits(self, shape: Sequence[int]) -> torch.Tensor:
+    def _bits(self, shape: Sequence[int]) -> np.ndarray:
         n = int(np.prod(shape)) if len(shape) else 1
         step = self.counter
         self.counter += 1
-        base = _mix32(self.keys ^ _mix32(torch.tensor(step & _M32, device=self.keys.device)))
-        base = _mix32(base ^ ((step >> 32) * 0x9E3779B9 & _M32))
-        idx = torch.arange(n, dtype=torch.int64, device=self.keys.device)
-        bits = _mix32(_mix32((idx * 0x9E3779B1 & _M32) ^ base[:, None]) ^ 0x85EBCA6B)
+        call = _mix32_int(_mix32_int(step) ^ ((step >> 32) * _GOLDEN))
+        base = _mix32(self.keys ^ np.uint32(call))  # [S]: one value per seed and call
+        idx = self._index_hash.get(n)
+        if idx is None:
+            idx = self._index_hash[n] = _mix32(np.arange(n, dtype=np.uint32) * np.uint32(_GOLDEN))
+        bits = _mix32(idx[None, :] ^ base[:, None])
         return bits.reshape(len(self.keys), *shape)
 
     def uniform(self, *shape: int) -> torch.Tensor:
         """float32 in the open interval (0, 1): 24 random bits, offset by half a step."""
-        return ((self._bits(shape) >> 8).to(torch.float32) + 0.5) * (1.0 / 2**24)
+        u = ((self._bits(shape) >> np.uint32(8)).astype(np.float32) + np.float32(0.5)) * np.float32(2.0**-24)
+        return torch.from_numpy(u).to(self.device)
 
     def gumbel(self, *shape: int) -> torch.Tensor:
         return -torch.log(-torch.log(self.uniform(*shape)))

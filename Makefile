@@ -1,7 +1,9 @@
 # The two commands for a fresh machine: `make repro` and `make test`.
 VENV ?= .venv
 PY := $(VENV)/bin/python
+DVC := $(abspath $(VENV))/bin/dvc
 JOBS ?= 1
+SMOKE_DIR ?= .smoke
 
 .PHONY: install test test-slow lint repro smoke clean
 
@@ -15,8 +17,26 @@ install: $(VENV)/.installed
 test: install
 	$(PY) -m pytest -q
 
+# Learning checks that take minutes; left out of `make test`.
 test-slow: install
 	$(PY) -m pytest -q -m slow -s
 
 lint: install
 	$(VENV)/bin/ruff check src stages tests benchmarks
+
+# The paper's grid. DVC has no `repro --jobs`: with JOBS > 1 the train@ stages run JOBS at a time
+# as separate `dvc --wait-for-lock repro -s train@<config>`, then one `dvc repro` does the rest.
+repro: install
+ifneq ($(JOBS),1)
+	$(PY) -c "from maddpgx.config import load_params; print('\n'.join('train@' + c for c in load_params().configs))" \
+	  | xargs -P $(JOBS) -I{} $(DVC) --wait-for-lock repro -s {}
+endif
+	$(DVC) repro
+
+# The small profile: the same stages on params.smoke.yaml, in a scratch copy; reports in $(SMOKE_DIR)/reports.
+smoke: install
+	scripts/pipeline_copy.sh $(SMOKE_DIR) params.smoke.yaml
+	cd $(SMOKE_DIR) && PATH=$(abspath $(VENV))/bin:$$PATH $(MAKE) -f $(CURDIR)/Makefile repro VENV=$(abspath $(VENV)) JOBS=$(JOBS)
+
+clean:
+	rm -rf $(SMOKE_DIR)

@@ -29,6 +29,9 @@ def main() -> None:
 
     params = load_params(args.params)
     params.config(args.config)  # an unknown name fails here, before anything runs
+    # One intra-op thread: the networks are small (extra threads only spin), and parallelism
+    # comes from running configurations side by side (make repro JOBS=N).
+    torch.set_num_threads(1)
     result = train_config(params, args.config)
     write_log(result.log, f"{args.runs_dir}/{args.config}.parquet")
     with atomic_path(f"{args.models_dir}/{args.config}.pt") as tmp:

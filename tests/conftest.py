@@ -4,8 +4,12 @@ import copy
 from typing import Any
 
 import pytest
+import torch
 
 from maddpgx.config import Params, parse_params
+
+# As in stages/train.py: one intra-op thread (small networks; also keeps float sums deterministic).
+torch.set_num_threads(1)
 
 # A scaled-down schedule that still runs many update rounds in a few seconds.
 TINY: dict[str, Any] = {

@@ -11,8 +11,11 @@ means order the same way, so the counts are equal.
 from __future__ import annotations
 
 from collections.abc import Mapping
+from pathlib import Path
 
 import pandas as pd
+
+from maddpgx.logs import LogError
 
 METRICS = ("prey_above_zero", "prey_above_predator_sum")
 
@@ -54,3 +57,23 @@ def metrics_json(tidy: pd.DataFrame) -> dict[str, dict[str, dict[str, float]]]:
         entry["median"] = {m: float(wide[m].median()) for m in METRICS}
         out[str(config)] = entry
     return out
+
+
+COUNTS_COLUMNS = ["config", "seed", "metric", "value"]
+
+
+def read_counts(path: str | Path) -> pd.DataFrame:
+    """reports/counts.csv, checked (the tables, claims and plots stages read it)."""
+    path = Path(path)
+    if not path.is_file():
+        raise LogError(f"{path}: counts file not found (run the counts stage first)")
+    try:
+        df = pd.read_csv(path)
+    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
+        raise LogError(f"{path}: not a readable CSV ({exc})") from None
+    if list(df.columns) != COUNTS_COLUMNS or df.empty:
+        raise LogError(f"{path}: expected non-empty columns {COUNTS_COLUMNS}, found {list(df.columns)}")
+    bad = set(df.metric) - set(METRICS)
+    if bad:
+        raise LogError(f"{path}: unknown metrics {sorted(bad)}")
+    return df

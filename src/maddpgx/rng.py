@@ -29,7 +29,6 @@ STREAMS = {
 }
 
 
-
 def derive_seed(run_seed: int, stream: str, *extra: int) -> int:
     """A 32-bit seed for ``stream`` of run ``run_seed`` (extra ints: e.g. agent index)."""
     seq = np.random.SeedSequence([run_seed, STREAMS[stream], *extra])

@@ -51,8 +51,11 @@ def play_episode(params: Params, config: str, models: dict[str, object], seed_in
         touches += int(step_touches[seed_index])
         positions.append(np.array([a.state.p_pos for a in world.agents]))
     return Trajectory(
-        agents=env.agents, teams=env.teams, positions=np.stack(positions),
+        agents=env.agents,
+        teams=env.teams,
+        positions=np.stack(positions),
         obstacles=np.array([lm.state.p_pos for lm in world.landmarks]).reshape(-1, 2),
         sizes=np.array([a.size for a in world.agents]),
-        obstacle_size=float(world.landmarks[0].size) if world.landmarks else 0.0, touches=touches,
+        obstacle_size=float(world.landmarks[0].size) if world.landmarks else 0.0,
+        touches=touches,
     )

@@ -1,0 +1,155 @@
+# params -> train -> Parquet logs -> counts -> tables / claims / plots -> report.
+# Each stage lists its own script and exactly the library modules it imports
+# (tests/test_pipeline_deps.py checks this), so that editing a plot does not retrain.
+stages:
+  train:
+    foreach: ${configs}
+    do:
+      cmd: python stages/train.py --config ${key}
+      deps:
+        - stages/train.py
+        - src/maddpgx/__init__.py
+        - src/maddpgx/approximator.py
+        - src/maddpgx/atomic.py
+        - src/maddpgx/cli.py
+        - src/maddpgx/config.py
+        - src/maddpgx/env.py
+        - src/maddpgx/learner.py
+        - src/maddpgx/logs.py
+        - src/maddpgx/networks.py
+        - src/maddpgx/replay.py
+        - src/maddpgx/rng.py
+        - src/maddpgx/train.py
+      params:
+        - configs.${key}
+        - train
+        - env
+      outs:
+        - data/runs/${key}.parquet
+        - data/models/${key}.pt
+
+  counts:
+    cmd: python stages/counts.py
+    deps:
+      - stages/counts.py
+      - src/maddpgx/__init__.py
+      - src/maddpgx/atomic.py
+      - src/maddpgx/cli.py
+      - src/maddpgx/config.py
+      - src/maddpgx/logs.py
+      - src/maddpgx/metrics.py
+      - data/runs
+    params:
+      - configs
+    outs:
+      - reports/counts.csv:
+          cache: false
+    metrics:
+      - reports/metrics.json:
+          cache: false
+
+  tables:
+    cmd: python stages/tables.py
+    deps:
+      - stages/tables.py
+      - src/maddpgx/__init__.py
+      - src/maddpgx/atomic.py
+      - src/maddpgx/cli.py
+      - src/maddpgx/config.py
+      - src/maddpgx/logs.py
+      - src/maddpgx/metrics.py
+      - src/maddpgx/tables.py
+      - data/paper/tables.csv
+      - reports/counts.csv
+    params:
+      - report
+      - train.seeds
+    outs:
+      - reports/tables:
+          cache: false
+
+  claims:
+    cmd: python stages/claims.py
+    deps:
+      - stages/claims.py
+      - src/maddpgx/__init__.py
+      - src/maddpgx/atomic.py
+      - src/maddpgx/claims.py
+      - src/maddpgx/cli.py
+      - src/maddpgx/config.py
+      - src/maddpgx/logs.py
+      - src/maddpgx/metrics.py
+      - src/maddpgx/tables.py
+      - data/paper/tables.csv
+      - reports/counts.csv
+    params:
+      - report
+      - train.seeds
+    outs:
+      - reports/claims.md:
+          cache: false
+      - reports/claims.json:
+          cache: false
+
+  plots:
+    cmd: python stages/plots.py
+    deps:
+      - stages/plots.py
+      - src/maddpgx/__init__.py
+      - src/maddpgx/approximator.py
+      - src/maddpgx/atomic.py
+      - src/maddpgx/cli.py
+      - src/maddpgx/config.py
+      - src/maddpgx/env.py
+      - src/maddpgx/learner.py
+      - src/maddpgx/logs.py
+      - src/maddpgx/metrics.py
+      - src/maddpgx/networks.py
+      - src/maddpgx/plots.py
+      - src/maddpgx/replay.py
+      - src/maddpgx/rng.py
+      - src/maddpgx/rollout.py
+      - src/maddpgx/tables.py
+      - data/runs
+      - data/models
+      - data/paper/tables.csv
+      - reports/counts.csv
+    params:
+      - report
+      - env
+      - train
+      - configs
+    outs:
+      - reports/figures:
+          cache: false
+    plots:
+      - reports/curves:
+          cache: false
+          x: episode
+          y: prey_reward
+          title: Prey reward (rolling mean, mean over seeds), one line per configuration
+
+  report:
+    cmd: python stages/report.py
+    deps:
+      - stages/report.py
+      - src/maddpgx/__init__.py
+      - src/maddpgx/atomic.py
+      - src/maddpgx/cli.py
+      - src/maddpgx/config.py
+      - src/maddpgx/logs.py
+      - src/maddpgx/report.py
+      - reports/tables
+      - reports/claims.md
+      - reports/figures
+    params:
+      - report
+      - train
+      - env
+      - configs
+    outs:
+      - reports/README.md:
+          cache: false
+
+plots:
+  - reports/figures

@@ -1,0 +1,137 @@
+"""Figures: learning curves, each table as a picture, and one episode of trained policies."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")  # files only; no display
+
+import matplotlib.pyplot as plt
+import numpy as np
+import pandas as pd
+from matplotlib.figure import Figure
+
+from maddpgx.atomic import atomic_path
+from maddpgx.config import TableSpec
+from maddpgx.metrics import episode_totals
+from maddpgx.rollout import Trajectory
+from maddpgx.tables import CAPTIONS
+
+PREY_COLOUR, PRED_COLOUR = "tab:green", "tab:red"
+
+
+def save(fig: Figure, path: str | Path) -> None:
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, format="png", dpi=110, bbox_inches="tight", metadata={"Software": None})
+    plt.close(fig)
+
+
+def effective_window(episodes: int, window: int) -> int:
+    """The rolling window, shortened so that a short run still shows a curve."""
+    return max(1, min(window, episodes // 5))
+
+
+def learning_curves(log: pd.DataFrame, window: int) -> pd.DataFrame:
+    """Per episode: rolling mean (over episodes) of the prey reward and the predators' sum,
+    then mean and standard deviation across seeds."""
+    ep = episode_totals(log)
+    w = effective_window(int(ep.episode.max()) + 1, window)
+    rolled = (
+        ep.sort_values(["seed", "episode"])
+        .groupby("seed")[["prey", "predator_sum"]]
+        .rolling(w, min_periods=w)
+        .mean()
+        .reset_index(level=0)
+    )
+    rolled["episode"] = ep.sort_values(["seed", "episode"]).episode.to_numpy()
+    rolled = rolled.dropna()
+    agg = rolled.groupby("episode")[["prey", "predator_sum"]].agg(["mean", "std"])
+    out = pd.DataFrame(
+        {
+            "episode": agg.index.to_numpy(),
+            "prey_reward": agg[("prey", "mean")].to_numpy(),
+            "prey_reward_std": agg[("prey", "std")].fillna(0.0).to_numpy(),
+            "predator_sum": agg[("predator_sum", "mean")].to_numpy(),
+            "predator_sum_std": agg[("predator_sum", "std")].fillna(0.0).to_numpy(),
+        }
+    )
+    out.attrs["window"] = w
+    return out
+
+
+def thin(curve: pd.DataFrame, points: int = 500) -> pd.DataFrame:
+    """At most ``points`` evenly spaced rows (for the CSVs DVC plots)."""
+    step = max(1, len(curve) // points)
+    return curve.iloc[::step].reset_index(drop=True)
+
+
+def plot_curves(curve: pd.DataFrame, config: str, seeds: int) -> Figure:
+    fig, ax = plt.subplots(figsize=(7, 3.6))
+    for col, colour, label in (
+        ("prey_reward", PREY_COLOUR, "prey"),
+        ("predator_sum", PRED_COLOUR, "predators' sum"),
+    ):
+        mean, std = curve[col], curve[f"{col}_std"]
+        ax.plot(curve.episode, mean, color=colour, lw=1.2, label=label)
+        ax.fill_between(curve.episode, mean - std, mean + std, color=colour, alpha=0.2, lw=0)
+    ax.axhline(0, color="grey", lw=0.6)
+    ax.set_xlabel("episode")
+    ax.set_ylabel(f"episode reward, rolling mean of {curve.attrs.get('window', '?')}")
+    ax.set_title(f"{config}: mean over {seeds} seeds, band ±1 s.d. across seeds")
+    ax.legend(loc="best", frameon=False)
+    return fig
+
+
+def plot_table(ours: pd.DataFrame, paper: pd.DataFrame, spec: TableSpec) -> Figure:
+    """Seeds x configs: our per-seed counts as dots, the paper's rows as crosses."""
+    fig, ax = plt.subplots(figsize=(1.6 * len(spec.columns) + 2, 3.8))
+    rng = np.random.default_rng(0)  # horizontal jitter only
+    for k, config in enumerate(spec.columns):
+        o = ours[config].dropna().to_numpy(float)
+        p = paper[config].dropna().to_numpy(float) if config in paper else np.array([])
+        ax.scatter(
+            k - 0.12 + rng.uniform(-0.05, 0.05, len(o)),
+            o,
+            color="tab:blue",
+            s=22,
+            label="ours (one dot a seed)" if k == 0 else None,
+        )
+        ax.scatter(
+            k + 0.12 + rng.uniform(-0.05, 0.05, len(p)),
+            p,
+            color="black",
+            marker="x",
+            s=26,
+            label="paper (one cross a row)" if k == 0 else None,
+        )
+        if len(o):
+            ax.hlines(o.mean(), k - 0.25, k + 0.01, color="tab:blue", lw=2)
+        if len(p):
+            ax.hlines(p.mean(), k + 0.01, k + 0.25, color="black", lw=2)
+    ax.set_yscale("symlog", linthresh=10)
+    ax.set_xticks(range(len(spec.columns)), spec.columns, rotation=20, ha="right")
+    ax.set_ylabel("episodes (symlog)")
+    ax.set_title(f"Table {spec.number}: {CAPTIONS[spec.metric]}", fontsize=9)
+    ax.legend(loc="best", fontsize=8, frameon=False)
+    return fig
+
+
+def plot_episode(traj: Trajectory, config: str) -> Figure:
+    """One episode as trajectories, like the paper's Figures 4-5."""
+    fig, ax = plt.subplots(figsize=(4.6, 4.6))
+    for centre in traj.obstacles:
+        ax.add_patch(plt.Circle(centre, traj.obstacle_size, color="0.35", alpha=0.8))
+    for i, team in enumerate(traj.teams):
+        colour = PREY_COLOUR if team == "prey" else PRED_COLOUR
+        path = traj.positions[:, i]
+        ax.plot(path[:, 0], path[:, 1], color=colour, lw=1.2, alpha=0.9)
+        ax.scatter(path[0, 0], path[0, 1], color=colour, marker="o", s=18, facecolors="none")
+        ax.add_patch(plt.Circle(path[-1], traj.sizes[i], color=colour, alpha=0.9))
+    lim = max(1.2, float(np.abs(traj.positions).max()) + 0.1)
+    ax.set_xlim(-lim, lim)
+    ax.set_ylim(-lim, lim)
+    ax.set_aspect("equal")
+    ax.set_title(f"{config}: one greedy episode, {traj.touches} touches\n(open circle: start; disc: end)", fontsize=9)
+    return fig

@@ -1,0 +1,41 @@
+"""DVC stage claims: the paper's five claims on its numbers and on ours, with intervals.
+
+Writes reports/claims.md and reports/claims.json.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+from maddpgx.atomic import write_text
+from maddpgx.claims import render_markdown, score_all
+from maddpgx.cli import guarded
+from maddpgx.config import load_params
+from maddpgx.metrics import read_counts
+from maddpgx.tables import our_table, paper_table, read_paper_tables
+
+
+@guarded
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--params", default="params.yaml")
+    parser.add_argument("--counts", default="reports/counts.csv")
+    parser.add_argument("--out-dir", default="reports")
+    args = parser.parse_args()
+
+    params = load_params(args.params)
+    report = params.require_report()
+    counts = read_counts(args.counts)
+    paper = read_paper_tables(report.paper_tables)
+    ours = {t.number: our_table(counts, t, params.train.seeds) for t in report.tables}
+    theirs = {t.number: paper_table(paper, t) for t in report.tables}
+    rows = score_all(theirs, ours, report.bootstrap_resamples, report.bootstrap_seed)
+    markdown = render_markdown(rows)
+    write_text(f"{args.out_dir}/claims.json", json.dumps(rows, indent=2, allow_nan=True) + "\n")
+    write_text(f"{args.out_dir}/claims.md", markdown)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,37 @@
+"""DVC stage counts: the paper's two counts per configuration and seed.
+
+Reads data/runs/<config>.parquet for every configuration in params.yaml; writes
+reports/metrics.json (for dvc metrics) and reports/counts.csv (tidy).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+from maddpgx.atomic import write_text
+from maddpgx.cli import guarded
+from maddpgx.config import load_params
+from maddpgx.logs import read_log
+from maddpgx.metrics import metrics_json, tidy_counts
+
+
+@guarded
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--params", default="params.yaml")
+    parser.add_argument("--runs-dir", default="data/runs")
+    parser.add_argument("--out-dir", default="reports")
+    args = parser.parse_args()
+
+    params = load_params(args.params)
+    # Every log is read and checked before anything is written.
+    logs = {name: read_log(f"{args.runs_dir}/{name}.parquet") for name in params.configs}
+    tidy = tidy_counts(logs)
+    write_text(f"{args.out_dir}/counts.csv", tidy.to_csv(index=False))
+    write_text(f"{args.out_dir}/metrics.json", json.dumps(metrics_json(tidy), indent=2) + "\n")
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,63 @@
+"""DVC stage plots: learning curves, the tables as pictures, one episode of trained policies.
+
+Writes PNGs to reports/figures/ and learning-curve CSVs (for `dvc plots show`) to reports/curves/.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+import torch
+
+from maddpgx import plots
+from maddpgx.atomic import write_text
+from maddpgx.cli import guarded
+from maddpgx.config import load_params
+from maddpgx.logs import LogError, read_log
+from maddpgx.metrics import read_counts
+from maddpgx.rollout import play_episode
+from maddpgx.tables import our_table, paper_table, read_paper_tables
+
+
+def _load_models(path: str) -> dict[str, object]:
+    try:
+        return torch.load(path, weights_only=True)
+    except FileNotFoundError:
+        raise LogError(f"{path}: model file not found") from None
+    except Exception as exc:  # a corrupt or foreign file: say which, not a traceback
+        raise LogError(f"{path}: not a loadable model file ({type(exc).__name__})") from None
+
+
+@guarded
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--params", default="params.yaml")
+    parser.add_argument("--runs-dir", default="data/runs")
+    parser.add_argument("--models-dir", default="data/models")
+    parser.add_argument("--counts", default="reports/counts.csv")
+    parser.add_argument("--figures-dir", default="reports/figures")
+    parser.add_argument("--curves-dir", default="reports/curves")
+    args = parser.parse_args()
+
+    params = load_params(args.params)
+    report = params.require_report()
+    torch.set_num_threads(1)  # small networks: see stages/train.py
+    counts = read_counts(args.counts)
+    paper = read_paper_tables(report.paper_tables)
+    logs = {name: read_log(f"{args.runs_dir}/{name}.parquet") for name in params.configs}
+    models = {name: _load_models(f"{args.models_dir}/{name}.pt") for name in params.configs}
+
+    for name, log in logs.items():
+        curve = plots.learning_curves(log, report.rolling_window)
+        write_text(f"{args.curves_dir}/{name}.csv", plots.thin(curve).to_csv(index=False))
+        plots.save(plots.plot_curves(curve, name, log.seed.nunique()), f"{args.figures_dir}/curves_{name}.png")
+        traj = play_episode(params, name, models[name])
+        plots.save(plots.plot_episode(traj, name), f"{args.figures_dir}/episode_{name}.png")
+    for spec in report.tables:
+        fig = plots.plot_table(our_table(counts, spec, params.train.seeds), paper_table(paper, spec), spec)
+        plots.save(fig, f"{args.figures_dir}/table{spec.number}.png")
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,39 @@
+"""DVC stage report: join tables, claims and figures into reports/README.md."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from maddpgx.atomic import write_text
+from maddpgx.cli import guarded
+from maddpgx.config import load_params
+from maddpgx.logs import LogError
+from maddpgx.report import build_report
+
+
+def _read(path: Path) -> str:
+    if not path.is_file():
+        raise LogError(f"{path}: missing (run the upstream stage first)")
+    return path.read_text()
+
+
+@guarded
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--params", default="params.yaml")
+    parser.add_argument("--reports-dir", default="reports")
+    args = parser.parse_args()
+
+    params = load_params(args.params)
+    report = params.require_report()
+    root = Path(args.reports_dir)
+    tables = {t.number: _read(root / "tables" / f"table{t.number}.md") for t in report.tables}
+    claims = _read(root / "claims.md")
+    figures = sorted(p.name for p in (root / "figures").glob("*.png"))
+    write_text(root / "README.md", build_report(params, tables, claims, figures))
+
+
+if __name__ == "__main__":
+    sys.exit(main())

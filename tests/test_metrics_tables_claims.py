@@ -1,0 +1,113 @@
+"""Counting, table layout and claim scoring, as pure functions."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from maddpgx.claims import CLAIMS, Comparison, dominance, score, uncertainty, wins
+from maddpgx.config import load_params
+from maddpgx.metrics import counts_per_seed, metrics_json, tidy_counts
+from maddpgx.tables import our_table, paper_table, read_paper_tables, render_markdown
+
+ROOT = Path(__file__).resolve().parents[1]
+AGENTS = [("adversary_0", "predator"), ("adversary_1", "predator"), ("adversary_2", "predator"), ("agent_0", "prey")]
+
+
+def _log(episodes: list[tuple[float, float]], seed: int = 0) -> pd.DataFrame:
+    """A log whose episode k has prey reward episodes[k][0] and every predator episodes[k][1]."""
+    rows = []
+    for k, (prey, pred) in enumerate(episodes):
+        for name, team in AGENTS:
+            rows.append((seed, k, name, team, prey if team == "prey" else pred, 0, 1.0))
+    return pd.DataFrame(rows, columns=["seed", "episode", "agent", "team", "reward", "touches", "policy_entropy"])
+
+
+def test_counts():
+    # prey > 0: episodes 0, 1, 3; prey > 3 * pred: episodes 0 (5 > -3), 2 (-1 > -6), 3 (0.5 > 0.3)
+    log = _log([(5.0, -1.0), (2.0, 1.0), (-1.0, -2.0), (0.5, 0.1), (0.0, 0.0)])
+    c = counts_per_seed(log)
+    assert c.loc[0, "prey_above_zero"] == 3
+    assert c.loc[0, "prey_above_predator_sum"] == 3
+    assert c.loc[0].dtype.kind == "i"
+
+
+def test_metrics_json_layout():
+    logs = {"a": pd.concat([_log([(1.0, -1.0)] * 3, seed=0), _log([(-1.0, 1.0)] * 3, seed=4)])}
+    m = metrics_json(tidy_counts(logs))
+    assert m == {
+        "a": {
+            "seed_0": {"prey_above_zero": 3, "prey_above_predator_sum": 3},
+            "seed_4": {"prey_above_zero": 0, "prey_above_predator_sum": 0},
+            "mean": {"prey_above_zero": 1.5, "prey_above_predator_sum": 1.5},
+            "median": {"prey_above_zero": 1.5, "prey_above_predator_sum": 1.5},
+        }
+    }
+
+
+@pytest.fixture(scope="module")
+def paper_tables():
+    params = load_params(ROOT / "params.yaml")
+    paper = read_paper_tables(ROOT / "data/paper/tables.csv")
+    return {t.number: paper_table(paper, t) for t in params.report.tables}, params
+
+
+def test_paper_table_layout(paper_tables):
+    tables, _ = paper_tables
+    t1 = tables[1]
+    assert list(t1.columns) == ["pred_dropout_actor", "pred", "normal", "prey", "prey_dropout_actor"]
+    assert list(t1.index) == list(range(1, 9))
+    assert t1.loc[3, "pred"] == 21685
+    assert len(tables[5]) == 3 and np.isnan(tables[5].loc[3, "pred_online_all"])
+
+
+def test_our_table_rows_follow_seed_order(paper_tables):
+    _, params = paper_tables
+    spec = params.report.tables[0]
+    tidy = pd.DataFrame(
+        [
+            (c, s, m, s * 10 + k)
+            for k, c in enumerate(spec.columns)
+            for s in (7, 3)
+            for m in ("prey_above_zero", "prey_above_predator_sum")
+        ],
+        columns=["config", "seed", "metric", "value"],
+    )
+    ours = our_table(tidy, spec, seeds=[7, 3])
+    assert list(ours.index) == [1, 2] and list(ours.columns) == spec.columns
+    assert ours.loc[1, "pred"] == 71 and ours.loc[2, "pred"] == 31
+    md = render_markdown(ours, paper_table(read_paper_tables(ROOT / "data/paper/tables.csv"), spec), spec, [7, 3])
+    assert "| 1 | 70 (31) | 71 (43) |" in md  # ours (paper)
+    assert "| 8 | (28) |" in md  # rows the paper has and we do not
+
+
+def test_claim_scorer_reproduces_the_paper(paper_tables):
+    tables, _ = paper_tables
+    claims = {c.key: c for c in CLAIMS}
+    assert dominance(tables[1], claims["C1"].comparisons) == (3, 4, 1)
+    assert score(claims["C2"], tables[1]) == "14/16"
+    assert score(claims["C2"], tables[2]) == "12/16"  # the paper says 13/16
+    assert score(claims["C3"], tables[3]) == "7/16"
+    assert score(claims["C4"], tables[5]) == "4/6"
+    assert wins(tables[5], claims["C5"].comparisons) == (0, 2)  # row 3 is blank
+
+
+def test_tie_counts_as_a_win():
+    t = pd.DataFrame({"a": [5.0, 5.0], "b": [5.0, 4.0]})
+    assert wins(t, (Comparison("predator", "a", "b"),)) == (1, 2)
+    assert wins(t, (Comparison("prey", "a", "b"),)) == (2, 2)
+
+
+def test_uncertainty():
+    t = pd.DataFrame({"treated": [1.0, 2.0, 3.0, 4.0], "baseline": [11.0, 12.0, 13.0, 14.0]})
+    u = uncertainty(t, Comparison("predator", "treated", "baseline"), 2000, 0)
+    assert u.mean == 10.0 and u.low == u.high == 10.0 and u.p_improve == 1.0
+    u = uncertainty(t, Comparison("prey", "treated", "baseline"), 2000, 0)
+    assert u.mean == -10.0 and u.p_improve == 0.0
+    noisy = pd.DataFrame({"treated": [1.0, 9.0, 3.0, 7.0, 2.0], "baseline": [4.0, 4.0, 4.0, 4.0, 4.0]})
+    u = uncertainty(noisy, Comparison("prey", "treated", "baseline"), 5000, 0)
+    assert u.low < u.mean < u.high and u.low < 0 < u.high
+    assert u.p_improve == pytest.approx(2 / 5)

@@ -1,0 +1,126 @@
+"""Bad inputs to the downstream stages: a one-line message naming the file, exit 2, nothing written."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pandas as pd
+import pyarrow as pa
+import pyarrow.parquet as pq
+import pytest
+import yaml
+
+from maddpgx.logs import SCHEMA, write_log
+from maddpgx.metrics import tidy_counts
+
+from .conftest import tiny_raw
+
+ROOT = Path(__file__).resolve().parents[1]
+AGENTS = [("adversary_0", "predator"), ("adversary_1", "predator"), ("adversary_2", "predator"), ("agent_0", "prey")]
+
+
+def _fake_log(seeds=(0, 1), episodes=5) -> pd.DataFrame:
+    rows = [
+        (s, e, a, t, float(e - 2) if t == "prey" else -1.0, 0, 1.0)
+        for s in seeds
+        for e in range(episodes)
+        for a, t in AGENTS
+    ]
+    return pd.DataFrame(rows, columns=SCHEMA.names)
+
+
+@pytest.fixture
+def workdir(tmp_path) -> Path:
+    raw = tiny_raw()
+    raw["report"] = yaml.safe_load((ROOT / "params.yaml").read_text())["report"]
+    raw["report"]["paper_tables"] = str(ROOT / "data/paper/tables.csv")
+    raw["configs"] = yaml.safe_load((ROOT / "params.yaml").read_text())["configs"]
+    (tmp_path / "params.yaml").write_text(yaml.safe_dump(raw))
+    for name in raw["configs"]:
+        write_log(_fake_log(), tmp_path / "data/runs" / f"{name}.parquet")
+    return tmp_path
+
+
+def _stage(name: str, cwd: Path) -> subprocess.CompletedProcess[str]:
+    return subprocess.run(
+        [sys.executable, str(ROOT / "stages" / f"{name}.py")], cwd=cwd, capture_output=True, text=True, timeout=120
+    )
+
+
+def _assert_user_error(proc: subprocess.CompletedProcess[str], *needles: str) -> None:
+    assert proc.returncode == 2, proc.stderr
+    assert "Traceback" not in proc.stderr
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("error: "), proc.stderr
+    for needle in needles:
+        assert needle in lines[0]
+
+
+def test_counts_succeeds_on_good_logs(workdir):
+    proc = _stage("counts", workdir)
+    assert proc.returncode == 0, proc.stderr
+    assert (workdir / "reports/metrics.json").is_file()
+
+
+def test_missing_log(workdir):
+    (workdir / "data/runs/prey_online.parquet").unlink()
+    _assert_user_error(_stage("counts", workdir), "data/runs/prey_online.parquet", "not found")
+    assert not (workdir / "reports").exists()
+
+
+def test_wrong_schema(workdir):
+    table = pa.Table.from_pandas(_fake_log().drop(columns=["touches"]), preserve_index=False)
+    pq.write_table(table, workdir / "data/runs/pred.parquet")
+    _assert_user_error(_stage("counts", workdir), "data/runs/pred.parquet", "wrong schema")
+    assert not (workdir / "reports").exists()
+
+
+def test_empty_log(workdir):
+    write_log(_fake_log().iloc[:0], workdir / "data/runs/normal.parquet")
+    _assert_user_error(_stage("counts", workdir), "data/runs/normal.parquet", "empty")
+
+
+def test_not_parquet(workdir):
+    (workdir / "data/runs/prey.parquet").write_text("hello")
+    _assert_user_error(_stage("counts", workdir), "data/runs/prey.parquet", "Parquet")
+
+
+def test_failed_counts_keeps_previous_outputs(workdir):
+    assert _stage("counts", workdir).returncode == 0
+    before = (workdir / "reports/metrics.json").read_bytes()
+    (workdir / "data/runs/pred.parquet").write_bytes(b"PAR1 truncated")
+    _assert_user_error(_stage("counts", workdir), "data/runs/pred.parquet")
+    assert (workdir / "reports/metrics.json").read_bytes() == before
+
+
+def test_tables_and_claims_without_counts(workdir):
+    for stage in ("tables", "claims"):
+        _assert_user_error(_stage(stage, workdir), "reports/counts.csv", "not found")
+    assert not (workdir / "reports").exists()
+
+
+def test_tables_with_a_broken_counts_file(workdir):
+    (workdir / "reports").mkdir()
+    (workdir / "reports/counts.csv").write_text("config,seed\nx,1\n")
+    _assert_user_error(_stage("tables", workdir), "reports/counts.csv", "expected")
+    assert not (workdir / "reports/tables").exists()
+
+
+def test_tables_with_counts_lacking_a_config(workdir):
+    logs = {"normal": _fake_log()}
+    (workdir / "reports").mkdir()
+    tidy_counts(logs).to_csv(workdir / "reports/counts.csv", index=False)
+    _assert_user_error(_stage("tables", workdir), "table 1", "pred_dropout_actor")
+    assert not (workdir / "reports/tables").exists()
+
+
+def test_plots_with_a_missing_model(workdir):
+    assert _stage("counts", workdir).returncode == 0
+    _assert_user_error(_stage("plots", workdir), "data/models/", "not found")
+    assert not (workdir / "reports/figures").exists()
+
+
+def test_report_without_upstream(workdir):
+    _assert_user_error(_stage("report", workdir), "reports/tables/table1.md", "missing")

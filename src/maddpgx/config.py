@@ -8,10 +8,12 @@ one-line message naming the key path and what is allowed.
 
 from __future__ import annotations
 
+import types
+import typing
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 from ruamel.yaml import YAML
 from ruamel.yaml.error import MarkedYAMLError, YAMLError
 
@@ -73,10 +75,15 @@ class TrainParams(_Strict):
     noise_std: Annotated[float, Field(ge=0.0)] = 0.1
     device: Literal["cpu", "cuda"] = "cpu"
 
+    @field_validator("seeds")
+    @classmethod
+    def _distinct(cls, seeds: list[int]) -> list[int]:
+        if len(set(seeds)) != len(seeds):
+            raise ValueError("must be distinct")
+        return seeds
+
     @model_validator(mode="after")
     def _check(self) -> TrainParams:
-        if len(set(self.seeds)) != len(self.seeds):
-            raise ValueError("seeds must be distinct")
         if self.batch_size > self.buffer_size:
             raise ValueError("batch_size must not exceed buffer_size")
         return self
@@ -163,17 +170,55 @@ class Params(_Strict):
         return self.configs[name]
 
 
+def _unwrap(annotation: Any) -> Any:
+    """The model, dict or list type behind Annotated / Optional."""
+    while True:
+        origin = typing.get_origin(annotation)
+        if origin is Annotated:
+            annotation = typing.get_args(annotation)[0]
+        elif origin in (typing.Union, types.UnionType):
+            annotation = next(a for a in typing.get_args(annotation) if a is not type(None))
+        else:
+            return annotation
+
+
+def _known_keys(loc: tuple[Any, ...]) -> list[str]:
+    """The keys allowed beside the unknown key at ``loc``, found by walking the model."""
+    node: Any = Params
+    for part in loc[:-1]:
+        node = _unwrap(node)
+        if isinstance(node, type) and issubclass(node, BaseModel):
+            field = node.model_fields.get(str(part))
+            if field is None:
+                return []
+            node = field.annotation
+        elif typing.get_origin(node) in (dict, list):
+            node = typing.get_args(node)[-1]
+        else:
+            return []
+    node = _unwrap(node)
+    return list(node.model_fields) if isinstance(node, type) and issubclass(node, BaseModel) else []
+
+
 def _phrase(err: dict[str, Any], source: str) -> str:
-    path = ".".join(str(p) for p in err["loc"]) or "(top level)"
+    path = ".".join(str(p) for p in err["loc"])
+    where = f"{source}: {path}" if path else source
     kind = err["type"]
     if kind == "missing":
-        return f"{source}: {path} is missing"
+        return f"{where} is missing"
     if kind == "extra_forbidden":
-        return f"{source}: {path} is not a known key"
-    msg = err["msg"].replace("Input should be", "must be").replace("Value error, ", "")
-    if kind == "value_error":
-        return f"{source}: {path}: {msg}"
-    return f"{source}: {path} {msg}, got {err['input']!r}"
+        known = _known_keys(tuple(err["loc"]))
+        return f"{where} is not a known key" + (f" (known: {', '.join(known)})" if known else "")
+    if kind == "too_short":
+        return f"{where} must not be empty"
+    msg = err["msg"].removeprefix("Value error, ").replace("Input should be", "must be")
+    if "a valid dictionary or instance of" in msg:
+        msg = "must be a mapping"
+    got = err.get("input")
+    # A model-level check reports the whole mapping as its input: not worth echoing.
+    suffix = "" if isinstance(got, dict) else f", got {got!r}"
+    sep = ":" if kind == "value_error" else ""
+    return f"{where}{sep} {msg}{suffix}"
 
 
 def parse_params(raw: Any, source: str = "params.yaml") -> Params:

@@ -1,0 +1,74 @@
+"""Wall time per 100 episodes at the paper's schedule (batch 1024, an update round every 100 steps).
+
+Times, for each seed count and configuration, (a) the rollout of 100 episodes (acting, env
+stepping, buffer writes, online approximator steps) and (b) the 25 update rounds those 2,500
+steps trigger at the paper's schedule, run on the buffer they filled. Prints one row each.
+
+    python benchmarks/train_speed.py --seeds 1 8 --configs normal pred_online
+"""
+
+from __future__ import annotations
+
+import argparse
+import platform
+import time
+
+import torch
+
+from maddpgx.config import load_params
+from maddpgx.env import BatchedTagEnv, env_seeds
+from maddpgx.learner import EnvSpec, Learner
+from maddpgx.replay import ReplayBuffer
+
+
+def measure(params, config: str, n_seeds: int, episodes: int) -> tuple[float, float, int]:
+    tp = params.train.model_copy(update={"seeds": list(range(n_seeds))})
+    env = BatchedTagEnv(params.env, n_seeds)
+    spec = EnvSpec(env.agents, env.teams, env.obs_dims, env.act_dim, params.env.continuous_actions)
+    learner = Learner(params.config(config), tp, spec, tp.seeds)
+    steps = episodes * params.env.max_cycles
+    buffer = ReplayBuffer(n_seeds, steps, spec.obs_dims, spec.act_dim, "cpu")
+    t0 = time.perf_counter()
+    obs = [torch.from_numpy(o) for o in env.reset(env_seeds(tp.seeds))]
+    for ep in range(episodes):
+        if ep:
+            obs = [torch.from_numpy(o) for o in env.reset()]
+        for _ in range(params.env.max_cycles):
+            actions, _ = learner.act(obs)
+            nxt, rew, _ = env.step(torch.stack(actions, 1).argmax(-1).numpy())
+            nxt = [torch.from_numpy(o) for o in nxt]
+            buffer.add(obs, actions, torch.from_numpy(rew).float(), nxt)
+            learner.observe(obs, actions)
+            obs = nxt
+    rollout = time.perf_counter() - t0
+    rounds = steps // tp.update_every
+    t0 = time.perf_counter()
+    for _ in range(rounds):
+        learner.update(buffer)
+    return rollout, time.perf_counter() - t0, rounds
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--seeds", type=int, nargs="+", default=[1, 8])
+    parser.add_argument("--configs", nargs="+", default=["normal", "pred_online"])
+    parser.add_argument("--episodes", type=int, default=100)
+    parser.add_argument("--params", default="params.yaml")
+    args = parser.parse_args()
+    torch.set_num_threads(1)
+    params = load_params(args.params)
+    print(f"# {platform.processor() or platform.machine()}, torch {torch.__version__}, 1 thread, backend mpe2")
+    print(f"# batch {params.train.batch_size}, update every {params.train.update_every} steps, hidden {params.train.hidden}")
+    print("| config | seeds | rollout s / 100 ep | update s / 100 ep (rounds) | total s / 100 ep | full run (25k ep) h |")
+    print("|---|---|---|---|---|---|")
+    for config in args.configs:
+        for n in args.seeds:
+            rollout, update, rounds = measure(params, config, n, args.episodes)
+            scale = 100 / args.episodes
+            total = (rollout + update) * scale
+            print(f"| {config} | {n} | {rollout * scale:.1f} | {update * scale:.1f} ({rounds}) | {total:.1f} "
+                  f"| {total * 250 / 3600:.2f} |", flush=True)
+
+
+if __name__ == "__main__":
+    main()

@@ -11,9 +11,11 @@ stages:
         - src/maddpgx/__init__.py
         - src/maddpgx/approximator.py
         - src/maddpgx/atomic.py
+        - src/maddpgx/checkpoint.py
         - src/maddpgx/cli.py
         - src/maddpgx/config.py
         - src/maddpgx/env.py
+        - src/maddpgx/errors.py
         - src/maddpgx/learner.py
         - src/maddpgx/logs.py
         - src/maddpgx/networks.py
@@ -22,7 +24,20 @@ stages:
         - src/maddpgx/train.py
       params:
         - configs.${key}
-        - train
+        - train.episodes
+        - train.seeds
+        - train.lr
+        - train.gamma
+        - train.tau
+        - train.batch_size
+        - train.hidden
+        - train.buffer_size
+        - train.update_every
+        - train.warmup_steps
+        - train.grad_clip
+        - train.logits_l2
+        - train.noise_std
+        - train.device
         - env
       outs:
         - data/runs/${key}.parquet
@@ -36,6 +51,7 @@ stages:
       - src/maddpgx/atomic.py
       - src/maddpgx/cli.py
       - src/maddpgx/config.py
+      - src/maddpgx/errors.py
       - src/maddpgx/logs.py
       - src/maddpgx/metrics.py
       - data/runs
@@ -56,7 +72,7 @@ stages:
       - src/maddpgx/atomic.py
       - src/maddpgx/cli.py
       - src/maddpgx/config.py
-      - src/maddpgx/logs.py
+      - src/maddpgx/errors.py
       - src/maddpgx/metrics.py
       - src/maddpgx/tables.py
       - data/paper/tables.csv
@@ -77,7 +93,7 @@ stages:
       - src/maddpgx/claims.py
       - src/maddpgx/cli.py
       - src/maddpgx/config.py
-      - src/maddpgx/logs.py
+      - src/maddpgx/errors.py
       - src/maddpgx/metrics.py
       - src/maddpgx/tables.py
       - data/paper/tables.csv
@@ -101,6 +117,7 @@ stages:
       - src/maddpgx/cli.py
       - src/maddpgx/config.py
       - src/maddpgx/env.py
+      - src/maddpgx/errors.py
       - src/maddpgx/learner.py
       - src/maddpgx/logs.py
       - src/maddpgx/metrics.py
@@ -137,7 +154,7 @@ stages:
       - src/maddpgx/atomic.py
       - src/maddpgx/cli.py
       - src/maddpgx/config.py
-      - src/maddpgx/logs.py
+      - src/maddpgx/errors.py
       - src/maddpgx/report.py
       - reports/tables
       - reports/claims.md

@@ -14,7 +14,8 @@ from maddpgx import plots
 from maddpgx.atomic import write_text
 from maddpgx.cli import guarded
 from maddpgx.config import load_params
-from maddpgx.logs import LogError, read_log
+from maddpgx.errors import LogError
+from maddpgx.logs import read_log
 from maddpgx.metrics import read_counts
 from maddpgx.rollout import play_episode
 from maddpgx.tables import our_table, paper_table, read_paper_tables

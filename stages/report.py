@@ -9,7 +9,7 @@ from pathlib import Path
 from maddpgx.atomic import write_text
 from maddpgx.cli import guarded
 from maddpgx.config import load_params
-from maddpgx.logs import LogError
+from maddpgx.errors import LogError
 from maddpgx.report import build_report
 
 

@@ -7,7 +7,9 @@ Writes data/runs/<config>.parquet (the reward log) and data/models/<config>.pt
 from __future__ import annotations
 
 import argparse
+import shutil
 import sys
+from pathlib import Path
 
 import torch
 
@@ -25,6 +27,7 @@ def main() -> None:
     parser.add_argument("--params", default="params.yaml")
     parser.add_argument("--runs-dir", default="data/runs")
     parser.add_argument("--models-dir", default="data/models")
+    parser.add_argument("--checkpoints-dir", default="data/checkpoints")
     args = parser.parse_args()
 
     params = load_params(args.params)
@@ -32,10 +35,13 @@ def main() -> None:
     # One intra-op thread: the networks are small (extra threads only spin), and parallelism
     # comes from running configurations side by side (make repro JOBS=N).
     torch.set_num_threads(1)
-    result = train_config(params, args.config)
+    checkpoints = Path(args.checkpoints_dir) / args.config
+    result = train_config(params, args.config, checkpoint_dir=checkpoints)
     write_log(result.log, f"{args.runs_dir}/{args.config}.parquet")
     with atomic_path(f"{args.models_dir}/{args.config}.pt") as tmp:
         torch.save({"seeds": params.train.seeds, "agents": result.models}, tmp)
+    # The outputs are safely written: the checkpoint has done its job.
+    shutil.rmtree(checkpoints, ignore_errors=True)
 
 
 if __name__ == "__main__":

@@ -37,3 +37,11 @@ def test_stage_deps_match_imports(stage):
     listed = {d for d in deps if d.startswith("src/")}
     imported = {_module_path(m) for m in _imported_modules(str(ROOT / script))}
     assert listed == imported, f"{stage}: missing {sorted(imported - listed)}, extra {sorted(listed - imported)}"
+
+
+def test_train_params_are_all_result_shaping_keys():
+    """train@ tracks every train key except checkpoint_every (which does not change results)."""
+    from maddpgx.config import TrainParams
+
+    listed = {p for p in STAGES["train"]["do"]["params"] if p.startswith("train.")}
+    assert listed == {f"train.{k}" for k in TrainParams.model_fields if k != "checkpoint_every"}

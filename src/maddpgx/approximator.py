@@ -73,8 +73,8 @@ class OpponentApproximator:
         return torch.cat(outs, dim=-1)
 
     def loss(self, obs: Sequence[torch.Tensor], actions: Sequence[torch.Tensor]) -> torch.Tensor:
-        """Summed over tracked agents and seeds, mean over the batch (seeds stay independent)."""
-        total = torch.zeros((), device=obs[0].device)
+        """Per seed ``[S]``: summed over tracked agents, mean over the batch."""
+        total = torch.zeros(obs[0].shape[0], device=obs[0].device)
         for j, out in zip(self.tracked, self.raw(obs), strict=True):
             taken = actions[j]
             if self.continuous:
@@ -83,15 +83,16 @@ class OpponentApproximator:
                 s, b, a = out.shape
                 ce = F.cross_entropy(out.reshape(s * b, a), taken.argmax(-1).reshape(s * b), reduction="none")
                 per_seed = ce.view(s, b).mean(1)
-            total = total + per_seed.sum()
+            total = total + per_seed
         return total
 
-    def update(self, obs: Sequence[torch.Tensor], actions: Sequence[torch.Tensor]) -> float:
+    def update(self, obs: Sequence[torch.Tensor], actions: Sequence[torch.Tensor]) -> torch.Tensor:
+        """One Adam step on the summed per-seed losses (so seeds stay independent); returns them ``[S]``."""
         self.optimizer.zero_grad(set_to_none=True)
         loss = self.loss(obs, actions)
-        loss.backward()
+        loss.sum().backward()
         self.optimizer.step()
-        return float(loss.detach())
+        return loss.detach()
 
     @torch.no_grad()
     def accuracy(self, obs: Sequence[torch.Tensor], actions: Sequence[torch.Tensor]) -> torch.Tensor:

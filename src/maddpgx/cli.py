@@ -5,10 +5,11 @@ from __future__ import annotations
 import sys
 from collections.abc import Callable
 
-from maddpgx.config import ParamsError
-from maddpgx.logs import LogError
+from maddpgx.errors import LogError, NumericsError, ParamsError
 
 USER_ERRORS = (ParamsError, LogError)
+# Not the user's input, but a clear stop all the same (exit status 3).
+RUN_ERRORS = (NumericsError,)
 
 
 def guarded(main: Callable[[], None]) -> Callable[[], int]:
@@ -20,6 +21,9 @@ def guarded(main: Callable[[], None]) -> Callable[[], int]:
         except USER_ERRORS as exc:
             print(f"error: {exc}", file=sys.stderr)
             return 2
+        except RUN_ERRORS as exc:
+            print(f"error: {exc}", file=sys.stderr)
+            return 3
         return 0
 
     return wrapper

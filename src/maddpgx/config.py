@@ -17,12 +17,10 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_valida
 from ruamel.yaml import YAML
 from ruamel.yaml.error import MarkedYAMLError, YAMLError
 
+from maddpgx.errors import ParamsError
+
 Algo = Literal["maddpg", "maddpgx", "random"]
 Dropout = Literal["none", "actor", "critic", "both"]
-
-
-class ParamsError(ValueError):
-    """A params file that cannot be used; the message is one line for the user."""
 
 
 class _Strict(BaseModel):
@@ -74,6 +72,9 @@ class TrainParams(_Strict):
     # Std of the Gaussian exploration noise, continuous actions only.
     noise_std: Annotated[float, Field(ge=0.0)] = 0.1
     device: Literal["cpu", "cuda"] = "cpu"
+    # Save a resumable checkpoint every this many episodes (0: never). Does not change results,
+    # so dvc.yaml leaves it out of the train stage's params.
+    checkpoint_every: Annotated[int, Field(ge=0)] = 500
 
     @field_validator("seeds")
     @classmethod

@@ -167,6 +167,14 @@ class BatchedTagEnv:
             touches[b] = count_touches(raw.world, raw.scenario)
         return self._stack(per_env), rewards, touches
 
+    def rng_states(self) -> list[dict[str, object]]:
+        """Each world's numpy Generator state (what a checkpoint needs: worlds are reset per episode)."""
+        return [env.unwrapped.np_random.bit_generator.state for env in self.envs]
+
+    def set_rng_states(self, states: Sequence[dict[str, object]]) -> None:
+        for env, state in zip(self.envs, states, strict=True):
+            env.unwrapped.np_random.bit_generator.state = state
+
     def _stack(self, per_env: list[dict[str, np.ndarray]]) -> list[np.ndarray]:
         return [np.stack([o[a] for o in per_env]).astype(np.float32) for a in self.agents]
 

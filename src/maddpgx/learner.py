@@ -187,6 +187,32 @@ class Agent:
             state["approximator"] = self.approximator.state_dict()
         return state
 
+    def _rngs(self) -> dict[str, CounterRNG]:
+        return {
+            "explore": self.explore_rng,
+            "random": self.random_rng,
+            "replay": self.replay_rng,
+            "actor_dropout": self.actor_dropout_rng,
+            "critic_dropout": self.critic_dropout_rng,
+        }
+
+    def training_state(self) -> dict[str, object]:
+        """Everything needed to continue bit-exactly: networks, optimizers, RNG counters."""
+        state = self.state_dict()
+        state["rng_counters"] = {name: rng.counter for name, rng in self._rngs().items()}
+        if self.learns:
+            state["actor_opt"] = self.actor_opt.state_dict()
+            state["critic_opt"] = self.critic_opt.state_dict()
+        return state
+
+    def load_training_state(self, state: dict[str, object]) -> None:
+        self.load_state_dict(state)
+        for name, rng in self._rngs().items():
+            rng.counter = int(state["rng_counters"][name])  # type: ignore[index]
+        if self.learns:
+            self.actor_opt.load_state_dict(state["actor_opt"])  # type: ignore[arg-type]
+            self.critic_opt.load_state_dict(state["critic_opt"])  # type: ignore[arg-type]
+
 
 class Learner:
     """Every agent of one configuration: acting, online approximator steps, update rounds."""
@@ -213,9 +239,12 @@ class Learner:
             if agent.approximator is not None and agent.approximator.params.update == "online":
                 agent.approximator.update(batched_obs, batched_act)
 
-    def update(self, buffer: ReplayBuffer) -> dict[str, float]:
-        """One update round: each learning agent samples its own minibatch and updates; then all targets."""
-        stats: dict[str, float] = {}
+    def update(self, buffer: ReplayBuffer) -> dict[tuple[str, str], torch.Tensor]:
+        """One update round: each learning agent samples its own minibatch and updates; then all targets.
+
+        Returns per-seed diagnostics ``[S]`` keyed by (agent, quantity), for the numerics check.
+        """
+        stats: dict[tuple[str, str], torch.Tensor] = {}
         learning = [a for a in self.agents if a.learns]
         for agent in learning:
             idx = agent.replay_rng.integers(buffer.size, self.train.batch_size)
@@ -225,13 +254,13 @@ class Learner:
             soft_update(agent.target_critic, agent.critic, self.train.tau)
         return stats
 
-    def _update_agent(self, agent: Agent, batch: Batch) -> dict[str, float]:
+    def _update_agent(self, agent: Agent, batch: Batch) -> dict[tuple[str, str], torch.Tensor]:
         # Algorithm 1's order: approximator, then critic, then actor (on the updated critic).
-        stats: dict[str, float] = {}
+        stats: dict[tuple[str, str], torch.Tensor] = {}
         if agent.approximator is not None and agent.approximator.params.update == "replay":
-            stats[f"{agent.name}/approx_loss"] = agent.approximator.update(batch.obs, batch.actions)
-        stats[f"{agent.name}/critic_loss"] = self.critic_step(agent, batch)
-        stats[f"{agent.name}/actor_loss"] = self.actor_step(agent, batch)
+            stats[agent.name, "approximator loss"] = agent.approximator.update(batch.obs, batch.actions)
+        stats[agent.name, "critic loss"], stats[agent.name, "Q-value"] = self.critic_step(agent, batch)
+        stats[agent.name, "actor loss"] = self.actor_step(agent, batch)
         return stats
 
     def critic_target(self, agent: Agent, batch: Batch) -> torch.Tensor:
@@ -244,32 +273,33 @@ class Learner:
             q_next = agent.q(agent.target_critic, batch.next_obs, next_actions, dropout=False)
             return batch.rewards[..., agent.index] + self.train.gamma * q_next
 
-    def critic_step(self, agent: Agent, batch: Batch) -> float:
+    def critic_step(self, agent: Agent, batch: Batch) -> tuple[torch.Tensor, torch.Tensor]:
+        """One critic step; returns the per-seed loss and largest |Q| ``[S]``."""
         y = self.critic_target(agent, batch)
         q = agent.q(agent.critic, batch.obs, batch.actions, dropout=True)
-        loss = (q - y).pow(2).mean(1).sum()
+        per_seed = (q - y).pow(2).mean(1)
         agent.critic_opt.zero_grad(set_to_none=True)
-        loss.backward()
+        per_seed.sum().backward()
         clip_grad_norm_per_seed(agent.parameters_of("critic"), self.train.grad_clip)
         agent.critic_opt.step()
-        return float(loss.detach())
+        return per_seed.detach(), q.detach().abs().amax(1)
 
-    def actor_step(self, agent: Agent, batch: Batch) -> float:
+    def actor_step(self, agent: Agent, batch: Batch) -> torch.Tensor:
         """Gradient only through agent i's fresh action; the others' actions come from the buffer."""
         action_i, logits = agent.policy_action(batch.obs)
         actions = [a.detach() for a in batch.actions]
         actions[agent.index] = action_i
         q_pi = agent.q(agent.critic, batch.obs, actions, dropout=True)
         # Original MADDPG's regulariser on the actor's pre-activation outputs.
-        loss = (-q_pi.mean(1) + self.train.logits_l2 * logits.pow(2).mean(dim=(1, 2))).sum()
+        per_seed = -q_pi.mean(1) + self.train.logits_l2 * logits.pow(2).mean(dim=(1, 2))
         params = agent.parameters_of("actor")
-        grads = torch.autograd.grad(loss, params)  # the critic's parameters get none
+        grads = torch.autograd.grad(per_seed.sum(), params)  # the critic's parameters get none
         agent.actor_opt.zero_grad(set_to_none=True)
         for p, g in zip(params, grads, strict=True):
             p.grad = g
         clip_grad_norm_per_seed(params, self.train.grad_clip)
         agent.actor_opt.step()
-        return float(loss.detach())
+        return per_seed.detach()
 
     def state_dict(self) -> dict[str, object]:
         return {a.name: a.state_dict() for a in self.agents}
@@ -277,3 +307,10 @@ class Learner:
     def load_state_dict(self, state: dict[str, object]) -> None:
         for agent in self.agents:
             agent.load_state_dict(state[agent.name])  # type: ignore[arg-type]
+
+    def training_state(self) -> dict[str, object]:
+        return {a.name: a.training_state() for a in self.agents}
+
+    def load_training_state(self, state: dict[str, object]) -> None:
+        for agent in self.agents:
+            agent.load_training_state(state[agent.name])  # type: ignore[arg-type]

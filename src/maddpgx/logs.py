@@ -14,6 +14,7 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 
 from maddpgx.atomic import atomic_path
+from maddpgx.errors import LogError
 
 SCHEMA = pa.schema(
     [
@@ -29,10 +30,6 @@ SCHEMA = pa.schema(
     ]
 )
 TEAMS = ("predator", "prey")
-
-
-class LogError(ValueError):
-    """A reward log that cannot be used; the message names the file."""
 
 
 def write_log(df: pd.DataFrame, path: str | Path) -> None:

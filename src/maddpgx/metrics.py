@@ -15,7 +15,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from maddpgx.logs import LogError
+from maddpgx.errors import LogError
 
 METRICS = ("prey_above_zero", "prey_above_predator_sum")
 

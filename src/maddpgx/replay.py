@@ -51,6 +51,28 @@ class ReplayBuffer:
         self.pos = (p + 1) % self.capacity
         self.size = min(self.size + 1, self.capacity)
 
+    def state_dict(self) -> dict[str, object]:
+        """The stored part only (a checkpoint need not hold the empty tail)."""
+        n = self.size
+        return {
+            "size": n,
+            "pos": self.pos,
+            "obs": [t[:, :n].clone() for t in self.obs],
+            "next_obs": [t[:, :n].clone() for t in self.next_obs],
+            "actions": [t[:, :n].clone() for t in self.actions],
+            "rewards": self.rewards[:, :n].clone(),
+        }
+
+    def load_state_dict(self, state: dict[str, object]) -> None:
+        n = int(state["size"])  # type: ignore[call-overload]
+        if n > self.capacity:
+            raise ValueError(f"the saved buffer holds {n} transitions, more than the capacity {self.capacity}")
+        self.size, self.pos = n, int(state["pos"])  # type: ignore[call-overload]
+        for name in ("obs", "next_obs", "actions"):
+            for dst, src in zip(getattr(self, name), state[name], strict=True):  # type: ignore[call-overload]
+                dst[:, :n] = src
+        self.rewards[:, :n] = state["rewards"]
+
     def sample(self, idx: torch.Tensor) -> Batch:
         """Gather rows ``idx`` ``[S, B]`` (each seed its own indices)."""
 

@@ -13,7 +13,7 @@ import numpy as np
 import pandas as pd
 
 from maddpgx.config import TableSpec
-from maddpgx.logs import LogError
+from maddpgx.errors import LogError
 
 CAPTIONS = {
     "prey_above_zero": "Episodes (of each run) in which the prey's reward was above zero.",

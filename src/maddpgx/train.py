@@ -4,22 +4,32 @@ One process, one batched env of S worlds (one per run seed), one learner whose
 networks, optimizers and buffer carry a leading seed dimension. The schedule is
 original MADDPG's: an update round every ``update_every`` env steps once the
 buffer holds ``warmup_steps`` transitions.
+
+With a checkpoint directory, the run saves a checkpoint every
+``train.checkpoint_every`` episodes and, started again after a crash, resumes from
+the last good one; the finished log is identical to an uninterrupted run's.
 """
 
 from __future__ import annotations
 
 import sys
+from collections.abc import Callable
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
 import torch
 from tqdm import tqdm
 
+from maddpgx import checkpoint
 from maddpgx.config import Params
 from maddpgx.env import BatchedTagEnv, env_seeds
+from maddpgx.errors import NumericsError
 from maddpgx.learner import EnvSpec, Learner
 from maddpgx.replay import ReplayBuffer
+
+CHECKPOINT_FILE = "state.pt"
 
 
 @dataclass
@@ -39,7 +49,17 @@ def _env_actions(actions: list[torch.Tensor], continuous: bool) -> np.ndarray:
     return stacked.numpy().astype(np.float32) if continuous else stacked.argmax(-1).numpy()
 
 
-def train_config(params: Params, name: str, progress: bool | None = None) -> TrainResult:
+def _stderr(message: str) -> None:
+    print(message, file=sys.stderr)
+
+
+def train_config(
+    params: Params,
+    name: str,
+    progress: bool | None = None,
+    checkpoint_dir: str | Path | None = None,
+    notify: Callable[[str], None] = _stderr,
+) -> TrainResult:
     """Train configuration ``name``; ``progress=None`` shows a bar only on a TTY."""
     config = params.config(name)
     tp, ep = params.train, params.env
@@ -59,34 +79,73 @@ def train_config(params: Params, name: str, progress: bool | None = None) -> Tra
     prey = [i for i, t in enumerate(spec.teams) if t == "prey"]
     pred = [i for i, t in enumerate(spec.teams) if t == "predator"]
 
+    ckpt_path = Path(checkpoint_dir) / CHECKPOINT_FILE if checkpoint_dir is not None else None
+    fingerprint = checkpoint.run_fingerprint(params, name)
+    start, steps = 0, 0
+    state = checkpoint.load(ckpt_path, fingerprint, notify) if ckpt_path is not None else None
+    if state is not None:
+        start, steps = int(state["episode"]), int(state["steps"])
+        learner.load_training_state(state["learner"])
+        buffer.load_state_dict(state["buffer"])
+        env.set_rng_states(state["env_rng"])
+        rewards[:start] = state["rewards"].numpy()
+        touches[:start] = state["touches"].numpy()
+        entropy[:start] = state["entropy"].numpy()
+
+    def check(values: torch.Tensor | np.ndarray, agent: str, quantity: str, episode: int) -> None:
+        finite = torch.isfinite(torch.as_tensor(values)).reshape(len(seeds), -1).all(1)
+        if not bool(finite.all()):
+            seed = seeds[int((~finite).nonzero()[0])]
+            raise NumericsError(
+                f"{name}: non-finite {quantity} for seed {seed}, agent {agent}, episode {episode}; "
+                "the last good checkpoint is kept"
+            )
+
     disable = None if progress is None else not progress
-    bar = tqdm(range(tp.episodes), desc=name, unit="ep", disable=disable, file=sys.stderr)
-    steps = 0
-    obs_np = env.reset(env_seeds(seeds))
+    bar = tqdm(
+        range(start, tp.episodes),
+        desc=name,
+        unit="ep",
+        disable=disable,
+        file=sys.stderr,
+        initial=start,
+        total=tp.episodes,
+    )
     for episode in bar:
-        if episode > 0:
-            obs_np = env.reset()
+        obs_np = env.reset(env_seeds(seeds)) if episode == 0 else env.reset()
         obs = _to_tensors(obs_np, dev)
         ep_entropy = torch.zeros(len(seeds), n_agents, device=dev)
         for _ in range(ep.max_cycles):
             actions, step_entropy = learner.act(obs)
             next_np, step_rewards, step_touches = env.step(_env_actions(actions, spec.continuous))
+            for agent, o in zip(spec.agents, next_np, strict=True):
+                check(o, agent, "observation", episode)
+            check(step_rewards, "all", "reward", episode)
             next_obs = _to_tensors(next_np, dev)
             buffer.add(obs, actions, torch.from_numpy(step_rewards).float().to(dev), next_obs)
             learner.observe(obs, actions)
             steps += 1
             if steps % tp.update_every == 0 and buffer.size >= max(tp.warmup_steps, tp.batch_size):
-                learner.update(buffer)
+                for (agent, quantity), values in learner.update(buffer).items():
+                    check(values, agent, quantity, episode)
             rewards[episode] += step_rewards
             touches[episode] += step_touches
             ep_entropy += step_entropy
             obs = next_obs
         entropy[episode] = (ep_entropy / ep.max_cycles).cpu().numpy()
+        done = episode + 1
+        if ckpt_path is not None and tp.checkpoint_every and done % tp.checkpoint_every == 0 and done < tp.episodes:
+            checkpoint.save(ckpt_path, {
+                "fingerprint": fingerprint, "episode": done, "steps": steps,
+                "learner": learner.training_state(), "buffer": buffer.state_dict(), "env_rng": env.rng_states(),
+                "rewards": torch.from_numpy(rewards[:done].copy()),
+                "touches": torch.from_numpy(touches[:done].copy()),
+                "entropy": torch.from_numpy(entropy[:done].copy()),
+            })  # fmt: skip
         if not bar.disable and episode % 10 == 0:
             recent = rewards[max(0, episode - 99) : episode + 1]
-            bar.set_postfix(
-                prey=f"{recent[..., prey].sum(-1).mean():.1f}", pred=f"{recent[..., pred].sum(-1).mean():.1f}"
-            )
+            bar.set_postfix(prey=f"{recent[..., prey].sum(-1).mean():.1f}",
+                            pred=f"{recent[..., pred].sum(-1).mean():.1f}")  # fmt: skip
     bar.close()
     return TrainResult(_as_frame(rewards, touches, entropy, seeds, spec), learner.state_dict(), learner)
 

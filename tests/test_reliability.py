@@ -1,0 +1,197 @@
+"""Crash-safe training: kill and resume, stale and corrupt checkpoints, atomic writes, NaN stops."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+import torch
+import yaml
+
+from maddpgx import checkpoint
+from maddpgx.atomic import atomic_path, write_text
+from maddpgx.env import BatchedTagEnv
+from maddpgx.errors import NumericsError
+from maddpgx.train import train_config
+
+from .conftest import tiny_params, tiny_raw
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _train_stage(cwd: Path, config: str = "pred") -> subprocess.Popen[str]:
+    return subprocess.Popen(
+        [sys.executable, str(ROOT / "stages/train.py"), "--config", config],
+        cwd=cwd,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+
+
+def _write_params(path: Path, **train) -> None:
+    path.mkdir(parents=True, exist_ok=True)
+    (path / "params.yaml").write_text(yaml.safe_dump(tiny_raw(**train)))
+
+
+def test_kill_and_resume_gives_the_uninterrupted_log(tmp_path):
+    settings = {"episodes": 40, "checkpoint_every": 4}
+    clean, crashed = tmp_path / "clean", tmp_path / "crashed"
+    for d in (clean, crashed):
+        _write_params(d, **settings)
+    proc = _train_stage(clean)
+    assert proc.wait(timeout=300) == 0, proc.stderr.read()
+
+    proc = _train_stage(crashed)
+    ckpt = crashed / "data/checkpoints/pred/state.pt"
+    deadline = time.time() + 300
+    while not ckpt.exists() and proc.poll() is None and time.time() < deadline:
+        time.sleep(0.02)
+    time.sleep(0.3)  # let it run on past the checkpoint, then kill it without warning
+    assert proc.poll() is None, "the run finished before it could be killed"
+    os.kill(proc.pid, signal.SIGKILL)
+    proc.wait()
+    assert not (crashed / "data/runs/pred.parquet").exists()
+
+    proc = _train_stage(crashed)
+    _, err = proc.communicate(timeout=300)
+    assert proc.returncode == 0, err
+    assert "resuming from" in err and "at episode 0" not in err
+    assert (crashed / "data/runs/pred.parquet").read_bytes() == (clean / "data/runs/pred.parquet").read_bytes()
+    assert not ckpt.parent.exists()  # removed once the outputs are written
+
+
+def _checkpoint_after(params, tmp_path: Path) -> Path:
+    """Run until the first checkpoint, then stop (as a crash would) and return its path."""
+
+    class Stop(Exception):
+        pass
+
+    original = checkpoint.save
+
+    def save_then_stop(path, state):
+        original(path, state)
+        raise Stop
+
+    checkpoint.save = save_then_stop
+    try:
+        with pytest.raises(Stop):
+            train_config(params, "pred", checkpoint_dir=tmp_path)
+    finally:
+        checkpoint.save = original
+    return tmp_path / "state.pt"
+
+
+def test_changed_params_start_fresh(tmp_path):
+    path = _checkpoint_after(tiny_params(checkpoint_every=3), tmp_path)
+    assert path.is_file()
+    messages: list[str] = []
+    changed = tiny_params(checkpoint_every=3, lr=0.02)
+    log = train_config(changed, "pred", checkpoint_dir=tmp_path, notify=messages.append).log
+    assert any("different params" in m and "starting fresh" in m for m in messages)
+    fresh = train_config(changed, "pred").log
+    assert log.equals(fresh)
+
+
+def test_checkpoint_every_does_not_invalidate(tmp_path):
+    _checkpoint_after(tiny_params(checkpoint_every=3), tmp_path)
+    messages: list[str] = []
+    train_config(tiny_params(checkpoint_every=5), "pred", checkpoint_dir=tmp_path, notify=messages.append)
+    assert any("resuming" in m for m in messages)
+
+
+@pytest.mark.parametrize("damage", ["truncate", "garbage", "empty"])
+def test_corrupt_checkpoint_starts_fresh(tmp_path, damage):
+    path = _checkpoint_after(tiny_params(checkpoint_every=3), tmp_path)
+    data = path.read_bytes()
+    path.write_bytes({"truncate": data[: len(data) // 2], "garbage": os.urandom(4096), "empty": b""}[damage])
+    messages: list[str] = []
+    log = train_config(tiny_params(checkpoint_every=3), "pred", checkpoint_dir=tmp_path, notify=messages.append).log
+    assert len(messages) == 1 and "not a usable checkpoint" in messages[0] and "starting fresh" in messages[0]
+    assert log.equals(train_config(tiny_params(), "pred").log)
+
+
+class _Payload:
+    def __reduce__(self):
+        return (os.system, (f"touch {MARKER}",))
+
+
+MARKER = Path("/tmp/maddpgx-pickle-payload-ran")
+
+
+def test_pickle_payload_is_refused_without_running(tmp_path):
+    MARKER.unlink(missing_ok=True)
+    path = tmp_path / "state.pt"
+    torch.save({"fingerprint": "x", "episode": 3, "evil": _Payload()}, path)
+    messages: list[str] = []
+    assert checkpoint.load(path, "x", notify=messages.append) is None
+    assert not MARKER.exists()
+    assert "not a usable checkpoint" in messages[0]
+
+
+def test_interrupted_write_leaves_the_previous_file(tmp_path):
+    target = tmp_path / "metrics.json"
+    write_text(target, "old")
+    with pytest.raises(RuntimeError), atomic_path(target) as tmp:
+        tmp.write_text("half of the new")
+        raise RuntimeError("killed")
+    assert target.read_text() == "old"
+    assert [p.name for p in tmp_path.iterdir()] == ["metrics.json"]
+
+
+def test_killed_writer_leaves_the_previous_file(tmp_path):
+    target = tmp_path / "counts.csv"
+    write_text(target, "old")
+    code = (
+        "import sys, time\nfrom maddpgx.atomic import atomic_path\n"
+        f"with atomic_path({str(target)!r}) as tmp:\n"
+        "    tmp.write_text('partial'); print('writing', flush=True); time.sleep(60)\n"
+    )
+    proc = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, text=True)
+    assert proc.stdout.readline().strip() == "writing"
+    os.kill(proc.pid, signal.SIGKILL)
+    proc.wait()
+    assert target.read_text() == "old"
+
+
+def test_nan_reward_stops_naming_where(monkeypatch):
+    original = BatchedTagEnv.step
+    calls = {"n": 0}
+
+    def poisoned(self, actions):
+        obs, rewards, touches = original(self, actions)
+        calls["n"] += 1
+        if calls["n"] == 60:  # episode 2, step 10
+            rewards[1, 3] = np.nan
+        return obs, rewards, touches
+
+    monkeypatch.setattr(BatchedTagEnv, "step", poisoned)
+    with pytest.raises(NumericsError, match=r"pred: non-finite reward for seed 1, agent all, episode 2"):
+        train_config(tiny_params(), "pred")
+
+
+def test_nan_loss_stops_naming_agent_and_quantity(monkeypatch, tmp_path):
+    from maddpgx.learner import Learner
+
+    original = Learner.critic_step
+
+    def poisoned(self, agent, batch):
+        loss, q = original(self, agent, batch)
+        if agent.name == "adversary_2":
+            q = q.clone()
+            q[0] = float("inf")
+        return loss, q
+
+    monkeypatch.setattr(Learner, "critic_step", poisoned)
+    params = tiny_params(checkpoint_every=1)
+    with pytest.raises(NumericsError, match=r"non-finite Q-value for seed 0, agent adversary_2, episode 2"):
+        train_config(params, "pred", checkpoint_dir=tmp_path)
+    # The last good checkpoint is kept: written after episode 1, it resumes at episode 2.
+    state = torch.load(tmp_path / "state.pt", weights_only=True)
+    assert state["episode"] == 2

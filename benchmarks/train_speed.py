@@ -58,16 +58,22 @@ def main() -> None:
     torch.set_num_threads(1)
     params = load_params(args.params)
     print(f"# {platform.processor() or platform.machine()}, torch {torch.__version__}, 1 thread, backend mpe2")
-    print(f"# batch {params.train.batch_size}, update every {params.train.update_every} steps, hidden {params.train.hidden}")
-    print("| config | seeds | rollout s / 100 ep | update s / 100 ep (rounds) | total s / 100 ep | full run (25k ep) h |")
+    tp = params.train
+    print(f"# batch {tp.batch_size}, update every {tp.update_every} steps, hidden {tp.hidden}")
+    print(
+        "| config | seeds | rollout s / 100 ep | update s / 100 ep (rounds) | total s / 100 ep | full run (25k ep) h |"
+    )
     print("|---|---|---|---|---|---|")
     for config in args.configs:
         for n in args.seeds:
             rollout, update, rounds = measure(params, config, n, args.episodes)
             scale = 100 / args.episodes
             total = (rollout + update) * scale
-            print(f"| {config} | {n} | {rollout * scale:.1f} | {update * scale:.1f} ({rounds}) | {total:.1f} "
-                  f"| {total * 250 / 3600:.2f} |", flush=True)
+            print(
+                f"| {config} | {n} | {rollout * scale:.1f} | {update * scale:.1f} ({rounds}) | {total:.1f} "
+                f"| {total * 250 / 3600:.2f} |",
+                flush=True,
+            )
 
 
 if __name__ == "__main__":

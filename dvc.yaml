@@ -11,6 +11,7 @@ stages:
         - src/maddpgx/__init__.py
         - src/maddpgx/approximator.py
         - src/maddpgx/atomic.py
+        - src/maddpgx/backends.py
         - src/maddpgx/checkpoint.py
         - src/maddpgx/cli.py
         - src/maddpgx/config.py
@@ -22,6 +23,7 @@ stages:
         - src/maddpgx/replay.py
         - src/maddpgx/rng.py
         - src/maddpgx/train.py
+        - src/maddpgx/vector_env.py
       params:
         - configs.${key}
         - train.episodes
@@ -114,6 +116,7 @@ stages:
       - src/maddpgx/__init__.py
       - src/maddpgx/approximator.py
       - src/maddpgx/atomic.py
+      - src/maddpgx/backends.py
       - src/maddpgx/cli.py
       - src/maddpgx/config.py
       - src/maddpgx/env.py
@@ -127,6 +130,7 @@ stages:
       - src/maddpgx/rng.py
       - src/maddpgx/rollout.py
       - src/maddpgx/tables.py
+      - src/maddpgx/vector_env.py
       - data/runs
       - data/models
       - data/paper/tables.csv

@@ -7,6 +7,7 @@ env:
   max_cycles: 25
   shaped_reward: true
   continuous_actions: false
+  backend: vector
 
 train:
   episodes: 40

@@ -15,15 +15,16 @@ import time
 
 import torch
 
+from maddpgx.backends import make_batched_env
 from maddpgx.config import load_params
-from maddpgx.env import BatchedTagEnv, env_seeds
+from maddpgx.env import env_seeds
 from maddpgx.learner import EnvSpec, Learner
 from maddpgx.replay import ReplayBuffer
 
 
 def measure(params, config: str, n_seeds: int, episodes: int) -> tuple[float, float, int]:
     tp = params.train.model_copy(update={"seeds": list(range(n_seeds))})
-    env = BatchedTagEnv(params.env, n_seeds)
+    env = make_batched_env(params.env, n_seeds)
     spec = EnvSpec(env.agents, env.teams, env.obs_dims, env.act_dim, params.env.continuous_actions)
     learner = Learner(params.config(config), tp, spec, tp.seeds)
     steps = episodes * params.env.max_cycles

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import subprocess
 import sys
 from pathlib import Path
 
@@ -10,22 +9,10 @@ import pytest
 import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "scripts"))
+from sync_stage_deps import imported_module_files  # noqa: E402
+
 STAGES = yaml.safe_load((ROOT / "dvc.yaml").read_text())["stages"]
-
-
-def _imported_modules(script: str) -> set[str]:
-    code = (
-        "import importlib.util, sys\n"
-        f"spec = importlib.util.spec_from_file_location('stage', {script!r})\n"
-        "spec.loader.exec_module(importlib.util.module_from_spec(spec))\n"
-        "print('\\n'.join(sorted(m for m in sys.modules if m == 'maddpgx' or m.startswith('maddpgx.'))))\n"
-    )
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, timeout=120)
-    return set(out.stdout.split())
-
-
-def _module_path(name: str) -> str:
-    return "src/maddpgx/__init__.py" if name == "maddpgx" else f"src/{name.replace('.', '/')}.py"
 
 
 @pytest.mark.parametrize("stage", sorted(STAGES))
@@ -35,8 +22,9 @@ def test_stage_deps_match_imports(stage):
     script = body["cmd"].split()[1]
     assert script in deps, f"{stage}: its script {script} is not in deps"
     listed = {d for d in deps if d.startswith("src/")}
-    imported = {_module_path(m) for m in _imported_modules(str(ROOT / script))}
-    assert listed == imported, f"{stage}: missing {sorted(imported - listed)}, extra {sorted(listed - imported)}"
+    imported = set(imported_module_files(ROOT / script))
+    hint = f"{stage} (run scripts/sync_stage_deps.py): missing {sorted(imported - listed)}"
+    assert listed == imported, f"{hint}, extra {sorted(listed - imported)}"
 
 
 def test_train_params_are_all_result_shaping_keys():

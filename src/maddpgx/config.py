@@ -41,6 +41,9 @@ class EnvParams(_Strict):
     max_cycles: PositiveInt = 25
     shaped_reward: bool = True
     continuous_actions: bool = False
+    # mpe2: step B mpe2 envs in a loop (the reference); vector: the same worlds as numpy arrays,
+    # bit-identical and much faster. The PettingZoo env from make_env is always mpe2's.
+    backend: Literal["mpe2", "vector"] = "mpe2"
 
 
 class TrainParams(_Strict):

@@ -114,7 +114,7 @@ class TagRawEnv(SimpleEnv, EzPickle):
 def make_env(render_mode: str | None = None, **env_params: Any) -> ParallelEnv:
     """A PettingZoo ParallelEnv from exactly the keys of params.yaml's ``env:`` section."""
     params = EnvParams.model_validate(env_params)
-    aec = _wrap_aec(TagRawEnv)(render_mode=render_mode, **params.model_dump())
+    aec = _wrap_aec(TagRawEnv)(render_mode=render_mode, **params.model_dump(exclude={"backend"}))
     return aec_to_parallel(aec)
 
 
@@ -166,6 +166,17 @@ class BatchedTagEnv:
             raw = env.unwrapped
             touches[b] = count_touches(raw.world, raw.scenario)
         return self._stack(per_env), rewards, touches
+
+    def positions(self) -> tuple[np.ndarray, np.ndarray]:
+        """Agents' ``[B, N, 2]`` and obstacles' ``[B, L, 2]`` positions (for drawing episodes)."""
+        worlds = [env.unwrapped.world for env in self.envs]
+        agents = np.array([[a.state.p_pos for a in w.agents] for w in worlds])
+        obstacles = np.array([[lm.state.p_pos for lm in w.landmarks] for w in worlds]).reshape(self.batch, -1, 2)
+        return agents, obstacles
+
+    def sizes(self) -> tuple[np.ndarray, float]:
+        world = self.envs[0].unwrapped.world
+        return np.array([a.size for a in world.agents]), float(world.landmarks[0].size) if world.landmarks else 0.0
 
     def rng_states(self) -> list[dict[str, object]]:
         """Each world's numpy Generator state (what a checkpoint needs: worlds are reset per episode)."""

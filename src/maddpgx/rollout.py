@@ -7,8 +7,9 @@ from dataclasses import dataclass
 import numpy as np
 import torch
 
+from maddpgx.backends import make_batched_env
 from maddpgx.config import Params
-from maddpgx.env import BatchedTagEnv, env_seeds
+from maddpgx.env import env_seeds
 from maddpgx.learner import EnvSpec, Learner
 
 
@@ -25,7 +26,7 @@ class Trajectory:
 
 def load_learner(params: Params, config: str, models: dict[str, object]) -> Learner:
     seeds = list(models["seeds"])  # type: ignore[call-overload]
-    env = BatchedTagEnv(params.env, len(seeds))
+    env = make_batched_env(params.env, len(seeds))
     spec = EnvSpec(env.agents, env.teams, env.obs_dims, env.act_dim, params.env.continuous_actions)
     learner = Learner(params.config(config), params.train, spec, seeds)
     learner.load_state_dict(models["agents"])  # type: ignore[arg-type]
@@ -37,11 +38,10 @@ def play_episode(params: Params, config: str, models: dict[str, object], seed_in
     """One greedy episode of every seed's final policies, from a fresh reset; returns seed ``seed_index``'s."""
     seeds = list(models["seeds"])  # type: ignore[call-overload]
     learner = load_learner(params, config, models)
-    env = BatchedTagEnv(params.env, len(seeds))
+    env = make_batched_env(params.env, len(seeds))
     # A reset seed no training episode used: the run's env seed, shifted.
     obs = env.reset([s + 1 for s in env_seeds(seeds)])
-    world = env.envs[seed_index].unwrapped.world
-    positions = [np.array([a.state.p_pos for a in world.agents])]
+    positions = [env.positions()[0][seed_index]]
     touches = 0
     for _ in range(params.env.max_cycles):
         tensors = [torch.from_numpy(o).unsqueeze(1) for o in obs]
@@ -49,13 +49,14 @@ def play_episode(params: Params, config: str, models: dict[str, object], seed_in
         act = actions.numpy() if params.env.continuous_actions else actions.argmax(-1).numpy()
         obs, _, step_touches = env.step(act)
         touches += int(step_touches[seed_index])
-        positions.append(np.array([a.state.p_pos for a in world.agents]))
+        positions.append(env.positions()[0][seed_index])
+    agent_sizes, obstacle_size = env.sizes()
     return Trajectory(
         agents=env.agents,
         teams=env.teams,
         positions=np.stack(positions),
-        obstacles=np.array([lm.state.p_pos for lm in world.landmarks]).reshape(-1, 2),
-        sizes=np.array([a.size for a in world.agents]),
-        obstacle_size=float(world.landmarks[0].size) if world.landmarks else 0.0,
+        obstacles=env.positions()[1][seed_index],
+        sizes=agent_sizes,
+        obstacle_size=obstacle_size,
         touches=touches,
     )

@@ -23,8 +23,9 @@ import torch
 from tqdm import tqdm
 
 from maddpgx import checkpoint
+from maddpgx.backends import make_batched_env
 from maddpgx.config import Params
-from maddpgx.env import BatchedTagEnv, env_seeds
+from maddpgx.env import env_seeds
 from maddpgx.errors import NumericsError
 from maddpgx.learner import EnvSpec, Learner
 from maddpgx.replay import ReplayBuffer
@@ -66,7 +67,7 @@ def train_config(
     seeds, dev = tp.seeds, tp.device
     if dev == "cuda" and not torch.cuda.is_available():
         raise RuntimeError("train.device is cuda but no CUDA device is available")
-    env = BatchedTagEnv(ep, len(seeds))
+    env = make_batched_env(ep, len(seeds))
     spec = EnvSpec(env.agents, env.teams, env.obs_dims, env.act_dim, ep.continuous_actions)
     learner = Learner(config, tp, spec, seeds)
     capacity = min(tp.buffer_size, tp.episodes * ep.max_cycles)

@@ -93,3 +93,12 @@ def test_both_backends_write_identical_logs():
         params = params.model_copy(update={"env": params.env.model_copy(update={"backend": backend})})
         ours[backend] = run(params, "pred_online_all")
     assert ours["mpe2"].equals(ours["vector"])
+
+
+def test_out_of_range_discrete_action_is_refused():
+    env = VectorTagEnv(EnvParams(), 2)
+    env.reset([0, 1])
+    with pytest.raises(ValueError, match=r"0\.\.4"):
+        env.step(np.array([[0, 1, 2, 5], [0, 0, 0, 0]]))
+    with pytest.raises(ValueError, match=r"0\.\.4"):
+        env.step(np.array([[0, 1, 2, -1], [0, 0, 0, 0]]))

@@ -12,8 +12,8 @@ resets equal mpe2's to the last bit. What that takes, in mpe2's order:
 * rewards term by term in mpe2's order (each ``+ 10`` a separate addition);
 * physics in float64, observations cast to float32 at the end.
 
-``np.where`` evaluates both branches: the boundary penalty's ``exp`` overflows far out of
-bounds, so those warnings are silenced; the branch taken never holds a NaN.
+``np.where`` evaluates both branches, so no branch may produce a NaN or an overflow: divisors
+are replaced by 1 where their branch is not taken and the boundary penalty's exponent is capped.
 """
 
 from __future__ import annotations
@@ -31,6 +31,8 @@ PREDATOR_SIZE, PREY_SIZE, OBSTACLE_SIZE = 0.075, 0.05, 0.2
 PREDATOR_ACCEL, PREY_ACCEL = 3.0, 4.0
 PREDATOR_MAX_SPEED, PREY_MAX_SPEED = 1.0, 1.3
 DT, DAMPING, CONTACT_FORCE, CONTACT_MARGIN = 0.1, 0.25, 1e2, 1e-3
+# Discrete action index -> u: no-op, -x, +x, -y, +y.
+_DISCRETE_MOVES = np.array([[0.0, 0.0], [-1.0, 0.0], [1.0, 0.0], [0.0, -1.0], [0.0, 1.0]])
 
 
 class VectorTagEnv:
@@ -55,6 +57,12 @@ class VectorTagEnv:
         # own vel, own pos, obstacles, other agents' positions, the prey's velocities (not one's own)
         self.obs_dims = [4 + 2 * self.n_obstacles + 2 * (n - 1) + 2 * (n_prey - int(p)) for p in self.is_prey]
         self.act_dim = 5
+        self._is_self = np.eye(n, n + self.n_obstacles, dtype=bool)
+        others = [[j for j in range(n) if j != i] for i in range(n)]
+        self._others = [np.array(o) for o in others]
+        self._other_prey = [np.array([j for j in o if self.is_prey[j]], dtype=np.int64) for o in others]
+        self._obs_index = self._observation_index()
+        self._dist_min = self.size[:n, None] + self.size[None, :]
         self.rngs = [seeding.np_random(None)[0] for _ in range(batch)]
         self.pos = np.zeros((batch, n, 2))
         self.vel = np.zeros((batch, n, 2))
@@ -74,8 +82,9 @@ class VectorTagEnv:
         force = self._action_force(np.asarray(actions))
         self._add_contact_forces(force)
         self._integrate(force)
-        contact = self._predator_prey_contacts()
-        rewards = self._rewards(contact)
+        _, dist = self._pair_geometry()
+        contact = self._predator_prey_contacts(dist)
+        rewards = self._rewards(dist, contact)
         return self._observations(), rewards, contact.sum(axis=(1, 2)).astype(np.int64)
 
     def positions(self) -> tuple[np.ndarray, np.ndarray]:
@@ -107,92 +116,108 @@ class VectorTagEnv:
             u[..., 0] += a[..., 2] - a[..., 1]
             u[..., 1] += a[..., 4] - a[..., 3]
         else:
-            u[..., 0] = np.where(actions == 1, -1.0, np.where(actions == 2, 1.0, 0.0))
-            u[..., 1] = np.where(actions == 3, -1.0, np.where(actions == 4, 1.0, 0.0))
-        u *= self.accel[None, :, None]
+            if actions.min() < 0 or actions.max() >= len(_DISCRETE_MOVES):  # mpe2 asserts the same
+                raise ValueError(f"discrete actions must be in 0..4, got {actions.min()}..{actions.max()}")
+            u = _DISCRETE_MOVES[actions]
+        u = u * self.accel[None, :, None]
         return u + 0.0  # mpe2 adds its (zero) action noise
 
-    def _add_contact_forces(self, force: np.ndarray) -> None:
+    def _pair_geometry(self) -> tuple[np.ndarray, np.ndarray]:
+        """``delta[b, j, e] = pos_j - entity_e`` ``[B, N, E, 2]`` and its norm ``[B, N, E]``."""
         entities = np.concatenate([self.pos, self.obstacles], axis=1)
-        n, total = self.n_agents, self.n_agents + self.n_obstacles
-        for a in range(min(n, total)):  # pairs of two obstacles move nothing
-            for b in range(a + 1, total):
-                delta = entities[:, a] - entities[:, b]
-                dist = np.sqrt(np.sum(np.square(delta), axis=-1))
-                dist_min = self.size[a] + self.size[b]
-                penetration = np.logaddexp(0, -(dist - dist_min) / CONTACT_MARGIN) * CONTACT_MARGIN
-                f = CONTACT_FORCE * delta / dist[:, None] * penetration[:, None]
-                force[:, a] = +f + force[:, a]
-                if b < n:
-                    force[:, b] = -f + force[:, b]
+        delta = self.pos[:, :, None, :] - entities[:, None, :, :]
+        return delta, np.sqrt(np.sum(np.square(delta), axis=-1))
+
+    def _add_contact_forces(self, force: np.ndarray) -> None:
+        """mpe2's pair loop, vectorised. For pair a < b mpe2 adds +f(p_a - p_b) to a and -f to b;
+        -f(d) equals f(-d) bit for bit, so body j receives f(p_j - p_e) from every other entity e,
+        and mpe2's loop order hands them to j in increasing e. Only that summation stays a loop."""
+        delta, dist = self._pair_geometry()
+        penetration = np.logaddexp(0, -(dist - self._dist_min) / CONTACT_MARGIN) * CONTACT_MARGIN
+        # A body's pair with itself has delta 0: dividing by 1 there gives a force of exactly +0.0,
+        # and adding +0.0 leaves the running sum unchanged (the sum is never -0.0).
+        f = CONTACT_FORCE * delta / np.where(self._is_self, 1.0, dist)[..., None] * penetration[..., None]
+        for e in range(f.shape[2]):
+            force += f[:, :, e]
 
     def _integrate(self, force: np.ndarray) -> None:
         self.pos += self.vel * DT
         self.vel = self.vel * (1 - DAMPING)
         self.vel += (force / 1.0) * DT
         speed = np.sqrt(np.square(self.vel[..., 0]) + np.square(self.vel[..., 1]))
-        over = speed > self.max_speed[None, :]
-        with np.errstate(invalid="ignore", divide="ignore"):
-            capped = self.vel / speed[..., None] * self.max_speed[None, :, None]
-        self.vel = np.where(over[..., None], capped, self.vel)
+        over = (speed > self.max_speed[None, :])[..., None]
+        capped = self.vel / np.where(over, speed[..., None], 1.0) * self.max_speed[None, :, None]
+        self.vel = np.where(over, capped, self.vel)
 
     # -- rewards, term by term in mpe2's order ----------------------------------------------
-    def _distance(self, i: int, j: int) -> np.ndarray:
-        return np.sqrt(np.sum(np.square(self.pos[:, i] - self.pos[:, j]), axis=-1))
-
-    def _predator_prey_contacts(self) -> np.ndarray:
+    def _predator_prey_contacts(self, dist: np.ndarray) -> np.ndarray:
         """``[B, predators, prey]``: mpe2's is_collision for every pair."""
-        out = np.zeros((self.batch, len(self.pred_idx), len(self.prey_idx)), dtype=bool)
-        for k, p in enumerate(self.pred_idx):
-            for m, q in enumerate(self.prey_idx):
-                out[:, k, m] = self._distance(p, q) < self.size[p] + self.size[q]
-        return out
+        d = dist[:, self.pred_idx][:, :, self.prey_idx]
+        return d < self.size[self.pred_idx][:, None] + self.size[self.prey_idx][None, :]
 
-    def _rewards(self, contact: np.ndarray) -> np.ndarray:
+    def _rewards(self, dist: np.ndarray, contact: np.ndarray) -> np.ndarray:
         shaped = self.params.shaped_reward
         rewards = np.zeros((self.batch, self.n_agents))
-        # Predators (one team reward, computed as mpe2 computes it for each).
+        pred_prey = dist[:, self.pred_idx][:, :, self.prey_idx]  # [B, P, Q]
+        bonus = 10.0 * contact  # exactly 10.0 or 0.0; each is its own addition below, as in mpe2
+        # Predators: one team reward (mpe2 computes the same for each predator).
         team = np.zeros(self.batch)
         if shaped:
-            for p in self.pred_idx:
-                nearest = np.min(np.stack([self._distance(q, p) for q in self.prey_idx]), axis=0)
-                team = team - 0.1 * nearest
+            nearest = 0.1 * pred_prey.min(axis=2)
+            for k in range(len(self.pred_idx)):
+                team = team - nearest[:, k]
         for m in range(len(self.prey_idx)):
             for k in range(len(self.pred_idx)):
-                team = team + np.where(contact[:, k, m], 10.0, 0.0)
+                team = team + bonus[:, k, m]
         rewards[:, self.pred_idx] = team[:, None]
         # Prey.
         for m, q in enumerate(self.prey_idx):
             rew = np.zeros(self.batch)
             if shaped:
-                for p in self.pred_idx:
-                    rew = rew + 0.1 * self._distance(q, p)
+                far = 0.1 * pred_prey[:, :, m]
+                for k in range(len(self.pred_idx)):
+                    rew = rew + far[:, k]
             for k in range(len(self.pred_idx)):
-                rew = rew - np.where(contact[:, k, m], 10.0, 0.0)
-            for dim in range(2):
-                rew = rew - _bound(np.abs(self.pos[:, q, dim]))
+                rew = rew - bonus[:, k, m]
+            penalty = _bound(np.abs(self.pos[:, q]))
+            rew = rew - penalty[:, 0]
+            rew = rew - penalty[:, 1]
             rewards[:, q] = rew
         return rewards
 
     # -- observations ------------------------------------------------------------------------
     def _observations(self) -> list[np.ndarray]:
-        out = []
-        for i in range(self.n_agents):
-            own = self.pos[:, i : i + 1]
-            others = [j for j in range(self.n_agents) if j != i]
-            parts = [
-                self.vel[:, i],
-                self.pos[:, i],
-                (self.obstacles - own).reshape(self.batch, -1),
-                (self.pos[:, others] - own).reshape(self.batch, -1),
-                self.vel[:, [j for j in others if self.is_prey[j]]].reshape(self.batch, -1),
-            ]
-            out.append(np.concatenate(parts, axis=1).astype(np.float32))
-        return out
+        """Each agent's observation gathered from one feature row per world (mpe2's layout)."""
+        rel_obstacles = self.obstacles[:, None] - self.pos[:, :, None]  # [B, N, L, 2]: entity - agent
+        rel_agents = self.pos[:, None] - self.pos[:, :, None]  # [B, N, N, 2]
+        features = np.concatenate(
+            [self.vel.reshape(self.batch, -1), self.pos.reshape(self.batch, -1),
+             rel_obstacles.reshape(self.batch, -1), rel_agents.reshape(self.batch, -1)], axis=1,
+        )  # fmt: skip
+        return [features[:, idx].astype(np.float32) for idx in self._obs_index]
+
+    def _observation_index(self) -> list[np.ndarray]:
+        """Per agent, the columns of the feature row that make its observation, in mpe2's order."""
+        n, n_obs = self.n_agents, self.n_obstacles
+        vel, pos = 0, 2 * n
+        rel_obs, rel_ag = 4 * n, 4 * n + 2 * n * n_obs
+
+        def xy(start: int) -> list[int]:
+            return [start, start + 1]
+
+        index = []
+        for i in range(n):
+            cols = xy(vel + 2 * i) + xy(pos + 2 * i)
+            cols += [c for k in range(n_obs) for c in xy(rel_obs + 2 * (i * n_obs + k))]
+            cols += [c for j in self._others[i] for c in xy(rel_ag + 2 * (i * n + j))]
+            cols += [c for j in self._other_prey[i] for c in xy(vel + 2 * j)]
+            index.append(np.array(cols))
+        return index
 
 
 def _bound(x: np.ndarray) -> np.ndarray:
-    """mpe2's boundary penalty: 0 below 0.9, then linear to 1, then min(exp(2x - 2), 10)."""
-    with np.errstate(over="ignore"):
-        far = np.minimum(np.exp(2 * x - 2), 10)
+    """mpe2's boundary penalty: 0 below 0.9, then linear to 1, then min(exp(2x - 2), 10).
+
+    The exponent is capped at 3 (exp(3) > 10) so that exp never overflows: same values, no warning."""
+    far = np.minimum(np.exp(np.minimum(2 * x - 2, 3.0)), 10)
     return np.where(x < 0.9, 0.0, np.where(x < 1.0, (x - 0.9) * 10, far))

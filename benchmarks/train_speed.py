@@ -4,7 +4,7 @@ Times, for each seed count and configuration, (a) the rollout of 100 episodes (a
 stepping, buffer writes, online approximator steps) and (b) the 25 update rounds those 2,500
 steps trigger at the paper's schedule, run on the buffer they filled. Prints one row each.
 
-    python benchmarks/train_speed.py --seeds 1 8 --configs normal pred_online
+    python benchmarks/train_speed.py --seeds 1 8 --configs normal pred pred_online [--backend mpe2]
 """
 
 from __future__ import annotations
@@ -55,10 +55,13 @@ def main() -> None:
     parser.add_argument("--configs", nargs="+", default=["normal", "pred_online"])
     parser.add_argument("--episodes", type=int, default=100)
     parser.add_argument("--params", default="params.yaml")
+    parser.add_argument("--backend", choices=["mpe2", "vector"], help="override env.backend")
     args = parser.parse_args()
     torch.set_num_threads(1)
     params = load_params(args.params)
-    print(f"# {platform.processor() or platform.machine()}, torch {torch.__version__}, 1 thread, backend mpe2")
+    if args.backend:
+        params = params.model_copy(update={"env": params.env.model_copy(update={"backend": args.backend})})
+    print(f"# {platform.machine()}, torch {torch.__version__}, 1 thread, backend {params.env.backend}")
     tp = params.train
     print(f"# batch {tp.batch_size}, update every {tp.update_every} steps, hidden {tp.hidden}")
     print(

@@ -5,7 +5,7 @@ DVC := $(abspath $(VENV))/bin/dvc
 JOBS ?= 1
 SMOKE_DIR ?= .smoke
 
-.PHONY: install test test-slow lint repro smoke clean
+.PHONY: install test test-slow lint repro smoke worker assemble clean
 
 $(VENV)/.installed: pyproject.toml
 	python3 -m venv $(VENV)
@@ -37,6 +37,14 @@ endif
 smoke: install
 	scripts/pipeline_copy.sh $(SMOKE_DIR) params.smoke.yaml
 	cd $(SMOKE_DIR) && PATH=$(abspath $(VENV))/bin:$$PATH $(MAKE) -f $(CURDIR)/Makefile repro VENV=$(abspath $(VENV)) JOBS=$(JOBS)
+
+# Several machines (README, "Running on several machines"): a worker trains CONFIGS and pushes them
+# with the run cache; the assembler restores every trained stage from the remote and runs the rest.
+worker: install
+	PATH=$(abspath $(VENV))/bin:$$PATH scripts/worker.sh $(CONFIGS)
+
+assemble: install
+	$(DVC) repro --pull
 
 clean:
 	rm -rf $(SMOKE_DIR)

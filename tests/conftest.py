@@ -1,10 +1,16 @@
 from __future__ import annotations
 
 import copy
+import os
+import subprocess
+import sys
+from collections.abc import Callable
+from pathlib import Path
 from typing import Any
 
 import pytest
 import torch
+from ruamel.yaml import YAML
 
 from maddpgx.config import Params, parse_params
 
@@ -48,3 +54,48 @@ def tiny_params(**train: Any) -> Params:
 @pytest.fixture
 def tiny() -> Params:
     return tiny_params()
+
+
+ROOT = Path(__file__).resolve().parents[1]
+BIN = Path(sys.executable).parent
+# The pipeline end-to-end tests' profile: all ten configurations, a few episodes each.
+TINY_PIPELINE_TRAIN = {
+    "episodes": 6, "seeds": [0, 1], "batch_size": 32, "warmup_steps": 64, "update_every": 10, "hidden": 16,
+}  # fmt: skip
+
+
+def sh(cmd: list[str], cwd: Path, timeout: int = 600) -> subprocess.CompletedProcess[str]:
+    """Run a command with the venv's dvc first on PATH; fail the test with its output if it fails."""
+    env = {**os.environ, "PATH": f"{BIN}{os.pathsep}{os.environ['PATH']}", "DVC_NO_ANALYTICS": "1"}
+    proc = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, timeout=timeout, env=env)
+    assert proc.returncode == 0, f"{' '.join(cmd)} failed:\n{proc.stdout}\n{proc.stderr}"
+    return proc
+
+
+def edit_params(path: Path, edit: Callable[[Any], None]) -> None:
+    yaml = YAML()
+    data = yaml.load(path.read_text())
+    edit(data)
+    with path.open("w") as f:
+        yaml.dump(data, f)
+
+
+def pipeline_copy(dest: Path, params_file: Path) -> Path:
+    sh(["bash", str(ROOT / "scripts/pipeline_copy.sh"), str(dest), str(params_file)], cwd=ROOT)
+    return dest
+
+
+@pytest.fixture(scope="session")
+def tiny_params_file(tmp_path_factory) -> Path:
+    path = tmp_path_factory.mktemp("params") / "params.tiny.yaml"
+    path.write_text((ROOT / "params.smoke.yaml").read_text())
+    edit_params(path, lambda d: d["train"].update(TINY_PIPELINE_TRAIN))
+    return path
+
+
+@pytest.fixture(scope="session")
+def single_machine(tiny_params_file, tmp_path_factory) -> tuple[Path, str]:
+    """The whole tiny pipeline run once on one machine: its repo and its metrics.json as first written."""
+    repo = pipeline_copy(tmp_path_factory.mktemp("single") / "repo", tiny_params_file)
+    sh(["dvc", "repro"], cwd=repo, timeout=900)
+    return repo, (repo / "reports/metrics.json").read_text()

@@ -3,51 +3,23 @@
 from __future__ import annotations
 
 import json
-import os
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
-from ruamel.yaml import YAML
 
 from maddpgx.logs import read_log
 from maddpgx.metrics import counts_per_seed, read_counts
 
-ROOT = Path(__file__).resolve().parents[1]
-BIN = Path(sys.executable).parent
-TINY_TRAIN = {"episodes": 6, "seeds": [0, 1], "batch_size": 32, "warmup_steps": 64, "update_every": 10, "hidden": 16}
-
-
-def _sh(cmd: list[str], cwd: Path, timeout: int = 600) -> subprocess.CompletedProcess[str]:
-    env = {**os.environ, "PATH": f"{BIN}{os.pathsep}{os.environ['PATH']}", "DVC_NO_ANALYTICS": "1"}
-    proc = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, timeout=timeout, env=env)
-    assert proc.returncode == 0, f"{' '.join(cmd)} failed:\n{proc.stdout}\n{proc.stderr}"
-    return proc
+from .conftest import edit_params, sh
 
 
 def _stages_run(output: str) -> set[str]:
     return {line.split("'")[1] for line in output.splitlines() if line.startswith("Running stage")}
 
 
-def _edit_params(path: Path, edit) -> None:
-    yaml = YAML()
-    data = yaml.load(path.read_text())
-    edit(data)
-    with path.open("w") as f:
-        yaml.dump(data, f)
-
-
 @pytest.fixture(scope="module")
-def pipeline(tmp_path_factory) -> Path:
-    base = tmp_path_factory.mktemp("pipeline")
-    params = base / "params.tiny.yaml"
-    params.write_text((ROOT / "params.smoke.yaml").read_text())
-    _edit_params(params, lambda d: d["train"].update(TINY_TRAIN))
-    repo = base / "repo"
-    _sh(["bash", str(ROOT / "scripts/pipeline_copy.sh"), str(repo), str(params)], cwd=ROOT)
-    _sh(["dvc", "repro"], cwd=repo, timeout=900)
-    return repo
+def pipeline(single_machine) -> Path:
+    return single_machine[0]
 
 
 def test_every_output_exists_and_is_well_formed(pipeline):
@@ -80,40 +52,40 @@ def test_metrics_equal_counts_recomputed_from_logs(pipeline):
 
 
 def test_second_repro_runs_nothing(pipeline):
-    out = _sh(["dvc", "repro"], cwd=pipeline).stdout
+    out = sh(["dvc", "repro"], cwd=pipeline).stdout
     assert "Running stage" not in out
-    assert _sh(["dvc", "status"], cwd=pipeline).stdout.strip() == "Data and pipelines are up to date."
+    assert sh(["dvc", "status"], cwd=pipeline).stdout.strip() == "Data and pipelines are up to date."
 
 
 def test_editing_one_config_reruns_only_it_and_downstream(pipeline):
-    _sh(["git", "add", "-A"], cwd=pipeline)
-    _sh(["git", "-c", "user.email=t@localhost", "-c", "user.name=t", "commit", "-qm", "first results"], cwd=pipeline)
+    sh(["git", "add", "-A"], cwd=pipeline)
+    sh(["git", "-c", "user.email=t@localhost", "-c", "user.name=t", "commit", "-qm", "first results"], cwd=pipeline)
 
     def edit(d):
         d["configs"]["pred_dropout_actor"]["predator"]["algo"] = "random"
 
-    _edit_params(pipeline / "params.yaml", edit)
+    edit_params(pipeline / "params.yaml", edit)
     downstream = {"counts", "tables", "claims", "plots", "report"}
-    dry = _stages_run(_sh(["dvc", "repro", "--dry"], cwd=pipeline).stdout)
+    dry = _stages_run(sh(["dvc", "repro", "--dry"], cwd=pipeline).stdout)
     # --dry cannot know that counts.csv will change, so it may leave out tables and claims.
     assert {s for s in dry if s.startswith("train@")} == {"train@pred_dropout_actor"}
     assert dry - {"train@pred_dropout_actor"} <= downstream and "counts" in dry
     counts_before = (pipeline / "reports/counts.csv").read_bytes()
-    ran = _stages_run(_sh(["dvc", "repro"], cwd=pipeline).stdout)
+    ran = _stages_run(sh(["dvc", "repro"], cwd=pipeline).stdout)
     counts_changed = (pipeline / "reports/counts.csv").read_bytes() != counts_before
     assert counts_changed, "the edit should change the counts, or the diff below checks nothing"
     assert ran == {"train@pred_dropout_actor"} | downstream
 
     # What CI writes into its job summary: the diffs against the committed results.
-    params_diff = _sh(["dvc", "params", "diff", "--md"], cwd=pipeline).stdout
+    params_diff = sh(["dvc", "params", "diff", "--md"], cwd=pipeline).stdout
     assert "configs.pred_dropout_actor.predator.algo" in params_diff
-    diff = _sh(["dvc", "metrics", "diff", "--md"], cwd=pipeline).stdout
+    diff = sh(["dvc", "metrics", "diff", "--md"], cwd=pipeline).stdout
     assert "reports/metrics.json" in diff
     changed = [line for line in diff.splitlines() if line.startswith("| reports/metrics.json")]
     assert changed and all("pred_dropout_actor." in line for line in changed)
 
 
 def test_dvc_plots_render(pipeline, tmp_path):
-    _sh(["dvc", "plots", "show", "-o", str(tmp_path / "plots")], cwd=pipeline)
+    sh(["dvc", "plots", "show", "-o", str(tmp_path / "plots")], cwd=pipeline)
     html = (tmp_path / "plots" / "index.html").read_text()
     assert "prey_reward" in html or "Prey reward" in html

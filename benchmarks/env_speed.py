@@ -1,6 +1,6 @@
 """Env steps per second (world steps: B worlds stepped once count B), mpe2 vs vector, same run.
 
-    python benchmarks/env_speed.py --batch 1 8 64
+python benchmarks/env_speed.py --batch 1 8 64
 """
 
 from __future__ import annotations

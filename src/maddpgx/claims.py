@@ -143,8 +143,13 @@ class Uncertainty:
     def text(self) -> str:
         if self.n == 0:
             return "—"
-        interval = "" if np.isnan(self.low) else f" [{self.low:+.0f}, {self.high:+.0f}]"
-        return f"{self.mean:+.0f}{interval}; P(better) = {self.p_improve:.2f}"
+        interval = "" if np.isnan(self.low) else f" [{_signed(self.low)}, {_signed(self.high)}]"
+        return f"{_signed(self.mean)}{interval}; P(better) = {self.p_improve:.2f}"
+
+
+def _signed(x: float) -> str:
+    """A whole number with its sign, never "-0"."""
+    return f"{round(x):+d}"
 
 
 def uncertainty(table: pd.DataFrame, c: Comparison, resamples: int, seed: int) -> Uncertainty:
@@ -241,7 +246,7 @@ def render_markdown(rows: list[dict[str, object]]) -> str:
         if claim.note:
             lines += [f"*{claim.note}*", ""]
         lines += [
-            "| table | paper states | rule on paper's numbers | rule on ours | ours |",
+            "| table | paper states | rule on paper's numbers (verdict) | rule on ours | verdict on ours |",
             "|---|---|---|---|---|",
         ]
         for r in mine:

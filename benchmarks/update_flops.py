@@ -1,0 +1,71 @@
+"""Update-round arithmetic throughput against a large-matmul peak measured in the same run.
+
+FLOPs are counted by torch.utils.flop_counter (matmuls, forward and backward) over one update
+round at the paper's batch of 1024; the peak is a 2048^3 single-thread matmul.
+
+    python benchmarks/update_flops.py --seeds 1 8 --configs normal pred
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import torch
+from torch.utils.flop_counter import FlopCounterMode
+
+from maddpgx.config import load_params
+from maddpgx.learner import EnvSpec, Learner
+from maddpgx.replay import ReplayBuffer
+
+
+def matmul_peak(n: int = 2048, repeats: int = 5) -> float:
+    a, b = torch.randn(n, n), torch.randn(n, n)
+    a @ b
+    best = min(_time(lambda: a @ b) for _ in range(repeats))
+    return 2 * n**3 / best / 1e9
+
+
+def _time(fn) -> float:
+    t0 = time.perf_counter()
+    fn()
+    return time.perf_counter() - t0
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--seeds", type=int, nargs="+", default=[1, 8])
+    parser.add_argument("--configs", nargs="+", default=["normal", "pred"])
+    parser.add_argument("--rounds", type=int, default=10)
+    args = parser.parse_args()
+    torch.set_num_threads(1)
+    params = load_params()
+    peak = matmul_peak()
+    print(f"# large-matmul peak (2048^3, 1 thread): {peak:.1f} GFLOP/s")
+    print("| config | seeds | GFLOP / round | s / round | GFLOP/s | % of peak |")
+    print("|---|---|---|---|---|---|")
+    for config in args.configs:
+        for n in args.seeds:
+            tp = params.train.model_copy(update={"seeds": list(range(n))})
+            spec = EnvSpec(["adversary_0", "adversary_1", "adversary_2", "agent_0"],
+                           ["predator"] * 3 + ["prey"], [16, 16, 16, 14], 5, False)  # fmt: skip
+            learner = Learner(params.config(config), tp, spec, tp.seeds)
+            buffer = ReplayBuffer(n, 4096, spec.obs_dims, spec.act_dim, "cpu")
+            g = torch.Generator().manual_seed(0)
+            for i in range(4):
+                buffer.obs[i].normal_(generator=g)
+                buffer.next_obs[i].normal_(generator=g)
+                buffer.actions[i][..., 0] = 1.0
+            buffer.rewards.normal_(generator=g)
+            buffer.size = 4096
+            learner.update(buffer)  # warm-up
+            with FlopCounterMode(display=False) as counter:
+                learner.update(buffer)
+            flops = counter.get_total_flops() / 1e9
+            seconds = min(_time(lambda lrn=learner, buf=buffer: lrn.update(buf)) for _ in range(args.rounds))
+            print(f"| {config} | {n} | {flops:.2f} | {seconds:.3f} | {flops / seconds:.1f} "
+                  f"| {100 * flops / seconds / peak:.0f} % |", flush=True)  # fmt: skip
+
+
+if __name__ == "__main__":
+    main()

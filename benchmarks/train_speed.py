@@ -1,8 +1,9 @@
 """Wall time per 100 episodes at the paper's schedule (batch 1024, an update round every 100 steps).
 
-Times, for each seed count and configuration, (a) the rollout of 100 episodes (acting, env
-stepping, buffer writes, online approximator steps) and (b) the 25 update rounds those 2,500
-steps trigger at the paper's schedule, run on the buffer they filled. Prints one row each.
+Times, for each seed count and configuration, (a) the rollout of 100 episodes through the real
+training loop (acting, env stepping, buffer writes, online approximator steps, numerics checks)
+and (b) the 25 update rounds those 2,500 steps trigger at the paper's schedule, run on the
+buffer they filled. Prints one row each.
 
     python benchmarks/train_speed.py --seeds 1 8 --configs normal pred pred_online [--backend mpe2]
 """
@@ -15,37 +16,23 @@ import time
 
 import torch
 
-from maddpgx.backends import make_batched_env
 from maddpgx.config import load_params
-from maddpgx.env import env_seeds
-from maddpgx.learner import EnvSpec, Learner
-from maddpgx.replay import ReplayBuffer
+from maddpgx.train import train_config
 
 
 def measure(params, config: str, n_seeds: int, episodes: int) -> tuple[float, float, int]:
-    tp = params.train.model_copy(update={"seeds": list(range(n_seeds))})
-    env = make_batched_env(params.env, n_seeds)
-    spec = EnvSpec(env.agents, env.teams, env.obs_dims, env.act_dim, params.env.continuous_actions)
-    learner = Learner(params.config(config), tp, spec, tp.seeds)
-    steps = episodes * params.env.max_cycles
-    buffer = ReplayBuffer(n_seeds, steps, spec.obs_dims, spec.act_dim, "cpu")
+    """(a) The real training loop with learning held off (warm-up beyond the run): the rollout.
+    (b) The update rounds those steps would trigger at the schedule, on the buffer they filled."""
+    tp = params.train
+    rollout_only = tp.model_copy(update={"seeds": list(range(n_seeds)), "episodes": episodes,
+                                         "warmup_steps": 10**9, "checkpoint_every": 0})  # fmt: skip
     t0 = time.perf_counter()
-    obs = [torch.from_numpy(o) for o in env.reset(env_seeds(tp.seeds))]
-    for ep in range(episodes):
-        if ep:
-            obs = [torch.from_numpy(o) for o in env.reset()]
-        for _ in range(params.env.max_cycles):
-            actions, _ = learner.act(obs)
-            nxt, rew, _ = env.step(torch.stack(actions, 1).argmax(-1).numpy())
-            nxt = [torch.from_numpy(o) for o in nxt]
-            buffer.add(obs, actions, torch.from_numpy(rew).float(), nxt)
-            learner.observe(obs, actions)
-            obs = nxt
+    result = train_config(params.model_copy(update={"train": rollout_only}), config, progress=False)
     rollout = time.perf_counter() - t0
-    rounds = steps // tp.update_every
+    rounds = episodes * params.env.max_cycles // tp.update_every
     t0 = time.perf_counter()
     for _ in range(rounds):
-        learner.update(buffer)
+        result.learner.update(result.buffer)
     return rollout, time.perf_counter() - t0, rounds
 
 

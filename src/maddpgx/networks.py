@@ -56,10 +56,13 @@ class StackedMLP(nn.Module):
             self.biases.append(nn.Parameter(b))
         self.dropout_p = dropout_p
         self.hidden = hidden
+        # Indexing a ParameterList costs more than a small baddbmm: keep the pairs in a tuple.
+        # It holds the same Parameter objects, which load_state_dict and .to() update in place.
+        self._layers = tuple(zip(self.weights, self.biases, strict=True))
 
     def forward(self, x: torch.Tensor, dropout_rng: CounterRNG | None = None) -> torch.Tensor:
-        last = len(self.weights) - 1
-        for i, (w, b) in enumerate(zip(self.weights, self.biases, strict=True)):
+        last = len(self._layers) - 1
+        for i, (w, b) in enumerate(self._layers):
             x = torch.baddbmm(b, x, w)
             if i < last:
                 x = torch.relu(x)

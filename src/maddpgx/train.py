@@ -38,6 +38,7 @@ class TrainResult:
     log: pd.DataFrame
     models: dict[str, object]  # state_dicts per agent, tensors stacked over seeds
     learner: Learner
+    buffer: ReplayBuffer
 
 
 def _to_tensors(obs: list[np.ndarray], device: str) -> list[torch.Tensor]:
@@ -94,9 +95,9 @@ def train_config(
         entropy[:start] = state["entropy"].numpy()
 
     def check(values: torch.Tensor | np.ndarray, agent: str, quantity: str, episode: int) -> None:
-        finite = torch.isfinite(torch.as_tensor(values)).reshape(len(seeds), -1).all(1)
-        if not bool(finite.all()):
-            seed = seeds[int((~finite).nonzero()[0])]
+        finite = np.isfinite(values) if isinstance(values, np.ndarray) else torch.isfinite(values).cpu().numpy()
+        if not finite.all():  # the fast path is one reduction; find the seed only on failure
+            seed = seeds[int(np.flatnonzero(~finite.reshape(len(seeds), -1).all(1))[0])]
             raise NumericsError(
                 f"{name}: non-finite {quantity} for seed {seed}, agent {agent}, episode {episode}; "
                 "the last good checkpoint is kept"
@@ -148,7 +149,7 @@ def train_config(
             bar.set_postfix(prey=f"{recent[..., prey].sum(-1).mean():.1f}",
                             pred=f"{recent[..., pred].sum(-1).mean():.1f}")  # fmt: skip
     bar.close()
-    return TrainResult(_as_frame(rewards, touches, entropy, seeds, spec), learner.state_dict(), learner)
+    return TrainResult(_as_frame(rewards, touches, entropy, seeds, spec), learner.state_dict(), learner, buffer)
 
 
 def _as_frame(

@@ -128,14 +128,22 @@ class Agent:
         return F.one_hot(index, self.spec.act_dim).float(), entropy
 
     @torch.no_grad()
-    def greedy(self, obs: Sequence[torch.Tensor]) -> torch.Tensor:
-        """The trained policy without exploration (random agents stay random)."""
-        if not self.learns:
+    def _deterministic(self, actor: StackedMLP | None, obs: Sequence[torch.Tensor]) -> torch.Tensor:
+        """One-hot argmax (discrete) or the noiseless action (continuous); random agents stay random."""
+        if actor is None:
             return self.random_action(obs[0].shape[1:2])
-        out = self.actor(self.actor_input(obs))
+        out = actor(self.actor_input(obs))
         if self.continuous:
             return (torch.tanh(out) + 1.0) * 0.5
         return F.one_hot(out.argmax(-1), self.spec.act_dim).float()
+
+    def greedy(self, obs: Sequence[torch.Tensor]) -> torch.Tensor:
+        """The trained policy without exploration."""
+        return self._deterministic(getattr(self, "actor", None), obs)
+
+    def target_action(self, next_obs: Sequence[torch.Tensor]) -> torch.Tensor:
+        """mu'_i(o'_i, m'_i), the target actor's action."""
+        return self._deterministic(getattr(self, "target_actor", None), next_obs)
 
     def load_state_dict(self, state: dict[str, object]) -> None:
         if not self.learns:
@@ -144,16 +152,6 @@ class Agent:
             getattr(self, net).load_state_dict(state[net])
         if self.approximator is not None:
             self.approximator.load_state_dict(state["approximator"])
-
-    @torch.no_grad()
-    def target_action(self, next_obs: Sequence[torch.Tensor]) -> torch.Tensor:
-        """mu'_i(o'_i, m'_i): one-hot argmax (discrete) or the deterministic action (continuous)."""
-        if not self.learns:
-            return self.random_action(next_obs[0].shape[1:2])
-        out = self.target_actor(self.actor_input(next_obs))
-        if self.continuous:
-            return (torch.tanh(out) + 1.0) * 0.5
-        return F.one_hot(out.argmax(-1), self.spec.act_dim).float()
 
     def policy_action(self, obs: Sequence[torch.Tensor]) -> tuple[torch.Tensor, torch.Tensor]:
         """Differentiable action for the actor loss, and the pre-activation output (logits)."""

@@ -14,13 +14,11 @@ from collections.abc import Sequence
 import torch
 from torch import nn
 
-from maddpgx.rng import CounterRNG
+from maddpgx.rng import CounterRNG, derive_seed
 
 
 def init_generators(run_seeds: Sequence[int], stream_extra: int) -> list[torch.Generator]:
     """One torch Generator per run seed for initialising one network."""
-    from maddpgx.rng import derive_seed
-
     gens = []
     for s in run_seeds:
         g = torch.Generator()

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 import torch
 
-from maddpgx.backends import make_batched_env
+from maddpgx.backends import BatchedEnv, make_batched_env
 from maddpgx.config import Params
 from maddpgx.env import env_seeds
 from maddpgx.learner import EnvSpec, Learner
@@ -24,9 +24,9 @@ class Trajectory:
     touches: int
 
 
-def load_learner(params: Params, config: str, models: dict[str, object]) -> Learner:
+def load_learner(params: Params, config: str, models: dict[str, object], env: BatchedEnv) -> Learner:
+    """The final policies of ``models`` (as saved by the train stage), for the worlds of ``env``."""
     seeds = list(models["seeds"])  # type: ignore[call-overload]
-    env = make_batched_env(params.env, len(seeds))
     spec = EnvSpec(env.agents, env.teams, env.obs_dims, env.act_dim, params.env.continuous_actions)
     learner = Learner(params.config(config), params.train, spec, seeds)
     learner.load_state_dict(models["agents"])  # type: ignore[arg-type]
@@ -37,8 +37,8 @@ def load_learner(params: Params, config: str, models: dict[str, object]) -> Lear
 def play_episode(params: Params, config: str, models: dict[str, object], seed_index: int = 0) -> Trajectory:
     """One greedy episode of every seed's final policies, from a fresh reset; returns seed ``seed_index``'s."""
     seeds = list(models["seeds"])  # type: ignore[call-overload]
-    learner = load_learner(params, config, models)
     env = make_batched_env(params.env, len(seeds))
+    learner = load_learner(params, config, models, env)
     # A reset seed no training episode used: the run's env seed, shifted.
     obs = env.reset([s + 1 for s in env_seeds(seeds)])
     positions = [env.positions()[0][seed_index]]

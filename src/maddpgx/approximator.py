@@ -38,6 +38,7 @@ class OpponentApproximator:
         lr: float,
         continuous: bool,
         generators: Sequence[torch.Generator],
+        device: str = "cpu",
     ) -> None:
         self.owner = owner
         self.tracked = tracked

@@ -81,6 +81,7 @@ class Agent:
                 train.lr,
                 spec.continuous,
                 gens(2),
+                dev,
             )
         m_dim = self.approximator.out_dim if self.approximator else 0
         p_actor = side.dropout_p if side.dropout in ("actor", "both") else 0.0

@@ -45,7 +45,7 @@ class OpponentApproximator:
         self.params = params
         self.continuous = continuous
         self.act_dim = act_dim
-        self.nets = [StackedMLP(generators, self._in_dim(j, obs_dims), hidden, act_dim) for j in tracked]
+        self.nets = [StackedMLP(generators, self._in_dim(j, obs_dims), hidden, act_dim).to(device) for j in tracked]
         self.optimizer = torch.optim.Adam([p for n in self.nets for p in n.parameters()], lr=lr)
 
     @property

@@ -110,11 +110,22 @@ def test_checkpoint_every_does_not_invalidate(tmp_path):
 def test_corrupt_checkpoint_starts_fresh(tmp_path, damage):
     path = _checkpoint_after(tiny_params(checkpoint_every=3), tmp_path)
     data = path.read_bytes()
-    path.write_bytes({"truncate": data[: len(data) // 2], "garbage": os.urandom(4096), "empty": b""}[damage])
+    garbage = np.random.default_rng(7).bytes(4096)
+    path.write_bytes({"truncate": data[: len(data) // 2], "garbage": garbage, "empty": b""}[damage])
     messages: list[str] = []
     log = train_config(tiny_params(checkpoint_every=3), "pred", checkpoint_dir=tmp_path, notify=messages.append).log
     assert len(messages) == 1 and "not a usable checkpoint" in messages[0] and "starting fresh" in messages[0]
     assert log.equals(train_config(tiny_params(), "pred").log)
+
+
+def test_no_garbage_file_crashes_the_loader(tmp_path):
+    """Random bytes make torch.load raise all sorts of errors (IndexError, KeyError, ...): none escapes."""
+    path, rng = tmp_path / "state.pt", np.random.default_rng(0)
+    messages: list[str] = []
+    for size in (1, 7, 64, 4096) * 100:
+        path.write_bytes(rng.bytes(size))
+        assert checkpoint.load(path, "x", notify=messages.append) is None
+    assert len(messages) == 400 and all("not a usable checkpoint" in m for m in messages)
 
 
 class _Payload:

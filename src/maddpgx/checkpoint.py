@@ -11,8 +11,8 @@ from __future__ import annotations
 
 import hashlib
 import json
-import pickle
 import sys
+import warnings
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -50,9 +50,12 @@ def load(path: Path, fingerprint: str, notify: Callable[[str], None] = _stderr) 
     if not path.is_file():
         return None
     try:
-        state = torch.load(path, weights_only=True)
-    except (pickle.UnpicklingError, RuntimeError, EOFError, ValueError, OSError) as exc:
-        reason = str(exc).splitlines()[0][:200] if str(exc) else type(exc).__name__
+        with warnings.catch_warnings():  # torch warns about the odd pickle protocols of garbage bytes
+            warnings.simplefilter("ignore", UserWarning)
+            state = torch.load(path, weights_only=True)
+    except Exception as exc:  # the file is data: whatever fails to decode it (IndexError, KeyError, ...)
+        first_line = str(exc).splitlines()[0][:200] if str(exc) else ""
+        reason = f"{type(exc).__name__}: {first_line}" if first_line else type(exc).__name__
         notify(f"warning: {path}: not a usable checkpoint ({reason}); starting fresh")
         return None
     if not isinstance(state, dict) or state.get("fingerprint") != fingerprint:

@@ -85,23 +85,27 @@ class CounterRNG:
         bits = _mix32(idx[None, :] ^ base[:, None])
         return bits.reshape(len(self.keys), *shape)
 
-    def uniform(self, *shape: int) -> torch.Tensor:
+    def _uniform(self, shape: Sequence[int]) -> np.ndarray:
         """float32 in the open interval (0, 1): 24 random bits, offset by half a step."""
-        u = ((self._bits(shape) >> np.uint32(8)).astype(np.float32) + np.float32(0.5)) * np.float32(2.0**-24)
-        return torch.from_numpy(u).to(self.device)
+        return ((self._bits(shape) >> np.uint32(8)).astype(np.float32) + np.float32(0.5)) * np.float32(2.0**-24)
+
+    def _tensor(self, values: np.ndarray) -> torch.Tensor:
+        return torch.from_numpy(values).to(self.device)
+
+    # The transforms run in numpy too: on tensors this small, each torch op costs more than the
+    # arithmetic, and the numbers are then the same on every device.
+    def uniform(self, *shape: int) -> torch.Tensor:
+        return self._tensor(self._uniform(shape))
 
     def gumbel(self, *shape: int) -> torch.Tensor:
-        return -torch.log(-torch.log(self.uniform(*shape)))
+        return self._tensor(-np.log(-np.log(self._uniform(shape))))
 
     def normal(self, *shape: int) -> torch.Tensor:
         # Box-Muller on two independent draws.
-        u1, u2 = self.uniform(*shape), self.uniform(*shape)
-        return torch.sqrt(-2.0 * torch.log(u1)) * torch.cos(2.0 * torch.pi * u2)
+        u1, u2 = self._uniform(shape), self._uniform(shape)
+        return self._tensor(np.sqrt(np.float32(-2.0) * np.log(u1)) * np.cos(np.float32(2.0 * np.pi) * u2))
 
-    def integers(self, high: torch.Tensor | int, *shape: int) -> torch.Tensor:
-        """Integers in [0, high) per seed (high: an int or a [S] tensor), int64."""
-        u = self.uniform(*shape).to(torch.float64)
-        high_t = torch.as_tensor(high, dtype=torch.float64, device=u.device)
-        if high_t.ndim == 1:
-            high_t = high_t.view(-1, *([1] * len(shape)))
-        return torch.minimum((u * high_t).long(), high_t.long() - 1)
+    def integers(self, high: int, *shape: int) -> torch.Tensor:
+        """Integers in [0, high) for every seed, int64."""
+        u = self._uniform(shape).astype(np.float64)
+        return self._tensor(np.minimum((u * high).astype(np.int64), high - 1))

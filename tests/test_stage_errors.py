@@ -124,3 +124,15 @@ def test_plots_with_a_missing_model(workdir):
 
 def test_report_without_upstream(workdir):
     _assert_user_error(_stage("report", workdir), "reports/tables/table1.md", "missing")
+
+
+def test_broken_paper_tables(workdir):
+    assert _stage("counts", workdir).returncode == 0
+    raw = yaml.safe_load((workdir / "params.yaml").read_text())
+    raw["report"]["paper_tables"] = "paper.csv"
+    (workdir / "params.yaml").write_text(yaml.safe_dump(raw))
+    (workdir / "paper.csv").write_bytes(b"\xff\xfe\x00garbage")
+    _assert_user_error(_stage("tables", workdir), "paper.csv")
+    (workdir / "paper.csv").unlink()
+    _assert_user_error(_stage("claims", workdir), "paper.csv", "not found")
+    assert not (workdir / "reports/tables").exists() and not (workdir / "reports/claims.md").exists()

@@ -62,17 +62,23 @@ def metrics_json(tidy: pd.DataFrame) -> dict[str, dict[str, dict[str, float]]]:
 COUNTS_COLUMNS = ["config", "seed", "metric", "value"]
 
 
-def read_counts(path: str | Path) -> pd.DataFrame:
-    """reports/counts.csv, checked (the tables, claims and plots stages read it)."""
+def read_checked_csv(path: str | Path, columns: list[str], what: str) -> pd.DataFrame:
+    """A CSV with exactly ``columns`` and at least one row, or a LogError naming the file."""
     path = Path(path)
     if not path.is_file():
-        raise LogError(f"{path}: counts file not found (run the counts stage first)")
+        raise LogError(f"{path}: {what} not found")
     try:
         df = pd.read_csv(path)
     except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
         raise LogError(f"{path}: not a readable CSV ({exc})") from None
-    if list(df.columns) != COUNTS_COLUMNS or df.empty:
-        raise LogError(f"{path}: expected non-empty columns {COUNTS_COLUMNS}, found {list(df.columns)}")
+    if list(df.columns) != columns or df.empty:
+        raise LogError(f"{path}: expected non-empty columns {columns}, found {list(df.columns)}")
+    return df
+
+
+def read_counts(path: str | Path) -> pd.DataFrame:
+    """reports/counts.csv, checked (the tables, claims and plots stages read it)."""
+    df = read_checked_csv(path, COUNTS_COLUMNS, "counts file (run the counts stage first)")
     bad = set(df.metric) - set(METRICS)
     if bad:
         raise LogError(f"{path}: unknown metrics {sorted(bad)}")

@@ -14,6 +14,7 @@ import pandas as pd
 
 from maddpgx.config import TableSpec
 from maddpgx.errors import LogError
+from maddpgx.metrics import read_checked_csv
 
 CAPTIONS = {
     "prey_above_zero": "Episodes (of each run) in which the prey's reward was above zero.",
@@ -24,13 +25,7 @@ PAPER_COLUMNS = ["table", "metric", "row", "column", "value"]
 
 def read_paper_tables(path: str | Path) -> pd.DataFrame:
     """The transcribed paper tables (data/paper/tables.csv), checked."""
-    path = Path(path)
-    if not path.is_file():
-        raise LogError(f"{path}: the paper's tables file is missing")
-    df = pd.read_csv(path)
-    if list(df.columns) != PAPER_COLUMNS:
-        raise LogError(f"{path}: expected columns {PAPER_COLUMNS}, found {list(df.columns)}")
-    return df
+    return read_checked_csv(path, PAPER_COLUMNS, "the paper's tables file")
 
 
 def paper_table(paper: pd.DataFrame, spec: TableSpec) -> pd.DataFrame:

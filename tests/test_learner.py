@@ -87,7 +87,11 @@ def test_target_uses_target_networks_under_no_grad():
         for p in agent.target_critic.parameters():
             p.add_(1.0)
     assert not torch.equal(learner.critic_target(agent, batch), y2)
-    # y = r_i + gamma * Q' exactly, with no done-mask.
+    # y = r_i + gamma * Q'_i(x', mu'_1(o'_1), ..., mu'_N(o'_N)) exactly, with no done-mask.
+    with torch.no_grad():
+        next_actions = [a.target_action(batch.next_obs) for a in learner.agents]
+        q_next = agent.target_critic(torch.cat([*batch.next_obs, *next_actions], dim=-1)).squeeze(-1)
+    assert torch.equal(learner.critic_target(agent, batch), batch.rewards[..., 0] + 0.95 * q_next)
     learner.critic_step(agent, batch)
     assert all(p.grad is None for p in agent.target_critic.parameters())
 

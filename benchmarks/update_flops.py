@@ -14,6 +14,7 @@ import time
 import torch
 from torch.utils.flop_counter import FlopCounterMode
 
+from maddpgx.backends import make_batched_env
 from maddpgx.config import load_params
 from maddpgx.learner import EnvSpec, Learner
 from maddpgx.replay import ReplayBuffer
@@ -47,12 +48,12 @@ def main() -> None:
     for config in args.configs:
         for n in args.seeds:
             tp = params.train.model_copy(update={"seeds": list(range(n))})
-            spec = EnvSpec(["adversary_0", "adversary_1", "adversary_2", "agent_0"],
-                           ["predator"] * 3 + ["prey"], [16, 16, 16, 14], 5, False)  # fmt: skip
+            env = make_batched_env(params.env, n)
+            spec = EnvSpec(env.agents, env.teams, env.obs_dims, env.act_dim, params.env.continuous_actions)
             learner = Learner(params.config(config), tp, spec, tp.seeds)
             buffer = ReplayBuffer(n, 4096, spec.obs_dims, spec.act_dim, "cpu")
             g = torch.Generator().manual_seed(0)
-            for i in range(4):
+            for i in range(len(spec.agents)):
                 buffer.obs[i].normal_(generator=g)
                 buffer.next_obs[i].normal_(generator=g)
                 buffer.actions[i][..., 0] = 1.0

@@ -72,6 +72,12 @@ def sh(cmd: list[str], cwd: Path, timeout: int = 600) -> subprocess.CompletedPro
     return proc
 
 
+def run_stage(stage: str, cwd: Path, *args: str, timeout: int = 300) -> subprocess.CompletedProcess[str]:
+    """Run ``stages/<stage>.py`` as DVC would (its own process, in ``cwd``); never raises on failure."""
+    cmd = [sys.executable, str(ROOT / "stages" / f"{stage}.py"), *args]
+    return subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, timeout=timeout)
+
+
 def edit_params(path: Path, edit: Callable[[Any], None]) -> None:
     yaml = YAML()
     data = yaml.load(path.read_text())

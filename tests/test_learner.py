@@ -48,22 +48,22 @@ def _snapshot(learner: Learner) -> dict[str, torch.Tensor]:
     return out
 
 
+def _moved_by(step, learner: Learner) -> set[str]:
+    """The "<agent>.<network>" names whose parameters ``step()`` changed."""
+    before = _snapshot(learner)
+    step()
+    after = _snapshot(learner)
+    return {k.rsplit(".", 2)[0] for k in before if not torch.equal(before[k], after[k])}
+
+
 def test_actor_step_moves_only_its_own_actor():
     learner, _, batch = _setup()
-    before = _snapshot(learner)
-    learner.actor_step(learner.agents[1], batch)
-    after = _snapshot(learner)
-    changed = {k.rsplit(".", 2)[0] for k in before if not torch.equal(before[k], after[k])}
-    assert changed == {"adversary_1.actor"}
+    assert _moved_by(lambda: learner.actor_step(learner.agents[1], batch), learner) == {"adversary_1.actor"}
 
 
 def test_critic_step_moves_only_its_own_critic():
     learner, _, batch = _setup()
-    before = _snapshot(learner)
-    learner.critic_step(learner.agents[3], batch)
-    after = _snapshot(learner)
-    changed = {k.rsplit(".", 2)[0] for k in before if not torch.equal(before[k], after[k])}
-    assert changed == {"agent_0.critic"}
+    assert _moved_by(lambda: learner.critic_step(learner.agents[3], batch), learner) == {"agent_0.critic"}
 
 
 def test_target_uses_target_networks_under_no_grad():

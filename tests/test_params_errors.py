@@ -4,13 +4,14 @@ from __future__ import annotations
 
 import copy
 import importlib.util
-import subprocess
 import sys
 from pathlib import Path
 from typing import Any
 
 import pytest
 import yaml
+
+from .conftest import run_stage
 
 ROOT = Path(__file__).resolve().parents[1]
 BASE = yaml.safe_load((ROOT / "params.yaml").read_text())
@@ -99,13 +100,7 @@ def test_bad_params(tmp_path, monkeypatch, capsys, edit, words):
 
 def test_yaml_syntax_error_names_file_and_line(tmp_path):
     (tmp_path / "params.yaml").write_text("env:\n  num_prey: 1\ntrain: {episodes: [1, 2}\n")
-    proc = subprocess.run(
-        [sys.executable, str(ROOT / "stages/train.py"), "--config", "pred"],
-        cwd=tmp_path,
-        capture_output=True,
-        text=True,
-        timeout=120,
-    )
+    proc = run_stage("train", tmp_path, "--config", "pred", timeout=120)
     assert proc.returncode == 2 and "Traceback" not in proc.stderr
     assert proc.stderr.startswith("error: params.yaml: line 3") and "YAML syntax error" in proc.stderr
     assert not (tmp_path / "data").exists()
@@ -116,12 +111,6 @@ def test_every_stage_validates_params_first(tmp_path, stage):
     raw = copy.deepcopy(BASE)
     raw["train"]["gamma"] = 2
     (tmp_path / "params.yaml").write_text(yaml.safe_dump(raw))
-    proc = subprocess.run(
-        [sys.executable, str(ROOT / "stages" / f"{stage}.py")],
-        cwd=tmp_path,
-        capture_output=True,
-        text=True,
-        timeout=120,
-    )
+    proc = run_stage(stage, tmp_path, timeout=120)
     assert proc.returncode == 2 and "train.gamma" in proc.stderr and "Traceback" not in proc.stderr
     assert list(tmp_path.iterdir()) == [tmp_path / "params.yaml"]

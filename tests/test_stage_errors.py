@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import subprocess
-import sys
 from pathlib import Path
 
 import pandas as pd
@@ -15,7 +14,7 @@ import yaml
 from maddpgx.logs import SCHEMA, write_log
 from maddpgx.metrics import tidy_counts
 
-from .conftest import tiny_raw
+from .conftest import run_stage, tiny_raw
 
 ROOT = Path(__file__).resolve().parents[1]
 AGENTS = [("adversary_0", "predator"), ("adversary_1", "predator"), ("adversary_2", "predator"), ("agent_0", "prey")]
@@ -44,9 +43,7 @@ def workdir(tmp_path) -> Path:
 
 
 def _stage(name: str, cwd: Path) -> subprocess.CompletedProcess[str]:
-    return subprocess.run(
-        [sys.executable, str(ROOT / "stages" / f"{name}.py")], cwd=cwd, capture_output=True, text=True, timeout=120
-    )
+    return run_stage(name, cwd, timeout=120)
 
 
 def _assert_user_error(proc: subprocess.CompletedProcess[str], *needles: str) -> None:

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import subprocess
-import sys
 from pathlib import Path
 
 import pandas as pd
@@ -14,7 +12,7 @@ import yaml
 from maddpgx.logs import read_log, write_log
 from maddpgx.train import run
 
-from .conftest import tiny_params, tiny_raw
+from .conftest import run_stage, tiny_params, tiny_raw
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -66,13 +64,7 @@ def test_continuous_actions_run():
 
 def test_stage_script_writes_log_and_models(tmp_path):
     (tmp_path / "params.yaml").write_text(yaml.safe_dump(tiny_raw(episodes=4)))
-    proc = subprocess.run(
-        [sys.executable, str(ROOT / "stages" / "train.py"), "--config", "pred"],
-        cwd=tmp_path,
-        capture_output=True,
-        text=True,
-        timeout=300,
-    )
+    proc = run_stage("train", tmp_path, "--config", "pred")
     assert proc.returncode == 0, proc.stderr
     log = read_log(tmp_path / "data/runs/pred.parquet")
     assert len(log) == 2 * 4 * 4
@@ -86,13 +78,7 @@ def test_stage_script_writes_log_and_models(tmp_path):
 
 def test_stage_script_unknown_config(tmp_path):
     (tmp_path / "params.yaml").write_text(yaml.safe_dump(tiny_raw()))
-    proc = subprocess.run(
-        [sys.executable, str(ROOT / "stages" / "train.py"), "--config", "nope"],
-        cwd=tmp_path,
-        capture_output=True,
-        text=True,
-        timeout=120,
-    )
+    proc = run_stage("train", tmp_path, "--config", "nope")
     assert proc.returncode == 2
     assert "'nope'" in proc.stderr and "normal" in proc.stderr and "Traceback" not in proc.stderr
     assert not (tmp_path / "data").exists()

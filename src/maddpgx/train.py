@@ -83,10 +83,10 @@ def train_config(
 
     ckpt_path = Path(checkpoint_dir) / CHECKPOINT_FILE if checkpoint_dir is not None else None
     fingerprint = checkpoint.run_fingerprint(params, name)
-    start, steps = 0, 0
+    start = 0
     state = checkpoint.load(ckpt_path, fingerprint, notify) if ckpt_path is not None else None
     if state is not None:
-        start, steps = int(state["episode"]), int(state["steps"])
+        start = int(state["episode"])
         learner.load_training_state(state["learner"])
         buffer.load_state_dict(state["buffer"])
         env.set_rng_states(state["env_rng"])
@@ -113,6 +113,7 @@ def train_config(
         initial=start,
         total=tp.episodes,
     )
+    steps = start * ep.max_cycles  # env steps so far: every episode has max_cycles
     for episode in bar:
         obs_np = env.reset(env_seeds(seeds)) if episode == 0 else env.reset()
         obs = _to_tensors(obs_np, dev)
@@ -138,7 +139,7 @@ def train_config(
         done = episode + 1
         if ckpt_path is not None and tp.checkpoint_every and done % tp.checkpoint_every == 0 and done < tp.episodes:
             checkpoint.save(ckpt_path, {
-                "fingerprint": fingerprint, "episode": done, "steps": steps,
+                "fingerprint": fingerprint, "episode": done,
                 "learner": learner.training_state(), "buffer": buffer.state_dict(), "env_rng": env.rng_states(),
                 "rewards": torch.from_numpy(rewards[:done].copy()),
                 "touches": torch.from_numpy(touches[:done].copy()),

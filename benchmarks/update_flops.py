@@ -53,12 +53,10 @@ def main() -> None:
             learner = Learner(params.config(config), tp, spec, tp.seeds)
             buffer = ReplayBuffer(n, 4096, spec.obs_dims, spec.act_dim, "cpu")
             g = torch.Generator().manual_seed(0)
-            for i in range(len(spec.agents)):
-                buffer.obs[i].normal_(generator=g)
-                buffer.next_obs[i].normal_(generator=g)
-                buffer.actions[i][..., 0] = 1.0
-            buffer.rewards.normal_(generator=g)
+            buffer.rows.normal_(generator=g)
             buffer.size = 4096
+            for a in buffer.stored().actions:
+                a.zero_()[..., 0] = 1.0
             learner.update(buffer)  # warm-up
             with FlopCounterMode(display=False) as counter:
                 learner.update(buffer)

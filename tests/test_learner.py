@@ -28,9 +28,10 @@ def _setup(config: str = "pred", steps: int = 200, seeds=(0, 1)):
     for t in range(steps):
         if t and t % 25 == 0:
             obs = [torch.from_numpy(o) for o in env.reset()]
-        actions, _ = learner.act(obs)
-        nxt, rew, _ = env.step(torch.stack(actions, 1).argmax(-1).numpy())
+        acting = learner.act(obs)
+        nxt, rew, _ = env.step(acting.env_actions)
         nxt = [torch.from_numpy(o) for o in nxt]
+        actions = list(torch.from_numpy(acting.actions).unbind(1))
         buffer.add(obs, actions, torch.from_numpy(rew).float(), nxt)
         obs = nxt
     batch = buffer.sample(learner.agents[0].replay_rng.integers(buffer.size, 32))
@@ -119,7 +120,7 @@ def test_actor_gradient_flows_only_through_own_action():
     action_i, _ = agent.policy_action(batch.obs)
     actions = list(batch.actions)
     actions[0] = action_i
-    agent.q(agent.critic, batch.obs, actions, dropout=False).sum().backward()
+    agent.q(agent.critic, torch.cat([*batch.obs, *actions], dim=-1), dropout=False).sum().backward()
     assert all(p.grad is None for other in learner.agents[1:] for p in other.actor.parameters())
     assert all(p.grad is not None and torch.count_nonzero(p.grad) > 0 for p in agent.actor.parameters())
 

@@ -13,10 +13,9 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 import torch
-import torch.nn.functional as F
 
 from maddpgx.config import ApproximatorParams
-from maddpgx.networks import StackedMLP
+from maddpgx.networks import StackedMLP, adam, log_softmax, softmax
 
 
 def tracked_agents(owner: int, teams: Sequence[str], track: str) -> list[int]:
@@ -46,7 +45,7 @@ class OpponentApproximator:
         self.continuous = continuous
         self.act_dim = act_dim
         self.nets = [StackedMLP(generators, self._in_dim(j, obs_dims), hidden, act_dim).to(device) for j in tracked]
-        self.optimizer = torch.optim.Adam([p for n in self.nets for p in n.parameters()], lr=lr)
+        self.optimizer = adam([p for n in self.nets for p in n.parameters()], lr)
 
     @property
     def out_dim(self) -> int:
@@ -70,7 +69,7 @@ class OpponentApproximator:
         """m_i: the concatenated approximations ``[S, B, K * act_dim]``, detached."""
         outs = self.raw(obs)
         if not self.continuous:
-            outs = [torch.softmax(o, dim=-1) for o in outs]
+            outs = [softmax(o) for o in outs]
         return torch.cat(outs, dim=-1)
 
     def loss(self, obs: Sequence[torch.Tensor], actions: Sequence[torch.Tensor]) -> torch.Tensor:
@@ -80,20 +79,14 @@ class OpponentApproximator:
             taken = actions[j]
             if self.continuous:
                 per_seed = (out - taken).pow(2).mean(dim=(1, 2))
-            else:
-                s, b, a = out.shape
-                ce = F.cross_entropy(out.reshape(s * b, a), taken.argmax(-1).reshape(s * b), reduction="none")
-                per_seed = ce.view(s, b).mean(1)
+            else:  # cross-entropy against the one-hot taken action
+                per_seed = -(log_softmax(out) * taken).sum(-1).mean(1)
             total = total + per_seed
         return total
 
     def update(self, obs: Sequence[torch.Tensor], actions: Sequence[torch.Tensor]) -> torch.Tensor:
         """One Adam step on the summed per-seed losses (so seeds stay independent); returns them ``[S]``."""
-        self.optimizer.zero_grad(set_to_none=True)
-        loss = self.loss(obs, actions)
-        loss.sum().backward()
-        self.optimizer.step()
-        return loss.detach()
+        return step_together([self], obs, actions)[0]
 
     @torch.no_grad()
     def accuracy(self, obs: Sequence[torch.Tensor], actions: Sequence[torch.Tensor]) -> torch.Tensor:
@@ -111,3 +104,20 @@ class OpponentApproximator:
         for net, net_state in zip(self.nets, state["nets"], strict=True):  # type: ignore[call-overload]
             net.load_state_dict(net_state)
         self.optimizer.load_state_dict(state["optimizer"])  # type: ignore[arg-type]
+
+
+def step_together(
+    approximators: Sequence[OpponentApproximator], obs: Sequence[torch.Tensor], actions: Sequence[torch.Tensor]
+) -> list[torch.Tensor]:
+    """One Adam step of each approximator on the same (obs, actions), with a single backward pass.
+
+    Their parameters are disjoint, so the summed loss gives each one its own gradient;
+    one backward costs far less than one per agent at every env step. Returns the losses ``[S]``.
+    """
+    losses = [ap.loss(obs, actions) for ap in approximators]
+    for ap in approximators:
+        ap.optimizer.zero_grad(set_to_none=True)
+    torch.stack(losses).sum().backward()
+    for ap in approximators:
+        ap.optimizer.step()
+    return [loss.detach() for loss in losses]

@@ -18,18 +18,35 @@ Choices the paper leaves open (also in the README):
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
+import numpy as np
 import torch
 import torch.nn.functional as F
 
-from maddpgx.approximator import OpponentApproximator, tracked_agents
+from maddpgx.approximator import OpponentApproximator, step_together, tracked_agents
 from maddpgx.config import RunConfig, SideParams, TrainParams
-from maddpgx.networks import StackedMLP, clip_grad_norm_per_seed, init_generators, soft_update
+from maddpgx.networks import (
+    StackedMLP,
+    adam,
+    clip_grad_norm_per_seed,
+    init_generators,
+    one_hot_argmax,
+    soft_update,
+    softmax,
+)
 from maddpgx.replay import Batch, ReplayBuffer
 from maddpgx.rng import CounterRNG
+
+
+@dataclass(frozen=True)
+class Acting:
+    """One env step's exploring actions, for every seed and agent."""
+
+    actions: np.ndarray  # [S, N, act_dim] float32: one-hot, or in [0, 1]; what the buffer stores
+    env_actions: np.ndarray  # what the env receives: [S, N] indices, or the actions themselves
+    entropy: np.ndarray  # [S, N] policy entropy in nats (NaN for continuous actions)
 
 
 @dataclass(frozen=True)
@@ -58,12 +75,11 @@ class Agent:
         def gens(net_id: int) -> list[torch.Generator]:
             return init_generators(run_seeds, index * 16 + net_id)
 
-        self.explore_rng = CounterRNG(run_seeds, "explore", index, device=dev)
+        self.policy_noise_rng = CounterRNG(run_seeds, "policy_noise", index, device=dev)
         self.random_rng = CounterRNG(run_seeds, "random_agent", index, device=dev)
         self.replay_rng = CounterRNG(run_seeds, "replay", index, device=dev)
         self.actor_dropout_rng = CounterRNG(run_seeds, "dropout", index, 0, device=dev)
         self.critic_dropout_rng = CounterRNG(run_seeds, "dropout", index, 1, device=dev)
-        self.noise_std = train.noise_std
         self.learns = side.algo != "random"
         self.approximator: OpponentApproximator | None = None
         if not self.learns:
@@ -91,8 +107,8 @@ class Agent:
         self.critic = StackedMLP(gens(1), critic_in, train.hidden, 1, p_critic).to(dev)
         self.target_actor = self.actor.target_copy()
         self.target_critic = self.critic.target_copy()
-        self.actor_opt = torch.optim.Adam(self.actor.parameters(), lr=train.lr)
-        self.critic_opt = torch.optim.Adam(self.critic.parameters(), lr=train.lr)
+        self.actor_opt = adam(self.actor.parameters(), train.lr)
+        self.critic_opt = adam(self.critic.parameters(), train.lr)
 
     # -- policies -------------------------------------------------------------------
     def actor_input(self, obs: Sequence[torch.Tensor]) -> torch.Tensor:
@@ -109,24 +125,9 @@ class Agent:
         return F.one_hot(index, self.spec.act_dim).float()
 
     @torch.no_grad()
-    def explore(self, obs: Sequence[torch.Tensor]) -> tuple[torch.Tensor, torch.Tensor]:
-        """Exploring action ``[S, B, act_dim]`` (one-hot or in [0, 1]) and its policy entropy ``[S, B]``."""
-        shape = obs[0].shape[:2]
-        if not self.learns:
-            # Uniform over the discrete actions; no such number for continuous ones.
-            h = float("nan") if self.continuous else math.log(self.spec.act_dim)
-            entropy = torch.full(shape, h, device=obs[0].device)
-            return self.random_action(shape[1:]), entropy
-        out = self.actor(self.actor_input(obs))  # no dropout when acting
-        if self.continuous:
-            noise = self.explore_rng.normal(*out.shape[1:]) * self.noise_std
-            action = ((torch.tanh(out) + 1.0) * 0.5 + noise).clamp(0.0, 1.0)
-            return action, torch.full(shape, float("nan"), device=out.device)
-        # Gumbel-max = a sample of softmax(logits); the one-hot is what the buffer stores.
-        index = (out + self.explore_rng.gumbel(*out.shape[1:])).argmax(-1)
-        log_p = torch.log_softmax(out, dim=-1)
-        entropy = -(log_p.exp() * log_p).sum(-1)
-        return F.one_hot(index, self.spec.act_dim).float(), entropy
+    def acting_output(self, obs: Sequence[torch.Tensor]) -> torch.Tensor:
+        """The actor's output when acting ``[S, B, act_dim]``: logits, or pre-tanh; no dropout."""
+        return self.actor(self.actor_input(obs))
 
     @torch.no_grad()
     def _deterministic(self, actor: StackedMLP | None, obs: Sequence[torch.Tensor]) -> torch.Tensor:
@@ -136,7 +137,7 @@ class Agent:
         out = actor(self.actor_input(obs))
         if self.continuous:
             return (torch.tanh(out) + 1.0) * 0.5
-        return F.one_hot(out.argmax(-1), self.spec.act_dim).float()
+        return one_hot_argmax(out)
 
     def greedy(self, obs: Sequence[torch.Tensor]) -> torch.Tensor:
         """The trained policy without exploration."""
@@ -160,15 +161,14 @@ class Agent:
         out = self.actor(self.actor_input(obs), rng)
         if self.continuous:
             return (torch.tanh(out) + 1.0) * 0.5, out
-        soft = torch.softmax(out + self.explore_rng.gumbel(*out.shape[1:]), dim=-1)
-        hard = F.one_hot(soft.argmax(-1), self.spec.act_dim).float()
+        soft = softmax(out + self.policy_noise_rng.gumbel(*out.shape[1:]))
+        hard = one_hot_argmax(soft)
         return hard + soft - soft.detach(), out  # straight-through
 
-    def q(
-        self, critic: StackedMLP, obs: Sequence[torch.Tensor], actions: Sequence[torch.Tensor], dropout: bool
-    ) -> torch.Tensor:
+    def q(self, critic: StackedMLP, x: torch.Tensor, dropout: bool) -> torch.Tensor:
+        """Q(x) ``[S, B]`` for the critic input x = (o_1..o_N, a_1..a_N) ``[S, B, dim]``."""
         rng = self.critic_dropout_rng if dropout and critic.dropout_p > 0 else None
-        return critic(torch.cat([*obs, *actions], dim=-1), rng).squeeze(-1)
+        return critic(x, rng).squeeze(-1)
 
     def parameters_of(self, net: str) -> list[torch.nn.Parameter]:
         return list(getattr(self, net).parameters())
@@ -188,7 +188,7 @@ class Agent:
 
     def _rngs(self) -> dict[str, CounterRNG]:
         return {
-            "explore": self.explore_rng,
+            "policy_noise": self.policy_noise_rng,
             "random": self.random_rng,
             "replay": self.replay_rng,
             "actor_dropout": self.actor_dropout_rng,
@@ -221,22 +221,43 @@ class Learner:
         self.spec = spec
         sides = {"predator": config.predator, "prey": config.prey}
         self.agents = [Agent(i, sides[team], spec, train, run_seeds) for i, team in enumerate(spec.teams)]
+        n = len(self.agents)
+        self.explore_rng = CounterRNG(run_seeds, "explore", device=train.device, per_agent=n)
+        self._learns = np.array([a.learns for a in self.agents])
+        self.has_online_approximators = any(
+            a.approximator is not None and a.approximator.params.update == "online" for a in self.agents
+        )
+        self._one_hot = np.eye(spec.act_dim, dtype=np.float32)
 
-    def act(self, obs: Sequence[torch.Tensor]) -> tuple[list[torch.Tensor], torch.Tensor]:
-        """Exploring actions per agent ``[S, act_dim]`` and policy entropies ``[S, N]`` for one env step."""
+    @torch.no_grad()
+    def act(self, obs: Sequence[torch.Tensor]) -> Acting:
+        """Exploring actions of every agent and seed for one env step; obs[i] is ``[S, obs_dim_i]``.
+
+        The actors run per agent; the sampling runs once for all agents, in numpy (on arrays
+        this small a torch op costs more than its arithmetic), on draws keyed by (seed, agent).
+        Random agents have zero logits, so their Gumbel-max sample is uniform.
+        """
         batched = [o.unsqueeze(1) for o in obs]
-        results = [a.explore(batched) for a in self.agents]
-        actions = [r[0].squeeze(1) for r in results]
-        entropy = torch.stack([r[1].squeeze(1) for r in results], dim=1)
-        return actions, entropy
+        shape = (obs[0].shape[0], 1, self.spec.act_dim)
+        zeros = torch.zeros(shape, device=obs[0].device)
+        outs = [a.acting_output(batched) if a.learns else zeros for a in self.agents]
+        out = torch.cat(outs, dim=1).cpu().numpy()  # [S, N, act_dim]
+        if self.spec.continuous:
+            noise = self.explore_rng.normal_np(self.spec.act_dim) * np.float32(self.train.noise_std)
+            action = np.clip((np.tanh(out) + np.float32(1.0)) * np.float32(0.5) + noise, 0.0, 1.0)
+            action = np.where(self._learns[:, None], action, self.explore_rng.uniform_np(self.spec.act_dim))
+            return Acting(action, action, np.full(action.shape[:2], np.nan))
+        index = (out + self.explore_rng.gumbel_np(self.spec.act_dim)).argmax(-1)  # [S, N]
+        log_p = out - out.max(-1, keepdims=True)
+        log_p -= np.log(np.exp(log_p).sum(-1, keepdims=True))
+        entropy = -(np.exp(log_p) * log_p).sum(-1)
+        return Acting(self._one_hot[index], index, entropy)
 
     def observe(self, obs: Sequence[torch.Tensor], actions: Sequence[torch.Tensor]) -> None:
         """Online approximators (the paper's "V") take one step on the actions just taken."""
-        batched_obs = [o.unsqueeze(1) for o in obs]
-        batched_act = [a.unsqueeze(1) for a in actions]
-        for agent in self.agents:
-            if agent.approximator is not None and agent.approximator.params.update == "online":
-                agent.approximator.update(batched_obs, batched_act)
+        online = [a.approximator for a in self.agents if a.approximator and a.approximator.params.update == "online"]
+        if online:
+            step_together(online, [o.unsqueeze(1) for o in obs], [a.unsqueeze(1) for a in actions])
 
     def update(self, buffer: ReplayBuffer) -> dict[tuple[str, str], torch.Tensor]:
         """One update round: each learning agent samples its own minibatch and updates; then all targets.
@@ -269,13 +290,14 @@ class Learner:
         """
         with torch.no_grad():
             next_actions = [a.target_action(batch.next_obs) for a in self.agents]
-            q_next = agent.q(agent.target_critic, batch.next_obs, next_actions, dropout=False)
+            x_next = torch.cat([batch.next_obs_all, *next_actions], dim=-1)
+            q_next = agent.q(agent.target_critic, x_next, dropout=False)
             return batch.rewards[..., agent.index] + self.train.gamma * q_next
 
     def critic_step(self, agent: Agent, batch: Batch) -> tuple[torch.Tensor, torch.Tensor]:
         """One critic step; returns the per-seed loss and largest |Q| ``[S]``."""
         y = self.critic_target(agent, batch)
-        q = agent.q(agent.critic, batch.obs, batch.actions, dropout=True)
+        q = agent.q(agent.critic, batch.critic_input, dropout=True)
         per_seed = (q - y).pow(2).mean(1)
         agent.critic_opt.zero_grad(set_to_none=True)
         per_seed.sum().backward()
@@ -286,9 +308,9 @@ class Learner:
     def actor_step(self, agent: Agent, batch: Batch) -> torch.Tensor:
         """Gradient only through agent i's fresh action; the others' actions come from the buffer."""
         action_i, logits = agent.policy_action(batch.obs)
-        actions = [a.detach() for a in batch.actions]
+        actions = list(batch.actions)  # from the buffer: no gradient
         actions[agent.index] = action_i
-        q_pi = agent.q(agent.critic, batch.obs, actions, dropout=True)
+        q_pi = agent.q(agent.critic, torch.cat([*batch.obs, *actions], dim=-1), dropout=True)
         # Original MADDPG's regulariser on the actor's pre-activation outputs.
         per_seed = -q_pi.mean(1) + self.train.logits_l2 * logits.pow(2).mean(dim=(1, 2))
         params = agent.parameters_of("actor")
@@ -308,8 +330,9 @@ class Learner:
             agent.load_state_dict(state[agent.name])  # type: ignore[arg-type]
 
     def training_state(self) -> dict[str, object]:
-        return {a.name: a.training_state() for a in self.agents}
+        return {"agents": {a.name: a.training_state() for a in self.agents}, "explore": self.explore_rng.counter}
 
     def load_training_state(self, state: dict[str, object]) -> None:
         for agent in self.agents:
-            agent.load_training_state(state[agent.name])  # type: ignore[arg-type]
+            agent.load_training_state(state["agents"][agent.name])  # type: ignore[index]
+        self.explore_rng.counter = int(state["explore"])  # type: ignore[call-overload]

@@ -9,7 +9,7 @@ initialised from seed s's own generator, exactly as ``nn.Linear`` would
 from __future__ import annotations
 
 import copy
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 
 import torch
 from torch import nn
@@ -63,7 +63,9 @@ class StackedMLP(nn.Module):
         for i, (w, b) in enumerate(self._layers):
             x = torch.baddbmm(b, x, w)
             if i < last:
-                x = torch.relu(x)
+                # In place: baddbmm's backward does not need its output, and a fresh
+                # [S, B, hidden] allocation costs more than the ReLU itself.
+                x = x.relu_()
                 if dropout_rng is not None and self.dropout_p > 0.0:
                     keep = dropout_rng.uniform(*x.shape[1:]) >= self.dropout_p
                     x = x * keep / (1.0 - self.dropout_p)
@@ -79,6 +81,33 @@ class StackedMLP(nn.Module):
 
 def _uniform(shape: tuple[int, int], bound: float, g: torch.Generator) -> torch.Tensor:
     return (torch.rand(shape, generator=g) * 2.0 - 1.0) * bound
+
+
+# torch's CPU softmax kernels are ~10x slower when the reduced dimension is the innermost
+# and short (5 actions over [S, 1024, 5]); in the transposed layout they vectorise over
+# the batch instead. Each seed's slice is laid out the same whatever S is.
+def softmax(x: torch.Tensor) -> torch.Tensor:
+    """Softmax over the last dimension (the actions)."""
+    return torch.softmax(x.mT.contiguous(), dim=-2).mT
+
+
+def log_softmax(x: torch.Tensor) -> torch.Tensor:
+    """Log-softmax over the last dimension (the actions)."""
+    return torch.log_softmax(x.mT.contiguous(), dim=-2).mT
+
+
+def one_hot_argmax(x: torch.Tensor) -> torch.Tensor:
+    """The one-hot of the argmax over the last dimension, as float (cheaper than ``F.one_hot``)."""
+    return torch.zeros_like(x).scatter_(-1, x.argmax(-1, keepdim=True), 1.0)
+
+
+def adam(params: Iterable[torch.Tensor], lr: float) -> torch.optim.Adam:
+    """Adam with multi-tensor ("foreach") kernels: ~10 ops per step instead of ~10 per tensor.
+
+    Not ``fused=True``: its SIMD tails round differently with the tensor's size, so a
+    seed's numbers would depend on how many seeds share the batch.
+    """
+    return torch.optim.Adam(params, lr=lr, foreach=True)
 
 
 @torch.no_grad()

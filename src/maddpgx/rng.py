@@ -26,6 +26,7 @@ STREAMS = {
     "dropout": 4,
     "replay": 5,
     "random_agent": 6,
+    "policy_noise": 7,
 }
 
 
@@ -62,13 +63,24 @@ def _mix32_int(x: int) -> int:
 class CounterRNG:
     """Uniform numbers for S seeds at once: ``uniform(*shape)`` returns ``[S, *shape]``.
 
+    With ``per_agent=N`` every (seed, agent) pair has its own key and draws are
+    ``[S, N, *shape]``: one call serves all agents of a step.
+
     Seed s's numbers depend only on its key, the call counter and the element's
     index within its own slice, never on the other seeds in the batch. The hash
     runs in numpy (cheap on small arrays); results are torch tensors on ``device``.
     """
 
-    def __init__(self, run_seeds: Sequence[int], stream: str, *extra: int, device: str = "cpu"):
-        self.keys = np.array([derive_seed(s, stream, *extra) for s in run_seeds], dtype=np.uint32)
+    def __init__(
+        self, run_seeds: Sequence[int], stream: str, *extra: int, device: str = "cpu", per_agent: int | None = None
+    ):
+        if per_agent is None:
+            keys = [derive_seed(s, stream, *extra) for s in run_seeds]
+            self.lead: tuple[int, ...] = (len(run_seeds),)
+        else:
+            keys = [derive_seed(s, stream, *extra, a) for s in run_seeds for a in range(per_agent)]
+            self.lead = (len(run_seeds), per_agent)
+        self.keys = np.array(keys, dtype=np.uint32)
         self.device = device
         self.counter = 0
         self._index_hash: dict[int, np.ndarray] = {}
@@ -83,7 +95,7 @@ class CounterRNG:
         if idx is None:
             idx = self._index_hash[n] = _mix32(np.arange(n, dtype=np.uint32) * np.uint32(_GOLDEN))
         bits = _mix32(idx[None, :] ^ base[:, None])
-        return bits.reshape(len(self.keys), *shape)
+        return bits.reshape(*self.lead, *shape)
 
     def _uniform(self, shape: Sequence[int]) -> np.ndarray:
         """float32 in the open interval (0, 1): 24 random bits, offset by half a step."""
@@ -98,12 +110,21 @@ class CounterRNG:
         return self._tensor(self._uniform(shape))
 
     def gumbel(self, *shape: int) -> torch.Tensor:
-        return self._tensor(-np.log(-np.log(self._uniform(shape))))
+        return self._tensor(self.gumbel_np(*shape))
+
+    def gumbel_np(self, *shape: int) -> np.ndarray:
+        return -np.log(-np.log(self._uniform(shape)))
 
     def normal(self, *shape: int) -> torch.Tensor:
+        return self._tensor(self.normal_np(*shape))
+
+    def normal_np(self, *shape: int) -> np.ndarray:
         # Box-Muller on two independent draws.
         u1, u2 = self._uniform(shape), self._uniform(shape)
-        return self._tensor(np.sqrt(np.float32(-2.0) * np.log(u1)) * np.cos(np.float32(2.0 * np.pi) * u2))
+        return np.sqrt(np.float32(-2.0) * np.log(u1)) * np.cos(np.float32(2.0 * np.pi) * u2)
+
+    def uniform_np(self, *shape: int) -> np.ndarray:
+        return self._uniform(shape)
 
     def integers(self, high: int, *shape: int) -> torch.Tensor:
         """Integers in [0, high) for every seed, int64."""

@@ -41,16 +41,6 @@ class TrainResult:
     buffer: ReplayBuffer
 
 
-def _to_tensors(obs: list[np.ndarray], device: str) -> list[torch.Tensor]:
-    return [torch.from_numpy(o).to(device) for o in obs]
-
-
-def _env_actions(actions: list[torch.Tensor], continuous: bool) -> np.ndarray:
-    """What the env receives: ``[S, N]`` indices, or ``[S, N, act_dim]`` in [0, 1]."""
-    stacked = torch.stack(actions, dim=1).cpu()
-    return stacked.numpy().astype(np.float32) if continuous else stacked.argmax(-1).numpy()
-
-
 def _stderr(message: str) -> None:
     print(message, file=sys.stderr)
 
@@ -115,27 +105,32 @@ def train_config(
     )
     steps = start * ep.max_cycles  # env steps so far: every episode has max_cycles
     for episode in bar:
-        obs_np = env.reset(env_seeds(seeds)) if episode == 0 else env.reset()
-        obs = _to_tensors(obs_np, dev)
-        ep_entropy = torch.zeros(len(seeds), n_agents, device=dev)
+        obs_np = np.concatenate(env.reset(env_seeds(seeds)) if episode == 0 else env.reset(), axis=1)
+        ep_entropy = np.zeros((len(seeds), n_agents))
         for _ in range(ep.max_cycles):
-            actions, step_entropy = learner.act(obs)
-            next_np, step_rewards, step_touches = env.step(_env_actions(actions, spec.continuous))
-            for agent, o in zip(spec.agents, next_np, strict=True):
-                check(o, agent, "observation", episode)
+            # One packed row per seed, (o, a, r, o'), is built in numpy and moved to the device once.
+            acting = learner.act(torch.from_numpy(obs_np).to(dev).split(spec.obs_dims, dim=-1))
+            next_list, step_rewards, step_touches = env.step(acting.env_actions)
+            next_np = np.concatenate(next_list, axis=1)
+            if not np.isfinite(next_np).all():  # one reduction; name the agent only on failure
+                for agent, o in zip(spec.agents, next_list, strict=True):
+                    check(o, agent, "observation", episode)
             check(step_rewards, "all", "reward", episode)
-            next_obs = _to_tensors(next_np, dev)
-            buffer.add(obs, actions, torch.from_numpy(step_rewards).float().to(dev), next_obs)
-            learner.observe(obs, actions)
+            row_np = np.concatenate([obs_np, acting.actions.reshape(len(seeds), -1), step_rewards, next_np], axis=1)
+            row = torch.from_numpy(row_np.astype(np.float32, copy=False)).to(dev)
+            buffer.add_row(row)
+            if learner.has_online_approximators:
+                step = buffer.fields(row)
+                learner.observe(step.obs, step.actions)
             steps += 1
             if steps % tp.update_every == 0 and buffer.size >= max(tp.warmup_steps, tp.batch_size):
                 for (agent, quantity), values in learner.update(buffer).items():
                     check(values, agent, quantity, episode)
             rewards[episode] += step_rewards
             touches[episode] += step_touches
-            ep_entropy += step_entropy
-            obs = next_obs
-        entropy[episode] = (ep_entropy / ep.max_cycles).cpu().numpy()
+            ep_entropy += acting.entropy
+            obs_np = next_np
+        entropy[episode] = ep_entropy / ep.max_cycles
         done = episode + 1
         if ckpt_path is not None and tp.checkpoint_every and done % tp.checkpoint_every == 0 and done < tp.episodes:
             checkpoint.save(ckpt_path, {

@@ -1,70 +1,98 @@
-"""Wall time per 100 episodes at the paper's schedule (batch 1024, an update round every 100 steps).
+"""Wall time of training at the paper's schedule, per configuration, and the grid it adds up to.
 
-Times, for each seed count and configuration, (a) the rollout of 100 episodes through the real
-training loop (acting, env stepping, buffer writes, online approximator steps, numerics checks)
-and (b) the 25 update rounds those 2,500 steps trigger at the paper's schedule, run on the
-buffer they filled. Prints one row each.
+For each configuration, 8 seeds (by default) in lockstep: (a) the rollout of N episodes through
+the real training loop (acting, env stepping, buffer writes, online approximator steps, numerics
+checks) with learning held off, and (b) the update rounds those steps trigger at the paper's
+schedule (batch 1024, one round every 100 steps), run on the buffer they filled. Both are
+extrapolated to one full run (25,000 episodes) and summed over the grid; "2 jobs" is the
+makespan of the longest-first assignment of configurations to two workers.
 
-    python benchmarks/train_speed.py --seeds 1 8 --configs normal pred pred_online [--backend mpe2]
+The rollout is timed on both backends in the same run, for the mpe2-vs-vector ratio.
+
+    python benchmarks/train_speed.py                      # every configuration in params.yaml
+    python benchmarks/train_speed.py --configs normal pred_online --episodes 100
 """
 
 from __future__ import annotations
 
 import argparse
+import heapq
 import platform
 import time
 
 import torch
 
-from maddpgx.config import load_params
-from maddpgx.train import train_config
+from maddpgx.config import Params, load_params
+from maddpgx.train import configure_process, train_config
 
 
-def measure(params, config: str, n_seeds: int, episodes: int) -> tuple[float, float, int]:
-    """(a) The real training loop with learning held off (warm-up beyond the run): the rollout.
-    (b) The update rounds those steps would trigger at the schedule, on the buffer they filled."""
-    tp = params.train
-    rollout_only = tp.model_copy(update={"seeds": list(range(n_seeds)), "episodes": episodes,
-                                         "warmup_steps": 10**9, "checkpoint_every": 0})  # fmt: skip
+def with_backend(params: Params, backend: str) -> Params:
+    return params.model_copy(update={"env": params.env.model_copy(update={"backend": backend})})
+
+
+def rollout(params: Params, config: str, n_seeds: int, episodes: int):
+    """The real training loop with learning held off (warm-up beyond the run); (seconds, result)."""
+    held = params.train.model_copy(update={"seeds": list(range(n_seeds)), "episodes": episodes,
+                                           "warmup_steps": 10**9, "checkpoint_every": 0})  # fmt: skip
     t0 = time.perf_counter()
-    result = train_config(params.model_copy(update={"train": rollout_only}), config, progress=False)
-    rollout = time.perf_counter() - t0
-    rounds = episodes * params.env.max_cycles // tp.update_every
+    result = train_config(params.model_copy(update={"train": held}), config, progress=False)
+    return time.perf_counter() - t0, result
+
+
+def updates(params: Params, result, episodes: int) -> float:
+    """The update rounds ``episodes`` episodes trigger at the schedule, on the filled buffer."""
+    rounds = episodes * params.env.max_cycles // params.train.update_every
+    result.learner.update(result.buffer)  # first call allocates
     t0 = time.perf_counter()
     for _ in range(rounds):
         result.learner.update(result.buffer)
-    return rollout, time.perf_counter() - t0, rounds
+    return time.perf_counter() - t0
+
+
+def two_job_makespan(hours: list[float]) -> float:
+    workers = [0.0, 0.0]
+    for h in sorted(hours, reverse=True):
+        heapq.heappush(workers, heapq.heappop(workers) + h)
+    return max(workers)
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--seeds", type=int, nargs="+", default=[1, 8])
-    parser.add_argument("--configs", nargs="+", default=["normal", "pred_online"])
-    parser.add_argument("--episodes", type=int, default=100)
+    parser.add_argument("--seeds", type=int, default=8)
+    parser.add_argument("--configs", nargs="+", help="default: every configuration in params.yaml")
+    parser.add_argument("--episodes", type=int, default=40)
+    parser.add_argument("--ratio-config", default="normal", help="configuration whose rollout is timed on mpe2 too")
     parser.add_argument("--params", default="params.yaml")
-    parser.add_argument("--backend", choices=["mpe2", "vector"], help="override env.backend")
     args = parser.parse_args()
-    torch.set_num_threads(1)
+    configure_process()
     params = load_params(args.params)
-    if args.backend:
-        params = params.model_copy(update={"env": params.env.model_copy(update={"backend": args.backend})})
-    print(f"# {platform.machine()}, torch {torch.__version__}, 1 thread, backend {params.env.backend}")
+    configs = args.configs or list(params.configs)
     tp = params.train
-    print(f"# batch {tp.batch_size}, update every {tp.update_every} steps, hidden {tp.hidden}")
-    print(
-        "| config | seeds | rollout s / 100 ep | update s / 100 ep (rounds) | total s / 100 ep | full run (25k ep) h |"
-    )
-    print("|---|---|---|---|---|---|")
-    for config in args.configs:
-        for n in args.seeds:
-            rollout, update, rounds = measure(params, config, n, args.episodes)
-            scale = 100 / args.episodes
-            total = (rollout + update) * scale
-            print(
-                f"| {config} | {n} | {rollout * scale:.1f} | {update * scale:.1f} ({rounds}) | {total:.1f} "
-                f"| {total * 250 / 3600:.2f} |",
-                flush=True,
-            )
+    full_episodes = tp.episodes
+    print(f"# {platform.machine()}, torch {torch.__version__}, 1 thread, {args.seeds} seeds, "
+          f"{args.episodes} episodes timed per configuration")  # fmt: skip
+    print(f"# batch {tp.batch_size}, update every {tp.update_every} steps, hidden {tp.hidden}; "
+          f"full run = {full_episodes} episodes")  # fmt: skip
+
+    scale = 100 / args.episodes
+    mpe2_s, _ = rollout(with_backend(params, "mpe2"), args.ratio_config, args.seeds, args.episodes)
+    vec_s, _ = rollout(with_backend(params, "vector"), args.ratio_config, args.seeds, args.episodes)
+    print(f"\nRollout of `{args.ratio_config}`, s / 100 episodes: mpe2 {mpe2_s * scale:.2f}, "
+          f"vector {vec_s * scale:.2f}, ratio {mpe2_s / vec_s:.1f}x\n")  # fmt: skip
+
+    vector = with_backend(params, "vector")
+    print("| config | rollout s / 100 ep | update s / 100 ep | total s / 100 ep | full run, min |")
+    print("|---|---|---|---|---|")
+    hours = []
+    for config in configs:
+        roll_s, result = rollout(vector, config, args.seeds, args.episodes)
+        upd_s = updates(vector, result, args.episodes)
+        total = (roll_s + upd_s) * scale
+        minutes = total * full_episodes / 100 / 60
+        hours.append(minutes / 60)
+        print(f"| {config} | {roll_s * scale:.1f} | {upd_s * scale:.1f} | {total:.1f} | {minutes:.0f} |", flush=True)
+    print(f"\nGrid of {len(configs)} configurations: {sum(hours):.2f} h on one core, "
+          f"{two_job_makespan(hours):.2f} h with 2 jobs (longest first)")  # fmt: skip
 
 
 if __name__ == "__main__":

@@ -18,6 +18,7 @@ from maddpgx.backends import make_batched_env
 from maddpgx.config import load_params
 from maddpgx.learner import EnvSpec, Learner
 from maddpgx.replay import ReplayBuffer
+from maddpgx.train import configure_process
 
 
 def matmul_peak(n: int = 2048, repeats: int = 5) -> float:
@@ -39,7 +40,7 @@ def main() -> None:
     parser.add_argument("--configs", nargs="+", default=["normal", "pred"])
     parser.add_argument("--rounds", type=int, default=10)
     args = parser.parse_args()
-    torch.set_num_threads(1)
+    configure_process()
     params = load_params()
     peak = matmul_peak()
     print(f"# large-matmul peak (2048^3, 1 thread): {peak:.1f} GFLOP/s")

@@ -17,7 +17,7 @@ from maddpgx.atomic import atomic_path
 from maddpgx.cli import guarded
 from maddpgx.config import load_params
 from maddpgx.logs import write_log
-from maddpgx.train import train_config
+from maddpgx.train import configure_process, train_config
 
 
 @guarded
@@ -32,9 +32,7 @@ def main() -> None:
 
     params = load_params(args.params)
     params.config(args.config)  # an unknown name fails here, before anything runs
-    # One intra-op thread: the networks are small (extra threads only spin), and parallelism
-    # comes from running configurations side by side (make repro JOBS=N).
-    torch.set_num_threads(1)
+    configure_process()
     checkpoints = Path(args.checkpoints_dir) / args.config
     result = train_config(params, args.config, checkpoint_dir=checkpoints)
     write_log(result.log, f"{args.runs_dir}/{args.config}.parquet")

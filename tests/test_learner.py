@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import copy
-
 import numpy as np
 import torch
 import torch.nn.functional as F
@@ -12,7 +10,7 @@ from maddpgx.approximator import OpponentApproximator, tracked_agents
 from maddpgx.config import ApproximatorParams
 from maddpgx.env import BatchedTagEnv, env_seeds
 from maddpgx.learner import EnvSpec, Learner
-from maddpgx.networks import init_generators
+from maddpgx.networks import StackedMLP, init_generators
 from maddpgx.replay import ReplayBuffer
 
 from .conftest import tiny_params
@@ -157,16 +155,51 @@ def test_approximator_learns_a_fixed_deterministic_opponent():
     assert float(acc.min()) >= 0.9, acc
 
 
+def test_stacked_approximator_equals_separate_networks():
+    """One stack of K networks behaves as K separate ones, also when inputs are padded.
+
+    Predator 0 tracking everyone with ``input: tracked`` reads two 16-dim observations and
+    the prey's 14-dim one, zero-padded to 16.
+    """
+    rng = np.random.default_rng(1)
+    obs_dims, s, b = [16, 16, 16, 14], 2, 64
+    obs = [torch.from_numpy(rng.normal(size=(s, b, d)).astype(np.float32)) for d in obs_dims]
+    actions = [F.one_hot(torch.from_numpy(rng.integers(0, 5, (s, b))), 5).float() for _ in obs_dims]
+    params = ApproximatorParams(update="online", track="all", input="tracked")
+    approx = OpponentApproximator(0, [1, 2, 3], params, obs_dims, 5, 64, 0.01, False, init_generators([0, 1], 7))
+    gens = init_generators([0, 1], 7)
+    separate = [StackedMLP(gens, obs_dims[j], 64, 5) for j in (1, 2, 3)]
+    optimizers = [torch.optim.Adam(net.parameters(), lr=0.01) for net in separate]
+    for _ in range(20):
+        approx.update(obs, actions)
+        for j, net, opt in zip((1, 2, 3), separate, optimizers, strict=True):
+            opt.zero_grad()
+            logits = net(obs[j])
+            ce = F.cross_entropy(logits.reshape(-1, 5), actions[j].argmax(-1).reshape(-1), reduction="none")
+            ce.view(s, b).mean(1).sum().backward()
+            opt.step()
+    prey_rows = approx.net.weights[0][2 * s : 3 * s, 14:]
+    assert torch.count_nonzero(prey_rows) == 0  # the padding stays inert
+    with torch.no_grad():
+        for k, (j, net) in enumerate(zip((1, 2, 3), separate, strict=True)):
+            torch.testing.assert_close(approx.raw(obs)[k], net(obs[j]), rtol=1e-4, atol=1e-4)
+    predicted = approx.predict(obs)
+    assert predicted.shape == (s, b, 15)
+    with torch.no_grad():
+        torch.testing.assert_close(predicted[..., 10:15], torch.softmax(separate[2](obs[3]), -1), rtol=1e-4, atol=1e-4)
+
+
 def test_online_approximator_steps_every_env_step():
     learner, _, batch = _setup("pred_online_all", steps=30)
     agent = learner.agents[0]
     assert agent.approximator is not None and agent.approximator.tracked == [1, 2, 3]
-    before = copy.deepcopy(agent.approximator.nets[2].state_dict())
+    s = 2  # seeds; the approximator's stack is (tracked agent, seed)
+    before = [p[2 * s : 3 * s].clone() for p in agent.approximator.net.parameters()]
     obs = [o[:, 0] for o in batch.obs]
     actions = [a[:, 0] for a in batch.actions]
     learner.observe(obs, actions)
-    after = agent.approximator.nets[2].state_dict()
-    assert any(not torch.equal(before[k], after[k]) for k in before)
+    after = [p[2 * s : 3 * s] for p in agent.approximator.net.parameters()]
+    assert any(not torch.equal(b, a) for b, a in zip(before, after, strict=True))
     assert not learner.agents[3].learns  # the random prey has nothing to update
 
 

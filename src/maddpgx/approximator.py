@@ -13,6 +13,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 import torch
+import torch.nn.functional as F
 
 from maddpgx.config import ApproximatorParams
 from maddpgx.networks import StackedMLP, adam, log_softmax, softmax
@@ -26,6 +27,15 @@ def tracked_agents(owner: int, teams: Sequence[str], track: str) -> list[int]:
 
 
 class OpponentApproximator:
+    """Agent i's networks N_{e_i,j}, one per tracked agent j, stacked into one ``StackedMLP``.
+
+    Its leading dimension is (tracked agent, seed), tracked-agent-major, so one ``baddbmm``
+    per layer serves all K networks and one optimizer step updates them: that matters for
+    the online ("V") variant, which steps at every env step. A network whose input is
+    narrower than the widest (a 14-dim prey observation beside 16-dim predator ones, with
+    ``input: tracked``) reads it zero-padded; see ``StackedMLP.concat``.
+    """
+
     def __init__(
         self,
         owner: int,
@@ -44,45 +54,50 @@ class OpponentApproximator:
         self.params = params
         self.continuous = continuous
         self.act_dim = act_dim
-        self.nets = [StackedMLP(generators, self._in_dim(j, obs_dims), hidden, act_dim).to(device) for j in tracked]
-        self.optimizer = adam([p for n in self.nets for p in n.parameters()], lr)
+        self.num_seeds = len(generators)
+        self.in_dims = [obs_dims[owner] if params.input == "own" else obs_dims[j] for j in tracked]
+        # Built one after another from the same generators, as K separate networks would be.
+        nets = [StackedMLP(generators, d, hidden, act_dim) for d in self.in_dims]
+        self.net = StackedMLP.concat(nets, max(self.in_dims)).to(device)
+        self.optimizer = adam(self.net.parameters(), lr)
 
     @property
     def out_dim(self) -> int:
         return len(self.tracked) * self.act_dim
 
-    def _in_dim(self, j: int, obs_dims: Sequence[int]) -> int:
-        return obs_dims[self.owner] if self.params.input == "own" else obs_dims[j]
+    def _input(self, obs: Sequence[torch.Tensor]) -> torch.Tensor:
+        """``[K * S, B, in]``: each network's input, stacked along the leading dimension."""
+        if self.params.input == "own":
+            own = obs[self.owner]
+            return own if len(self.tracked) == 1 else own.repeat(len(self.tracked), 1, 1)
+        width = max(self.in_dims)
+        return torch.cat([F.pad(obs[j], (0, width - obs[j].shape[-1])) for j in self.tracked])
 
-    def _input(self, j: int, obs: Sequence[torch.Tensor]) -> torch.Tensor:
-        return obs[self.owner] if self.params.input == "own" else obs[j]
-
-    def raw(self, obs: Sequence[torch.Tensor]) -> list[torch.Tensor]:
-        """Per tracked agent: logits (discrete) or predicted action in [0, 1] (continuous)."""
-        outs = [net(self._input(j, obs)) for j, net in zip(self.tracked, self.nets, strict=True)]
-        if self.continuous:
-            outs = [(torch.tanh(o) + 1.0) * 0.5 for o in outs]
-        return outs
+    def raw(self, obs: Sequence[torch.Tensor]) -> torch.Tensor:
+        """``[K, S, B, act_dim]``: logits (discrete) or the predicted action in [0, 1] (continuous)."""
+        out = self.net(self._input(obs))
+        out = out.view(len(self.tracked), self.num_seeds, *out.shape[1:])
+        return (torch.tanh(out) + 1.0) * 0.5 if self.continuous else out
 
     @torch.no_grad()
     def predict(self, obs: Sequence[torch.Tensor]) -> torch.Tensor:
-        """m_i: the concatenated approximations ``[S, B, K * act_dim]``, detached."""
-        outs = self.raw(obs)
+        """m_i: the approximations ``[S, B, K * act_dim]`` in tracked-agent order, detached."""
+        out = self.raw(obs)
         if not self.continuous:
-            outs = [softmax(o) for o in outs]
-        return torch.cat(outs, dim=-1)
+            out = softmax(out)
+        k, s, b, a = out.shape
+        return out.permute(1, 2, 0, 3).reshape(s, b, k * a)
+
+    def _taken(self, actions: Sequence[torch.Tensor]) -> torch.Tensor:
+        return torch.stack([actions[j] for j in self.tracked])  # [K, S, B, act_dim]
 
     def loss(self, obs: Sequence[torch.Tensor], actions: Sequence[torch.Tensor]) -> torch.Tensor:
         """Per seed ``[S]``: summed over tracked agents, mean over the batch."""
-        total = torch.zeros(obs[0].shape[0], device=obs[0].device)
-        for j, out in zip(self.tracked, self.raw(obs), strict=True):
-            taken = actions[j]
-            if self.continuous:
-                per_seed = (out - taken).pow(2).mean(dim=(1, 2))
-            else:  # cross-entropy against the one-hot taken action
-                per_seed = -(log_softmax(out) * taken).sum(-1).mean(1)
-            total = total + per_seed
-        return total
+        out, taken = self.raw(obs), self._taken(actions)
+        if self.continuous:
+            return (out - taken).pow(2).mean(dim=(2, 3)).sum(0)
+        # Cross-entropy against the one-hot taken action.
+        return -(log_softmax(out) * taken).sum(-1).mean(-1).sum(0)
 
     def update(self, obs: Sequence[torch.Tensor], actions: Sequence[torch.Tensor]) -> torch.Tensor:
         """One Adam step on the summed per-seed losses (so seeds stay independent); returns them ``[S]``."""
@@ -91,18 +106,14 @@ class OpponentApproximator:
     @torch.no_grad()
     def accuracy(self, obs: Sequence[torch.Tensor], actions: Sequence[torch.Tensor]) -> torch.Tensor:
         """Per seed and tracked agent ``[S, K]``: share of argmax predictions equal to the taken action."""
-        accs = [
-            (out.argmax(-1) == actions[j].argmax(-1)).float().mean(1)
-            for j, out in zip(self.tracked, self.raw(obs), strict=True)
-        ]
-        return torch.stack(accs, dim=1)
+        hits = self.raw(obs).argmax(-1) == self._taken(actions).argmax(-1)
+        return hits.float().mean(-1).T
 
     def state_dict(self) -> dict[str, object]:
-        return {"nets": [n.state_dict() for n in self.nets], "optimizer": self.optimizer.state_dict()}
+        return {"net": self.net.state_dict(), "optimizer": self.optimizer.state_dict()}
 
     def load_state_dict(self, state: dict[str, object]) -> None:
-        for net, net_state in zip(self.nets, state["nets"], strict=True):  # type: ignore[call-overload]
-            net.load_state_dict(net_state)
+        self.net.load_state_dict(state["net"])  # type: ignore[arg-type]
         self.optimizer.load_state_dict(state["optimizer"])  # type: ignore[arg-type]
 
 

@@ -161,8 +161,9 @@ class Agent:
         out = self.actor(self.actor_input(obs), rng)
         if self.continuous:
             return (torch.tanh(out) + 1.0) * 0.5, out
-        soft = softmax(out + self.policy_noise_rng.gumbel(*out.shape[1:]))
-        hard = one_hot_argmax(soft)
+        noisy = out + self.policy_noise_rng.gumbel(*out.shape[1:])
+        soft = softmax(noisy)
+        hard = one_hot_argmax(noisy)  # the argmax of soft, on a contiguous tensor (5x cheaper)
         return hard + soft - soft.detach(), out  # straight-through
 
     def q(self, critic: StackedMLP, x: torch.Tensor, dropout: bool) -> torch.Tensor:
@@ -228,6 +229,7 @@ class Learner:
             a.approximator is not None and a.approximator.params.update == "online" for a in self.agents
         )
         self._one_hot = np.eye(spec.act_dim, dtype=np.float32)
+        self._obs_total = sum(spec.obs_dims)
 
     @torch.no_grad()
     def act(self, obs: Sequence[torch.Tensor]) -> Acting:
@@ -283,14 +285,22 @@ class Learner:
         stats[agent.name, "actor loss"] = self.actor_step(agent, batch)
         return stats
 
+    def _action_columns(self, index: int) -> slice:
+        """Where agent ``index``'s action sits in the critic input (o_1..o_N, a_1..a_N)."""
+        start = self._obs_total + index * self.spec.act_dim
+        return slice(start, start + self.spec.act_dim)
+
     def critic_target(self, agent: Agent, batch: Batch) -> torch.Tensor:
         """y = r_i + gamma * Q'_i(x', mu'_1(o'_1), ..., mu'_N(o'_N)), all target networks, no grad.
 
         No done-mask: the episode limit is a truncation, not a terminal state.
         """
         with torch.no_grad():
-            next_actions = [a.target_action(batch.next_obs) for a in self.agents]
-            x_next = torch.cat([batch.next_obs_all, *next_actions], dim=-1)
+            # x' = (o'_1..o'_N, mu'_1(o'_1)..mu'_N(o'_N)), written in place (cheaper than a cat).
+            x_next = batch.critic_input.new_empty(batch.critic_input.shape)
+            x_next[..., : self._obs_total] = batch.next_obs_all
+            for a in self.agents:
+                x_next[..., self._action_columns(a.index)] = a.target_action(batch.next_obs)
             q_next = agent.q(agent.target_critic, x_next, dropout=False)
             return batch.rewards[..., agent.index] + self.train.gamma * q_next
 
@@ -308,9 +318,9 @@ class Learner:
     def actor_step(self, agent: Agent, batch: Batch) -> torch.Tensor:
         """Gradient only through agent i's fresh action; the others' actions come from the buffer."""
         action_i, logits = agent.policy_action(batch.obs)
-        actions = list(batch.actions)  # from the buffer: no gradient
-        actions[agent.index] = action_i
-        q_pi = agent.q(agent.critic, torch.cat([*batch.obs, *actions], dim=-1), dropout=True)
+        x = batch.critic_input.clone()  # the others' actions from the buffer: no gradient
+        x[..., self._action_columns(agent.index)] = action_i
+        q_pi = agent.q(agent.critic, x, dropout=True)
         # Original MADDPG's regulariser on the actor's pre-activation outputs.
         per_seed = -q_pi.mean(1) + self.train.logits_l2 * logits.pow(2).mean(dim=(1, 2))
         params = agent.parameters_of("actor")

@@ -12,6 +12,7 @@ import copy
 from collections.abc import Iterable, Sequence
 
 import torch
+import torch.nn.functional as F
 from torch import nn
 
 from maddpgx.rng import CounterRNG, derive_seed
@@ -43,20 +44,37 @@ class StackedMLP(nn.Module):
         dropout_p: float = 0.0,
     ) -> None:
         super().__init__()
-        dims = [(in_dim, hidden), (hidden, hidden), (hidden, out_dim)]
-        self.weights = nn.ParameterList()
-        self.biases = nn.ParameterList()
-        for fan_in, fan_out in dims:
+        weights, biases = [], []
+        for fan_in, fan_out in [(in_dim, hidden), (hidden, hidden), (hidden, out_dim)]:
             bound = fan_in**-0.5
-            w = torch.stack([_uniform((fan_in, fan_out), bound, g) for g in generators])
-            b = torch.stack([_uniform((1, fan_out), bound, g) for g in generators])
-            self.weights.append(nn.Parameter(w))
-            self.biases.append(nn.Parameter(b))
+            weights.append(torch.stack([_uniform((fan_in, fan_out), bound, g) for g in generators]))
+            biases.append(torch.stack([_uniform((1, fan_out), bound, g) for g in generators]))
+        self._set(weights, biases, dropout_p)
+
+    def _set(self, weights: Sequence[torch.Tensor], biases: Sequence[torch.Tensor], dropout_p: float) -> None:
+        self.weights = nn.ParameterList([nn.Parameter(w) for w in weights])
+        self.biases = nn.ParameterList([nn.Parameter(b) for b in biases])
         self.dropout_p = dropout_p
-        self.hidden = hidden
+        self.hidden = weights[0].shape[-1]
         # Indexing a ParameterList costs more than a small baddbmm: keep the pairs in a tuple.
         # It holds the same Parameter objects, which load_state_dict and .to() update in place.
         self._layers = tuple(zip(self.weights, self.biases, strict=True))
+
+    @classmethod
+    def concat(cls, nets: Sequence[StackedMLP], in_dim: int) -> StackedMLP:
+        """One network whose stack is ``nets``' stacks one after another (their leading dims joined).
+
+        A net with a narrower input gets zero weight rows for the padding columns: they add
+        nothing to its output and get zero gradient, so they stay zero under Adam.
+        """
+        net = cls.__new__(cls)
+        nn.Module.__init__(net)
+        with torch.no_grad():
+            first = [F.pad(n.weights[0], (0, 0, 0, in_dim - n.weights[0].shape[1])) for n in nets]
+            weights = [torch.cat(first)] + [torch.cat([n.weights[i] for n in nets]) for i in (1, 2)]
+            biases = [torch.cat([n.biases[i] for n in nets]) for i in range(3)]
+        net._set(weights, biases, nets[0].dropout_p)
+        return net
 
     def forward(self, x: torch.Tensor, dropout_rng: CounterRNG | None = None) -> torch.Tensor:
         last = len(self._layers) - 1

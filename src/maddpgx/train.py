@@ -41,6 +41,20 @@ class TrainResult:
     buffer: ReplayBuffer
 
 
+def configure_process() -> None:
+    """What a training process sets once, before it trains (the train stage and the benchmarks do).
+
+    * One intra-op thread: the networks are small (extra threads only spin), and parallelism
+      comes from running configurations side by side (``make repro JOBS=N``).
+    * Denormals flush to zero: Adam's moment estimates decay into the denormal range wherever
+      gradients stay zero (dead ReLUs, one-sample online approximator steps), and x86 arithmetic
+      on denormals takes microcode assists; Adam's foreach steps ran ~3x slower. Only values
+      below 1.2e-38 are affected.
+    """
+    torch.set_num_threads(1)
+    torch.set_flush_denormal(True)
+
+
 def _stderr(message: str) -> None:
     print(message, file=sys.stderr)
 

@@ -6,7 +6,7 @@ import numpy as np
 import torch
 import torch.nn.functional as F
 
-from maddpgx.approximator import OpponentApproximator, tracked_agents
+from maddpgx.approximator import OpponentApproximator, SharedApproximators, tracked_agents
 from maddpgx.config import ApproximatorParams
 from maddpgx.env import BatchedTagEnv, env_seeds
 from maddpgx.learner import EnvSpec, Learner
@@ -165,7 +165,7 @@ def test_stacked_approximator_equals_separate_networks():
     obs_dims, s, b = [16, 16, 16, 14], 2, 64
     obs = [torch.from_numpy(rng.normal(size=(s, b, d)).astype(np.float32)) for d in obs_dims]
     actions = [F.one_hot(torch.from_numpy(rng.integers(0, 5, (s, b))), 5).float() for _ in obs_dims]
-    params = ApproximatorParams(update="online", track="all", input="tracked")
+    params = ApproximatorParams(track="all", input="tracked")
     approx = OpponentApproximator(0, [1, 2, 3], params, obs_dims, 5, 64, 0.01, False, init_generators([0, 1], 7))
     gens = init_generators([0, 1], 7)
     separate = [StackedMLP(gens, obs_dims[j], 64, 5) for j in (1, 2, 3)]
@@ -187,6 +187,35 @@ def test_stacked_approximator_equals_separate_networks():
     assert predicted.shape == (s, b, 15)
     with torch.no_grad():
         torch.testing.assert_close(predicted[..., 10:15], torch.softmax(separate[2](obs[3]), -1), rtol=1e-4, atol=1e-4)
+
+
+def test_shared_online_approximators_step_as_separate_ones():
+    """Three predators' approximators stacked into one network and optimizer take exactly the
+    steps they would take each with its own."""
+    rng = np.random.default_rng(2)
+    obs_dims, s = [16, 16, 16, 14], 2
+    params = ApproximatorParams(update="online", track="all")
+
+    def approximators() -> list[OpponentApproximator]:
+        teams = ["predator"] * 3 + ["prey"]
+        return [
+            OpponentApproximator(
+                i, tracked_agents(i, teams, "all"), params, obs_dims, 5, 16, 0.01, False, init_generators([0, 1], i)
+            )
+            for i in range(3)
+        ]
+
+    alone, members = approximators(), approximators()
+    shared = SharedApproximators(members)
+    for _ in range(30):
+        obs = [torch.from_numpy(rng.normal(size=(s, 1, d)).astype(np.float32)) for d in obs_dims]
+        actions = [F.one_hot(torch.from_numpy(rng.integers(0, 5, (s, 1))), 5).float() for _ in obs_dims]
+        losses = shared.step(obs, actions)
+        for a, loss in zip(alone, losses, strict=True):
+            assert torch.equal(a.update(obs, actions), loss)
+    for a, m in zip(alone, members, strict=True):
+        assert torch.equal(a.predict(obs), m.predict(obs))
+        assert all(torch.equal(v, m.state_dict()["net"][k]) for k, v in a.state_dict()["net"].items())
 
 
 def test_online_approximator_steps_every_env_step():

@@ -10,6 +10,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 import pytest
 import torch
 import yaml
@@ -67,7 +68,7 @@ def test_kill_and_resume_gives_the_uninterrupted_log(tmp_path):
     assert not ckpt.parent.exists()  # removed once the outputs are written
 
 
-def _checkpoint_after(params, tmp_path: Path) -> Path:
+def _checkpoint_after(params, tmp_path: Path, config: str = "pred") -> Path:
     """Run until the first checkpoint, then stop (as a crash would) and return its path."""
 
     class Stop(Exception):
@@ -82,10 +83,20 @@ def _checkpoint_after(params, tmp_path: Path) -> Path:
     checkpoint.save = save_then_stop
     try:
         with pytest.raises(Stop):
-            train_config(params, "pred", checkpoint_dir=tmp_path)
+            train_config(params, config, checkpoint_dir=tmp_path)
     finally:
         checkpoint.save = original
     return tmp_path / "state.pt"
+
+
+def test_resume_is_exact_with_shared_online_approximators(tmp_path):
+    """The predators' online approximators share one network and optimizer; a resumed run
+    (after update rounds and online steps on both sides of the checkpoint) matches exactly."""
+    params = tiny_params(episodes=8, checkpoint_every=4)
+    clean = train_config(params, "pred_online_all").log
+    _checkpoint_after(params, tmp_path, "pred_online_all")
+    resumed = train_config(params, "pred_online_all", checkpoint_dir=tmp_path, notify=lambda _: None).log
+    pd.testing.assert_frame_equal(resumed, clean, check_exact=True)
 
 
 def test_changed_params_start_fresh(tmp_path):

@@ -59,7 +59,8 @@ class OpponentApproximator:
         # Built one after another from the same generators, as K separate networks would be.
         nets = [StackedMLP(generators, d, hidden, act_dim) for d in self.in_dims]
         self.net = StackedMLP.concat(nets, max(self.in_dims)).to(device)
-        self.optimizer = adam(self.net.parameters(), lr)
+        self.rows: slice | None = None  # its rows of ``net`` when it shares one (see SharedApproximators)
+        self.optimizer: torch.optim.Adam | None = adam(self.net.parameters(), lr)
 
     @property
     def out_dim(self) -> int:
@@ -75,7 +76,9 @@ class OpponentApproximator:
 
     def raw(self, obs: Sequence[torch.Tensor]) -> torch.Tensor:
         """``[K, S, B, act_dim]``: logits (discrete) or the predicted action in [0, 1] (continuous)."""
-        out = self.net(self._input(obs))
+        return self._shaped(self.net(self._input(obs), rows=self.rows))
+
+    def _shaped(self, out: torch.Tensor) -> torch.Tensor:
         out = out.view(len(self.tracked), self.num_seeds, *out.shape[1:])
         return (torch.tanh(out) + 1.0) * 0.5 if self.continuous else out
 
@@ -93,7 +96,10 @@ class OpponentApproximator:
 
     def loss(self, obs: Sequence[torch.Tensor], actions: Sequence[torch.Tensor]) -> torch.Tensor:
         """Per seed ``[S]``: summed over tracked agents, mean over the batch."""
-        out, taken = self.raw(obs), self._taken(actions)
+        return self._loss(self.raw(obs), actions)
+
+    def _loss(self, out: torch.Tensor, actions: Sequence[torch.Tensor]) -> torch.Tensor:
+        taken = self._taken(actions)
         if self.continuous:
             return (out - taken).pow(2).mean(dim=(2, 3)).sum(0)
         # Cross-entropy against the one-hot taken action.
@@ -101,7 +107,13 @@ class OpponentApproximator:
 
     def update(self, obs: Sequence[torch.Tensor], actions: Sequence[torch.Tensor]) -> torch.Tensor:
         """One Adam step on the summed per-seed losses (so seeds stay independent); returns them ``[S]``."""
-        return step_together([self], obs, actions)[0]
+        if self.optimizer is None:
+            raise RuntimeError("this approximator shares its network: step it through SharedApproximators")
+        self.optimizer.zero_grad(set_to_none=True)
+        loss = self.loss(obs, actions)
+        loss.sum().backward()
+        self.optimizer.step()
+        return loss.detach()
 
     @torch.no_grad()
     def accuracy(self, obs: Sequence[torch.Tensor], actions: Sequence[torch.Tensor]) -> torch.Tensor:
@@ -110,25 +122,51 @@ class OpponentApproximator:
         return hits.float().mean(-1).T
 
     def state_dict(self) -> dict[str, object]:
-        return {"net": self.net.state_dict(), "optimizer": self.optimizer.state_dict()}
+        """Its own rows of the network (and its optimizer, unless shared: that one the owner saves)."""
+        rows = slice(None) if self.rows is None else self.rows
+        state: dict[str, object] = {"net": {k: v[rows].clone() for k, v in self.net.state_dict().items()}}
+        if self.optimizer is not None:
+            state["optimizer"] = self.optimizer.state_dict()
+        return state
 
     def load_state_dict(self, state: dict[str, object]) -> None:
-        self.net.load_state_dict(state["net"])  # type: ignore[arg-type]
-        self.optimizer.load_state_dict(state["optimizer"])  # type: ignore[arg-type]
+        rows = slice(None) if self.rows is None else self.rows
+        with torch.no_grad():
+            for k, v in self.net.state_dict().items():
+                v[rows] = state["net"][k]  # type: ignore[index]
+        if self.optimizer is not None:
+            self.optimizer.load_state_dict(state["optimizer"])  # type: ignore[arg-type]
 
 
-def step_together(
-    approximators: Sequence[OpponentApproximator], obs: Sequence[torch.Tensor], actions: Sequence[torch.Tensor]
-) -> list[torch.Tensor]:
-    """One Adam step of each approximator on the same (obs, actions), with a single backward pass.
+class SharedApproximators:
+    """Online approximators of several agents, stacked into one network with one optimizer.
 
-    Their parameters are disjoint, so the summed loss gives each one its own gradient;
-    one backward costs far less than one per agent at every env step. Returns the losses ``[S]``.
+    The online variant steps at every env step on batches of one transition per seed, where
+    each torch op costs far more than its arithmetic: stacking the predators' approximators
+    makes a step one forward, one backward and one Adam step for all of them. Each member
+    keeps predicting from its own rows; the rows are disjoint, so the summed loss gives each
+    its own gradient, exactly as separate optimizers would.
     """
-    losses = [ap.loss(obs, actions) for ap in approximators]
-    for ap in approximators:
-        ap.optimizer.zero_grad(set_to_none=True)
-    torch.stack(losses).sum().backward()
-    for ap in approximators:
-        ap.optimizer.step()
-    return [loss.detach() for loss in losses]
+
+    def __init__(self, members: Sequence[OpponentApproximator]) -> None:
+        first = members[0]
+        if any(m.in_dims != first.in_dims or m.continuous != first.continuous for m in members):
+            raise ValueError("shared approximators need the same tracked-agent shapes")
+        assert first.optimizer is not None
+        lr = first.optimizer.param_groups[0]["lr"]
+        self.members = list(members)
+        self.net = StackedMLP.concat([m.net for m in members], max(first.in_dims))
+        self.optimizer = adam(self.net.parameters(), lr)
+        size = len(first.tracked) * first.num_seeds
+        for g, m in enumerate(members):
+            m.net, m.rows, m.optimizer = self.net, slice(g * size, (g + 1) * size), None
+
+    def step(self, obs: Sequence[torch.Tensor], actions: Sequence[torch.Tensor]) -> list[torch.Tensor]:
+        """One Adam step of every member on (obs, actions); returns each member's losses ``[S]``."""
+        out = self.net(torch.cat([m._input(obs) for m in self.members]))
+        size = out.shape[0] // len(self.members)
+        losses = [m._loss(m._shaped(out[g * size : (g + 1) * size]), actions) for g, m in enumerate(self.members)]
+        self.optimizer.zero_grad(set_to_none=True)
+        torch.stack(losses).sum().backward()
+        self.optimizer.step()
+        return [loss.detach() for loss in losses]

@@ -25,7 +25,7 @@ import numpy as np
 import torch
 import torch.nn.functional as F
 
-from maddpgx.approximator import OpponentApproximator, step_together, tracked_agents
+from maddpgx.approximator import OpponentApproximator, SharedApproximators, tracked_agents
 from maddpgx.config import RunConfig, SideParams, TrainParams
 from maddpgx.networks import (
     StackedMLP,
@@ -225,9 +225,13 @@ class Learner:
         n = len(self.agents)
         self.explore_rng = CounterRNG(run_seeds, "explore", device=train.device, per_agent=n)
         self._learns = np.array([a.learns for a in self.agents])
-        self.has_online_approximators = any(
-            a.approximator is not None and a.approximator.params.update == "online" for a in self.agents
-        )
+        # Online approximators of the same shapes (a team's, in practice) step as one stack.
+        online: dict[tuple[int, ...], list[OpponentApproximator]] = {}
+        for a in self.agents:
+            if a.approximator is not None and a.approximator.params.update == "online":
+                online.setdefault(tuple(a.approximator.in_dims), []).append(a.approximator)
+        self.online = [SharedApproximators(members) for members in online.values()]
+        self.has_online_approximators = bool(self.online)
         self._one_hot = np.eye(spec.act_dim, dtype=np.float32)
         self._obs_total = sum(spec.obs_dims)
 
@@ -257,9 +261,10 @@ class Learner:
 
     def observe(self, obs: Sequence[torch.Tensor], actions: Sequence[torch.Tensor]) -> None:
         """Online approximators (the paper's "V") take one step on the actions just taken."""
-        online = [a.approximator for a in self.agents if a.approximator and a.approximator.params.update == "online"]
-        if online:
-            step_together(online, [o.unsqueeze(1) for o in obs], [a.unsqueeze(1) for a in actions])
+        batched_obs = [o.unsqueeze(1) for o in obs]
+        batched_actions = [a.unsqueeze(1) for a in actions]
+        for shared in self.online:
+            shared.step(batched_obs, batched_actions)
 
     def update(self, buffer: ReplayBuffer) -> dict[tuple[str, str], torch.Tensor]:
         """One update round: each learning agent samples its own minibatch and updates; then all targets.
@@ -340,9 +345,15 @@ class Learner:
             agent.load_state_dict(state[agent.name])  # type: ignore[arg-type]
 
     def training_state(self) -> dict[str, object]:
-        return {"agents": {a.name: a.training_state() for a in self.agents}, "explore": self.explore_rng.counter}
+        return {
+            "agents": {a.name: a.training_state() for a in self.agents},
+            "explore": self.explore_rng.counter,
+            "online_optimizers": [shared.optimizer.state_dict() for shared in self.online],
+        }
 
     def load_training_state(self, state: dict[str, object]) -> None:
         for agent in self.agents:
             agent.load_training_state(state["agents"][agent.name])  # type: ignore[index]
         self.explore_rng.counter = int(state["explore"])  # type: ignore[call-overload]
+        for shared, opt_state in zip(self.online, state["online_optimizers"], strict=True):  # type: ignore[call-overload]
+            shared.optimizer.load_state_dict(opt_state)

@@ -76,9 +76,14 @@ class StackedMLP(nn.Module):
         net._set(weights, biases, nets[0].dropout_p)
         return net
 
-    def forward(self, x: torch.Tensor, dropout_rng: CounterRNG | None = None) -> torch.Tensor:
+    def forward(
+        self, x: torch.Tensor, dropout_rng: CounterRNG | None = None, rows: slice | None = None
+    ) -> torch.Tensor:
+        """``rows``: compute with only those slices of the stack (a network sharing a larger one)."""
         last = len(self._layers) - 1
         for i, (w, b) in enumerate(self._layers):
+            if rows is not None:
+                w, b = w[rows], b[rows]
             x = torch.baddbmm(b, x, w)
             if i < last:
                 # In place: baddbmm's backward does not need its output, and a fresh

@@ -75,12 +75,17 @@ def main() -> None:
           f"full run = {full_episodes} episodes")  # fmt: skip
 
     scale = 100 / args.episodes
-    mpe2_s, _ = rollout(with_backend(params, "mpe2"), args.ratio_config, args.seeds, args.episodes)
-    vec_s, _ = rollout(with_backend(params, "vector"), args.ratio_config, args.seeds, args.episodes)
+    backends = {b: with_backend(params, b) for b in ("mpe2", "vector")}
+    for p in backends.values():  # first calls pay for imports and allocations: not timed
+        rollout(p, args.ratio_config, args.seeds, 2)
+    # Best of two each, so that one noisy moment on a shared machine does not decide the ratio.
+    timed = {b: min(rollout(backends[b], args.ratio_config, args.seeds, args.episodes)[0] for _ in range(2))
+             for b in backends}  # fmt: skip
+    mpe2_s, vec_s = timed["mpe2"], timed["vector"]
     print(f"\nRollout of `{args.ratio_config}`, s / 100 episodes: mpe2 {mpe2_s * scale:.2f}, "
           f"vector {vec_s * scale:.2f}, ratio {mpe2_s / vec_s:.1f}x\n")  # fmt: skip
 
-    vector = with_backend(params, "vector")
+    vector = backends["vector"]
     print("| config | rollout s / 100 ep | update s / 100 ep | total s / 100 ep | full run, min |")
     print("|---|---|---|---|---|")
     hours = []

@@ -27,6 +27,17 @@ def test_dropout_active_only_with_a_mask_rng():
     assert torch.equal(no_dropout(x, rng), no_dropout(x))
 
 
+def test_dropout_scale_drops_p_and_rescales():
+    both = CounterRNG([3, 4], "dropout").dropout_scale(0.5, 64, 1001)
+    alone = CounterRNG([4], "dropout").dropout_scale(0.5, 64, 1001)
+    assert torch.equal(both[1], alone[0])
+    assert set(torch.unique(both).tolist()) == {0.0, 2.0}
+    assert abs(float((both == 0).float().mean()) - 0.5) < 0.005
+    scale = CounterRNG([5], "dropout").dropout_scale(0.2, 200_000)
+    assert abs(float((scale == 0).float().mean()) - 0.2) < 0.005
+    assert abs(float(scale.mean()) - 1.0) < 0.01  # inverted dropout keeps the expectation
+
+
 def test_counter_rng_is_per_seed_and_uniform():
     both = CounterRNG([3, 4], "explore").uniform(1000)
     alone = CounterRNG([4], "explore").uniform(1000)

@@ -90,8 +90,7 @@ class StackedMLP(nn.Module):
                 # [S, B, hidden] allocation costs more than the ReLU itself.
                 x = x.relu_()
                 if dropout_rng is not None and self.dropout_p > 0.0:
-                    keep = dropout_rng.uniform(*x.shape[1:]) >= self.dropout_p
-                    x = x * keep / (1.0 - self.dropout_p)
+                    x = x * dropout_rng.dropout_scale(self.dropout_p, *x.shape[1:])
         return x
 
     def target_copy(self) -> StackedMLP:

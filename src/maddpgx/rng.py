@@ -126,6 +126,19 @@ class CounterRNG:
     def uniform_np(self, *shape: int) -> np.ndarray:
         return self._uniform(shape)
 
+    def dropout_scale(self, p: float, *shape: int) -> torch.Tensor:
+        """Inverted-dropout multipliers: 0 with probability ``p``, else ``1 / (1 - p)``.
+
+        Masks are the largest draws (``[S, B, hidden]`` per layer and step), so each 32-bit hash
+        gives two 16-bit draws and the comparison is on integers: P(drop) = round(p * 2^16) / 2^16
+        (exactly p for p = 0.5).
+        """
+        n = int(np.prod(shape))
+        bits16 = self._bits(((n + 1) // 2,)).view(np.uint16).reshape(len(self.keys), -1)[:, :n]
+        threshold = np.uint16(min(round(p * 2**16), 2**16 - 1))
+        scale = (bits16 >= threshold).astype(np.float32) * np.float32(1.0 / (1.0 - p))  # np.where is 10x slower
+        return self._tensor(scale.reshape(*self.lead, *shape))
+
     def integers(self, high: int, *shape: int) -> torch.Tensor:
         """Integers in [0, high) for every seed, int64."""
         u = self._uniform(shape).astype(np.float64)

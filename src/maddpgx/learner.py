@@ -125,11 +125,6 @@ class Agent:
         return F.one_hot(index, self.spec.act_dim).float()
 
     @torch.no_grad()
-    def acting_output(self, obs: Sequence[torch.Tensor]) -> torch.Tensor:
-        """The actor's output when acting ``[S, B, act_dim]``: logits, or pre-tanh; no dropout."""
-        return self.actor(self.actor_input(obs))
-
-    @torch.no_grad()
     def _deterministic(self, actor: StackedMLP | None, obs: Sequence[torch.Tensor]) -> torch.Tensor:
         """One-hot argmax (discrete) or the noiseless action (continuous); random agents stay random."""
         if actor is None:
@@ -234,20 +229,24 @@ class Learner:
         self.has_online_approximators = bool(self.online)
         self._one_hot = np.eye(spec.act_dim, dtype=np.float32)
         self._obs_total = sum(spec.obs_dims)
+        self._acting: list[tuple[list[Agent], StackedMLP]] | None = None  # see _acting_actors
 
     @torch.no_grad()
     def act(self, obs: Sequence[torch.Tensor]) -> Acting:
         """Exploring actions of every agent and seed for one env step; obs[i] is ``[S, obs_dim_i]``.
 
-        The actors run per agent; the sampling runs once for all agents, in numpy (on arrays
-        this small a torch op costs more than its arithmetic), on draws keyed by (seed, agent).
-        Random agents have zero logits, so their Gumbel-max sample is uniform.
+        The actors of a team run as one stacked network (no dropout when acting); the sampling
+        runs once for all agents, in numpy (on arrays this small a torch op costs more than its
+        arithmetic), on draws keyed by (seed, agent). Random agents have zero logits, so their
+        Gumbel-max sample is uniform.
         """
         batched = [o.unsqueeze(1) for o in obs]
-        shape = (obs[0].shape[0], 1, self.spec.act_dim)
-        zeros = torch.zeros(shape, device=obs[0].device)
-        outs = [a.acting_output(batched) if a.learns else zeros for a in self.agents]
-        out = torch.cat(outs, dim=1).cpu().numpy()  # [S, N, act_dim]
+        s = obs[0].shape[0]
+        out_t = torch.zeros(s, len(self.agents), self.spec.act_dim, device=obs[0].device)
+        for members, actor in self._acting_actors():
+            y = actor(torch.cat([m.actor_input(batched) for m in members]))  # [G * S, 1, act_dim]
+            out_t[:, [m.index for m in members]] = y.view(len(members), s, -1).transpose(0, 1)
+        out = out_t.cpu().numpy()  # [S, N, act_dim]
         if self.spec.continuous:
             noise = self.explore_rng.normal_np(self.spec.act_dim) * np.float32(self.train.noise_std)
             action = np.clip((np.tanh(out) + np.float32(1.0)) * np.float32(0.5) + noise, 0.0, 1.0)
@@ -258,6 +257,23 @@ class Learner:
         log_p -= np.log(np.exp(log_p).sum(-1, keepdims=True))
         entropy = -(np.exp(log_p) * log_p).sum(-1)
         return Acting(self._one_hot[index], index, entropy)
+
+    def _acting_actors(self) -> list[tuple[list[Agent], StackedMLP]]:
+        """The learning agents' actors stacked by shape (a team's, in practice), for acting.
+
+        One forward per team instead of one per agent. It is a copy, made again after each
+        update round or load, the only times actors change.
+        """
+        if self._acting is None:
+            teams: dict[tuple[int, ...], list[Agent]] = {}
+            for a in self.agents:
+                if a.learns:
+                    teams.setdefault(tuple(a.actor.weights[0].shape[1:]), []).append(a)
+            self._acting = [
+                (members, StackedMLP.concat([m.actor for m in members], members[0].actor.weights[0].shape[1]))
+                for members in teams.values()
+            ]
+        return self._acting
 
     def observe(self, obs: Sequence[torch.Tensor], actions: Sequence[torch.Tensor]) -> None:
         """Online approximators (the paper's "V") take one step on the actions just taken."""
@@ -335,6 +351,7 @@ class Learner:
             p.grad = g
         clip_grad_norm_per_seed(params, self.train.grad_clip)
         agent.actor_opt.step()
+        self._acting = None  # the acting copy of the actors is stale now
         return per_seed.detach()
 
     def state_dict(self) -> dict[str, object]:
@@ -343,6 +360,7 @@ class Learner:
     def load_state_dict(self, state: dict[str, object]) -> None:
         for agent in self.agents:
             agent.load_state_dict(state[agent.name])  # type: ignore[arg-type]
+        self._acting = None
 
     def training_state(self) -> dict[str, object]:
         return {
@@ -354,6 +372,7 @@ class Learner:
     def load_training_state(self, state: dict[str, object]) -> None:
         for agent in self.agents:
             agent.load_training_state(state["agents"][agent.name])  # type: ignore[index]
+        self._acting = None
         self.explore_rng.counter = int(state["explore"])  # type: ignore[call-overload]
         for shared, opt_state in zip(self.online, state["online_optimizers"], strict=True):  # type: ignore[call-overload]
             shared.optimizer.load_state_dict(opt_state)

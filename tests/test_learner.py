@@ -123,6 +123,26 @@ def test_actor_gradient_flows_only_through_own_action():
     assert all(p.grad is not None and torch.count_nonzero(p.grad) > 0 for p in agent.actor.parameters())
 
 
+def test_acting_uses_the_current_actors():
+    """Acting runs a stacked copy of each team's actors: its policy entropies equal those of
+    the agents' own actors, also after an actor step has changed them."""
+    learner, _, batch = _setup("pred")
+    obs = [o[:, 0] for o in batch.obs]
+
+    def entropies_from_own_actors() -> torch.Tensor:
+        with torch.no_grad():
+            logits = [a.actor(a.actor_input([o.unsqueeze(1) for o in obs])).squeeze(1) for a in learner.agents]
+        log_p = torch.log_softmax(torch.stack(logits, 1), -1)
+        return -(log_p.exp() * log_p).sum(-1)
+
+    before = torch.from_numpy(learner.act(obs).entropy).float()
+    torch.testing.assert_close(before, entropies_from_own_actors(), rtol=0, atol=1e-5)
+    learner.actor_step(learner.agents[1], batch)
+    after = torch.from_numpy(learner.act(obs).entropy).float()
+    torch.testing.assert_close(after, entropies_from_own_actors(), rtol=0, atol=1e-5)
+    assert not torch.allclose(after[:, 1], before[:, 1]) and torch.equal(after[:, 0], before[:, 0])
+
+
 def test_tracked_agents():
     teams = ["predator", "predator", "predator", "prey"]
     assert tracked_agents(0, teams, "enemies") == [3]

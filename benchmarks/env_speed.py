@@ -1,5 +1,8 @@
 """Env steps per second (world steps: B worlds stepped once count B), mpe2 vs vector, same run.
 
+Each figure is the best of ``--repeats`` timings, taken in turn for the two backends, so that a
+noisy moment on a shared machine does not decide a ratio.
+
 python benchmarks/env_speed.py --batch 1 8 64
 """
 
@@ -31,14 +34,19 @@ def steps_per_second(env, batch: int, seconds: float) -> float:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--batch", type=int, nargs="+", default=[1, 8, 64])
-    parser.add_argument("--seconds", type=float, default=3.0)
+    parser.add_argument("--seconds", type=float, default=1.5, help="per timing")
+    parser.add_argument("--repeats", type=int, default=3)
     args = parser.parse_args()
     params = EnvParams()
     print("| B | mpe2 steps/s | vector steps/s | ratio |")
     print("|---|---|---|---|")
     for b in args.batch:
-        ref = steps_per_second(BatchedTagEnv(params, b), b, args.seconds)
-        vec = steps_per_second(VectorTagEnv(params, b), b, args.seconds)
+        envs = {"mpe2": BatchedTagEnv(params, b), "vector": VectorTagEnv(params, b)}
+        best = dict.fromkeys(envs, 0.0)
+        for _ in range(args.repeats):
+            for name, env in envs.items():
+                best[name] = max(best[name], steps_per_second(env, b, args.seconds))
+        ref, vec = best["mpe2"], best["vector"]
         print(f"| {b} | {ref:,.0f} | {vec:,.0f} | {vec / ref:.1f}x |", flush=True)
 
 

@@ -2,10 +2,11 @@
 
 from __future__ import annotations
 
+import numpy as np
 import torch
 
 from maddpgx.networks import StackedMLP, clip_grad_norm_per_seed, init_generators
-from maddpgx.rng import CounterRNG
+from maddpgx.rng import CounterRNG, open_unit
 
 
 def test_slice_depends_only_on_its_seed():
@@ -36,6 +37,13 @@ def test_dropout_scale_drops_p_and_rescales():
     scale = CounterRNG([5], "dropout").dropout_scale(0.2, 200_000)
     assert abs(float((scale == 0).float().mean()) - 0.2) < 0.005
     assert abs(float(scale.mean()) - 1.0) < 0.01  # inverted dropout keeps the expectation
+
+
+def test_uniform_draws_stay_strictly_inside_the_unit_interval():
+    """Even the extreme hashes: a uniform of exactly 0 or 1 makes a Gumbel draw infinite."""
+    u = open_unit(np.array([0, 1, 2**31, 2**32 - 2, 2**32 - 1], dtype=np.uint32))
+    assert u.dtype == np.float32 and (u > 0).all() and (u < 1).all()
+    assert np.isfinite(-np.log(-np.log(u))).all()
 
 
 def test_counter_rng_is_per_seed_and_uniform():

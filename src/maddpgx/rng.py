@@ -60,6 +60,16 @@ def _mix32_int(x: int) -> int:
     return x ^ (x >> 16)
 
 
+def open_unit(bits: np.ndarray) -> np.ndarray:
+    """float32 strictly inside (0, 1) from uint32 hashes: 23 bits, offset by half a step.
+
+    Not 24 bits: (2^24 - 1 + 0.5) / 2^24 rounds to exactly 1.0 in float32, and a uniform of 1
+    makes a Gumbel draw infinite (then NaN through a softmax): at the paper's scale about once
+    in 400 actor steps.
+    """
+    return ((bits >> np.uint32(9)).astype(np.float32) + np.float32(0.5)) * np.float32(2.0**-23)
+
+
 class CounterRNG:
     """Uniform numbers for S seeds at once: ``uniform(*shape)`` returns ``[S, *shape]``.
 
@@ -98,8 +108,7 @@ class CounterRNG:
         return bits.reshape(*self.lead, *shape)
 
     def _uniform(self, shape: Sequence[int]) -> np.ndarray:
-        """float32 in the open interval (0, 1): 24 random bits, offset by half a step."""
-        return ((self._bits(shape) >> np.uint32(8)).astype(np.float32) + np.float32(0.5)) * np.float32(2.0**-24)
+        return open_unit(self._bits(shape))
 
     def _tensor(self, values: np.ndarray) -> torch.Tensor:
         return torch.from_numpy(values).to(self.device)

@@ -14,11 +14,14 @@ import torch
 from maddpgx.config import parse_params
 from maddpgx.train import run
 
-SCHEDULE = {"seeds": [0, 1], "batch_size": 256, "update_every": 25, "warmup_steps": 2500}
+# Four seeds: with two, one change of random streams moved the prey's figure from 0.34 to
+# 0.38 touches per episode, across the 0.85 x random line.
+SCHEDULE = {"seeds": [0, 1, 2, 3], "batch_size": 256, "update_every": 25, "warmup_steps": 2500}
 CONFIGS = {
     "random": ({"predator": {"algo": "random"}, "prey": {"algo": "random"}}, 2000),
     "pred_learns": ({"predator": {"algo": "maddpg"}, "prey": {"algo": "random"}}, 2000),
-    "prey_learns": ({"predator": {"algo": "random"}, "prey": {"algo": "maddpg"}}, 6000),
+    # The prey first learns to stay inside the boundary (its largest penalty), then to flee.
+    "prey_learns": ({"predator": {"algo": "random"}, "prey": {"algo": "maddpg"}}, 10000),
 }
 LAST = 1000  # episodes the figures are taken over
 
@@ -37,6 +40,7 @@ def results():
         out[name] = {
             "touches": float(prey.touches.mean()),
             "prey_reward": float(prey.reward.mean()),
+            "touches_per_seed": prey.groupby("seed").touches.mean().round(3).tolist(),
             "entropy": last.groupby("agent").policy_entropy.mean().round(3).to_dict(),
         }
         print(f"\n{name} ({episodes} episodes, last {LAST}): {out[name]}")

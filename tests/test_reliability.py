@@ -18,7 +18,7 @@ import yaml
 from maddpgx import checkpoint
 from maddpgx.atomic import atomic_path, write_text
 from maddpgx.env import BatchedTagEnv
-from maddpgx.errors import NumericsError
+from maddpgx.errors import NumericsError, ParamsError
 from maddpgx.train import train_config
 
 from .conftest import tiny_params, tiny_raw
@@ -97,6 +97,13 @@ def test_resume_is_exact_with_shared_online_approximators(tmp_path):
     _checkpoint_after(params, tmp_path, "pred_online_all")
     resumed = train_config(params, "pred_online_all", checkpoint_dir=tmp_path, notify=lambda _: None).log
     pd.testing.assert_frame_equal(resumed, clean, check_exact=True)
+
+
+def test_cuda_without_a_gpu_is_a_params_error(monkeypatch, tmp_path):
+    monkeypatch.setattr(torch.cuda, "is_available", lambda: False)
+    with pytest.raises(ParamsError, match=r"train\.device is cuda"):
+        train_config(tiny_params(device="cuda"), "normal", checkpoint_dir=tmp_path)
+    assert not any(tmp_path.iterdir())  # nothing written
 
 
 def test_changed_params_start_fresh(tmp_path):

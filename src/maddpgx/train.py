@@ -26,7 +26,7 @@ from maddpgx import checkpoint
 from maddpgx.backends import make_batched_env
 from maddpgx.config import Params
 from maddpgx.env import env_seeds
-from maddpgx.errors import NumericsError
+from maddpgx.errors import NumericsError, ParamsError
 from maddpgx.learner import EnvSpec, Learner
 from maddpgx.replay import ReplayBuffer
 
@@ -71,7 +71,7 @@ def train_config(
     tp, ep = params.train, params.env
     seeds, dev = tp.seeds, tp.device
     if dev == "cuda" and not torch.cuda.is_available():
-        raise RuntimeError("train.device is cuda but no CUDA device is available")
+        raise ParamsError("params.yaml: train.device is cuda, but torch finds no CUDA device on this machine")
     env = make_batched_env(ep, len(seeds))
     spec = EnvSpec(env.agents, env.teams, env.obs_dims, env.act_dim, ep.continuous_actions)
     learner = Learner(config, tp, spec, seeds)

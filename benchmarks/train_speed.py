@@ -88,14 +88,21 @@ def main() -> None:
     vector = backends["vector"]
     print("| config | rollout s / 100 ep | update s / 100 ep | total s / 100 ep | full run, min |")
     print("|---|---|---|---|---|")
-    hours = []
+    hours, update_s = [], {}
     for config in configs:
         roll_s, result = rollout(vector, config, args.seeds, args.episodes)
-        upd_s = updates(vector, result, args.episodes)
+        upd_s = update_s[config] = updates(vector, result, args.episodes)
         total = (roll_s + upd_s) * scale
         minutes = total * full_episodes / 100 / 60
         hours.append(minutes / 60)
         print(f"| {config} | {roll_s * scale:.1f} | {upd_s * scale:.1f} | {total:.1f} | {minutes:.0f} |", flush=True)
+    if args.ratio_config in update_s:  # the update rounds are the same code on both backends
+        upd = update_s[args.ratio_config]
+        totals = {"mpe2": (mpe2_s + upd) * scale, "vector": (vec_s + upd) * scale}
+        full = {b: t * full_episodes / 100 / 60 for b, t in totals.items()}
+        print(f"\nTraining `{args.ratio_config}` (rollout + update), s / 100 episodes: mpe2 {totals['mpe2']:.1f}, "
+              f"vector {totals['vector']:.1f}; a full run: mpe2 {full['mpe2']:.0f} min, "
+              f"vector {full['vector']:.0f} min")  # fmt: skip
     print(f"\nGrid of {len(configs)} configurations: {sum(hours):.2f} h on one core, "
           f"{two_job_makespan(hours):.2f} h with 2 jobs (longest first)")  # fmt: skip
 

@@ -226,7 +226,6 @@ class Learner:
             if a.approximator is not None and a.approximator.params.update == "online":
                 online.setdefault(tuple(a.approximator.in_dims), []).append(a.approximator)
         self.online = [SharedApproximators(members) for members in online.values()]
-        self.has_online_approximators = bool(self.online)
         self._one_hot = np.eye(spec.act_dim, dtype=np.float32)
         self._obs_total = sum(spec.obs_dims)
         self._acting: list[tuple[list[Agent], StackedMLP]] | None = None  # see _acting_actors
@@ -261,8 +260,8 @@ class Learner:
     def _acting_actors(self) -> list[tuple[list[Agent], StackedMLP]]:
         """The learning agents' actors stacked by shape (a team's, in practice), for acting.
 
-        One forward per team instead of one per agent. It is a copy, made again after each
-        update round or load, the only times actors change.
+        One forward per team instead of one per agent. It is a copy, made again after an
+        actor step or a load (which drop it), the only times actors change.
         """
         if self._acting is None:
             teams: dict[tuple[int, ...], list[Agent]] = {}

@@ -130,10 +130,12 @@ def train_config(
                 for agent, o in zip(spec.agents, next_list, strict=True):
                     check(o, agent, "observation", episode)
             check(step_rewards, "all", "reward", episode)
-            row_np = np.concatenate([obs_np, acting.actions.reshape(len(seeds), -1), step_rewards, next_np], axis=1)
-            row = torch.from_numpy(row_np.astype(np.float32, copy=False)).to(dev)
+            row_np = np.concatenate(
+                [obs_np, acting.actions.reshape(len(seeds), -1), step_rewards.astype(np.float32), next_np], axis=1
+            )
+            row = torch.from_numpy(row_np).to(dev)
             buffer.add_row(row)
-            if learner.has_online_approximators:
+            if learner.online:  # views of the row only where online approximators need them
                 step = buffer.fields(row)
                 learner.observe(step.obs, step.actions)
             steps += 1

@@ -40,6 +40,12 @@ class EnvParams(_Strict):
     num_obstacles: Annotated[int, Field(ge=0)] = 2
     max_cycles: PositiveInt = 25
     shaped_reward: bool = True
+    # The form of the shaped reward. mpe2: mpe2's shape=True branch (the prey -10 per touching
+    # predator; every predator the team's summed distances). paper: eq. 15-16 as written (the
+    # prey -10 once when any predator touches it; each predator its own distance to the prey).
+    reward: Literal["mpe2", "paper"] = "mpe2"
+    # mpe2's penalty for a prey near or past the arena's edge (|x| > 0.9); eq. 15 does not write it.
+    prey_boundary_penalty: bool = True
     continuous_actions: bool = False
     # mpe2: step B mpe2 envs in a loop (the reference); vector: the same worlds as numpy arrays,
     # bit-identical and much faster. The PettingZoo env from make_env is always mpe2's.
@@ -68,11 +74,16 @@ class TrainParams(_Strict):
     buffer_size: PositiveInt = 1_000_000
     update_every: PositiveInt = 100
     warmup_steps: Annotated[int, Field(ge=0)] = 25_600
-    grad_clip: Annotated[float, Field(gt=0.0)] = 0.5
+    # Per-seed gradient-norm clip of actors and critics; null: no clipping.
+    grad_clip: Annotated[float, Field(gt=0.0)] | None = 0.5
     # Original MADDPG's actor regulariser: 1e-3 * mean(logits^2). Without it policies
     # collapse to one action at lr 0.01.
     logits_l2: Annotated[float, Field(ge=0.0)] = 1e-3
-    # Std of the Gaussian exploration noise, continuous actions only.
+    # How discrete agents explore. gumbel: sample the Gumbel-softmax of the actor's logits
+    # (original MADDPG). softmax_noise: take the argmax of softmax(logits) + N(0, noise_std),
+    # as many public ports do. Either way the buffer stores the one-hot of the action taken.
+    explore: Literal["gumbel", "softmax_noise"] = "gumbel"
+    # Std of the Gaussian exploration noise: continuous actions, and explore: softmax_noise.
     noise_std: Annotated[float, Field(ge=0.0)] = 0.1
     device: Literal["cpu", "cuda"] = "cpu"
     # Save a resumable checkpoint every this many episodes (0: never). Does not change results,

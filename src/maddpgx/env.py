@@ -1,8 +1,8 @@
 """MPE simple_tag from mpe2 with the paper's reward shaping, and a batched interface.
 
-* :func:`make_env` builds a PettingZoo ``ParallelEnv``; ``shaped_reward=True`` uses
-  :class:`ShapedTagScenario`, a subclass of mpe2's scenario that turns on the shaped
-  branch mpe2 hard-codes off (paper eq. 15-16). The installed package is not touched.
+* :func:`make_env` builds a PettingZoo ``ParallelEnv`` on :class:`TagScenario`, a subclass
+  of mpe2's scenario that turns on the shaped branch mpe2 hard-codes off, in mpe2's form or
+  the paper's eq. 15-16. The installed package is not touched.
 * :class:`BatchedTagEnv` steps B worlds for the trainer: ``reset(seeds)`` and
   ``step(actions)`` on arrays. This backend loops over B mpe2 envs; a faster backend
   must drop in behind the same interface.
@@ -39,34 +39,50 @@ def _bound(x: float) -> float:
     return min(np.exp(2 * x - 2), 10)
 
 
-class ShapedTagScenario(Scenario):
-    """mpe2's simple_tag scenario with ``shape = True``.
+class TagScenario(Scenario):
+    """mpe2's simple_tag scenario with its rewards chosen by params (``env:``).
 
-    The terms are added in mpe2's own order (shaping first, then collisions, then
-    the boundary penalty) so that the floats are those of mpe2's shaped branch.
+    ``shaped``: the distance terms (mpe2 hard-codes its ``shape`` off); ``form``: ``mpe2``
+    (mpe2's shaped branch) or ``paper`` (eq. 15-16 as written); ``boundary``: mpe2's prey
+    boundary penalty. The terms are added in mpe2's own order (shaping first, then
+    collisions, then the boundary penalty), so that with ``form="mpe2"`` the floats are
+    mpe2's, and the vector backend can reproduce every form bit for bit.
     """
+
+    def __init__(self, shaped: bool = True, form: str = "mpe2", boundary: bool = True) -> None:
+        super().__init__()
+        self.shaped, self.form, self.boundary = shaped, form, boundary
 
     def agent_reward(self, agent: Any, world: Any) -> float:
         rew = 0
         adversaries = self.adversaries(world)
-        # Prey: +0.1 * distance to each predator.
-        for adv in adversaries:
-            rew += 0.1 * np.sqrt(np.sum(np.square(agent.state.p_pos - adv.state.p_pos)))
+        if self.shaped:  # prey: +0.1 * distance to each predator
+            for adv in adversaries:
+                rew += 0.1 * np.sqrt(np.sum(np.square(agent.state.p_pos - adv.state.p_pos)))
         if agent.collide:
-            for a in adversaries:
-                if self.is_collision(a, agent):
+            if self.form == "paper":  # eq. 15: c is a boolean, -10 once however many predators touch
+                if any(self.is_collision(a, agent) for a in adversaries):
                     rew -= 10
-        for p in range(world.dim_p):
-            rew -= _bound(abs(agent.state.p_pos[p]))
+            else:  # mpe2: -10 per touching predator
+                for a in adversaries:
+                    if self.is_collision(a, agent):
+                        rew -= 10
+        if self.boundary:
+            for p in range(world.dim_p):
+                rew -= _bound(abs(agent.state.p_pos[p]))
         return rew
 
     def adversary_reward(self, agent: Any, world: Any) -> float:
         rew = 0
         agents = self.good_agents(world)
         adversaries = self.adversaries(world)
-        # Every predator: the team term -0.1 * sum over predators of the min distance to a prey.
-        for adv in adversaries:
-            rew -= 0.1 * min(np.sqrt(np.sum(np.square(a.state.p_pos - adv.state.p_pos))) for a in agents)
+        if self.shaped:
+            if self.form == "paper":  # eq. 16: the predator's own distance to the nearest prey
+                rew -= 0.1 * min(np.sqrt(np.sum(np.square(a.state.p_pos - agent.state.p_pos))) for a in agents)
+            else:  # mpe2: the team term, -0.1 * sum over predators of the min distance to a prey
+                for adv in adversaries:
+                    rew -= 0.1 * min(np.sqrt(np.sum(np.square(a.state.p_pos - adv.state.p_pos))) for a in agents)
+        # Both forms: +10 for every predator-prey contact, whoever makes it (the paper's c for predators).
         if agent.collide:
             for ag in agents:
                 for adv in adversaries:
@@ -85,6 +101,8 @@ class TagRawEnv(SimpleEnv, EzPickle):
         num_obstacles: int = 2,
         max_cycles: int = 25,
         shaped_reward: bool = True,
+        reward: str = "mpe2",
+        prey_boundary_penalty: bool = True,
         continuous_actions: bool = False,
         render_mode: str | None = None,
     ) -> None:
@@ -95,10 +113,12 @@ class TagRawEnv(SimpleEnv, EzPickle):
             num_obstacles,
             max_cycles,
             shaped_reward,
+            reward,
+            prey_boundary_penalty,
             continuous_actions,
             render_mode,
         )
-        scenario = ShapedTagScenario() if shaped_reward else Scenario()
+        scenario = TagScenario(shaped_reward, reward, prey_boundary_penalty)
         world = scenario.make_world(num_prey, num_predators, num_obstacles)
         SimpleEnv.__init__(
             self,

@@ -6,8 +6,9 @@ seed's gradient is its own. Agents are kept in mpe2's fixed order, which is also
 the order of the centralised critic's input ``x = (o_1..o_N), (a_1..a_N)``.
 
 Choices the paper leaves open (also in the README):
-* discrete actions use straight-through Gumbel-softmax (tau = 1) for exploration and
-  in the actor loss; target actions are the one-hot argmax of the target actors;
+* discrete actions use straight-through Gumbel-softmax (tau = 1) in the actor loss, and
+  explore by sampling it (``train.explore: gumbel``) or by the argmax of the softmax plus
+  Gaussian noise (``softmax_noise``); target actions are the one-hot argmax of the target actors;
 * there is no done-masking: the 25-step limit is a truncation;
 * all target networks are updated after every agent's update, as in Algorithm 1;
 * target actors of MADDPGX agents read approximations of o' from the current
@@ -236,8 +237,8 @@ class Learner:
 
         The actors of a team run as one stacked network (no dropout when acting); the sampling
         runs once for all agents, in numpy (on arrays this small a torch op costs more than its
-        arithmetic), on draws keyed by (seed, agent). Random agents have zero logits, so their
-        Gumbel-max sample is uniform.
+        arithmetic), on draws keyed by (seed, agent). Discrete agents explore by ``train.explore``;
+        random agents have zero logits, so under either rule their action is uniform.
         """
         batched = [o.unsqueeze(1) for o in obs]
         s = obs[0].shape[0]
@@ -251,10 +252,14 @@ class Learner:
             action = np.clip((np.tanh(out) + np.float32(1.0)) * np.float32(0.5) + noise, 0.0, 1.0)
             action = np.where(self._learns[:, None], action, self.explore_rng.uniform_np(self.spec.act_dim))
             return Acting(action, action, np.full(action.shape[:2], np.nan))
-        index = (out + self.explore_rng.gumbel_np(self.spec.act_dim)).argmax(-1)  # [S, N]
         log_p = out - out.max(-1, keepdims=True)
         log_p -= np.log(np.exp(log_p).sum(-1, keepdims=True))
-        entropy = -(np.exp(log_p) * log_p).sum(-1)
+        p = np.exp(log_p)
+        entropy = -(p * log_p).sum(-1)
+        if self.train.explore == "gumbel":
+            index = (out + self.explore_rng.gumbel_np(self.spec.act_dim)).argmax(-1)  # [S, N]
+        else:  # softmax_noise; a random agent's uniform p plus noise still gives a uniform argmax
+            index = (p + self.explore_rng.normal_np(self.spec.act_dim) * np.float32(self.train.noise_std)).argmax(-1)
         return Acting(self._one_hot[index], index, entropy)
 
     def _acting_actors(self) -> list[tuple[list[Agent], StackedMLP]]:
@@ -331,7 +336,7 @@ class Learner:
         per_seed = (q - y).pow(2).mean(1)
         agent.critic_opt.zero_grad(set_to_none=True)
         per_seed.sum().backward()
-        clip_grad_norm_per_seed(agent.parameters_of("critic"), self.train.grad_clip)
+        self._clip(agent.parameters_of("critic"))
         agent.critic_opt.step()
         return per_seed.detach(), q.detach().abs().amax(1)
 
@@ -348,10 +353,14 @@ class Learner:
         agent.actor_opt.zero_grad(set_to_none=True)
         for p, g in zip(params, grads, strict=True):
             p.grad = g
-        clip_grad_norm_per_seed(params, self.train.grad_clip)
+        self._clip(params)
         agent.actor_opt.step()
         self._acting = None  # the acting copy of the actors is stale now
         return per_seed.detach()
+
+    def _clip(self, params: Sequence[torch.Tensor]) -> None:
+        if self.train.grad_clip is not None:  # null in params.yaml: no clipping
+            clip_grad_norm_per_seed(params, self.train.grad_clip)
 
     def state_dict(self) -> dict[str, object]:
         return {a.name: a.state_dict() for a in self.agents}

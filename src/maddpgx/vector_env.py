@@ -156,20 +156,25 @@ class VectorTagEnv:
         return d < self.size[self.pred_idx][:, None] + self.size[self.prey_idx][None, :]
 
     def _rewards(self, dist: np.ndarray, contact: np.ndarray) -> np.ndarray:
-        shaped = self.params.shaped_reward
+        """maddpgx.env.TagScenario's rewards (``shaped_reward``, ``reward``, ``prey_boundary_penalty``)."""
+        shaped, paper = self.params.shaped_reward, self.params.reward == "paper"
         rewards = np.zeros((self.batch, self.n_agents))
         pred_prey = dist[:, self.pred_idx][:, :, self.prey_idx]  # [B, P, Q]
         bonus = 10.0 * contact  # exactly 10.0 or 0.0; each is its own addition below, as in mpe2
-        # Predators: one team reward (mpe2 computes the same for each predator).
-        team = np.zeros(self.batch)
-        if shaped:
-            nearest = 0.1 * pred_prey.min(axis=2)
-            for k in range(len(self.pred_idx)):
-                team = team - nearest[:, k]
+        # Predators: +10 per contact for each; the distance term is the team's (mpe2) or its own (paper).
+        nearest = 0.1 * pred_prey.min(axis=2)  # [B, P]
+        if shaped and paper:
+            pred = 0.0 - nearest  # as the scenario computes it (0 - x, never -0.0)
+        else:
+            team = np.zeros(self.batch)
+            if shaped:
+                for k in range(len(self.pred_idx)):
+                    team = team - nearest[:, k]
+            pred = np.repeat(team[:, None], len(self.pred_idx), axis=1)
         for m in range(len(self.prey_idx)):
             for k in range(len(self.pred_idx)):
-                team = team + bonus[:, k, m]
-        rewards[:, self.pred_idx] = team[:, None]
+                pred = pred + bonus[:, k, m][:, None]
+        rewards[:, self.pred_idx] = pred
         # Prey.
         for m, q in enumerate(self.prey_idx):
             rew = np.zeros(self.batch)
@@ -177,11 +182,15 @@ class VectorTagEnv:
                 far = 0.1 * pred_prey[:, :, m]
                 for k in range(len(self.pred_idx)):
                     rew = rew + far[:, k]
-            for k in range(len(self.pred_idx)):
-                rew = rew - bonus[:, k, m]
-            penalty = _bound(np.abs(self.pos[:, q]))
-            rew = rew - penalty[:, 0]
-            rew = rew - penalty[:, 1]
+            if paper:
+                rew = rew - 10.0 * contact[:, :, m].any(axis=1)
+            else:
+                for k in range(len(self.pred_idx)):
+                    rew = rew - bonus[:, k, m]
+            if self.params.prey_boundary_penalty:
+                penalty = _bound(np.abs(self.pos[:, q]))
+                rew = rew - penalty[:, 0]
+                rew = rew - penalty[:, 1]
             rewards[:, q] = rew
         return rewards
 

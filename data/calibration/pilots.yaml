@@ -1,0 +1,41 @@
+# Pilots of the `normal` configuration (issue #12): which of the paper's open choices put MADDPG
+# vs MADDPG on simple_tag into the paper's regime. A pilot is params.yaml with `defaults` and then
+# its own `set` applied (dotted keys), so that every pilot names every varied choice explicitly
+# and stays what it was when params.yaml changes. `scripts/pilot.py NAME` trains one.
+defaults:
+  # Today's settings before the calibration: original MADDPG's recipe, mpe2's shaped reward.
+  train.warmup_steps: 25600
+  train.explore: gumbel
+  train.logits_l2: 0.001
+  train.grad_clip: 0.5
+  env.reward: mpe2
+  env.prey_boundary_penalty: true
+  env.continuous_actions: false
+pilots:
+  baseline:
+    about: today's settings (original MADDPG's recipe, mpe2's shaped reward)
+    set: {}
+  port:
+    about: "a straightforward port: learn from the first minibatch, argmax of softmax + N(0, 0.1), no logit penalty, no clipping"
+    set: {train.warmup_steps: 1024, train.explore: softmax_noise, train.logits_l2: 0.0, train.grad_clip: null}
+  paper_reward:
+    about: "the paper's eq. 15-16 as written (prey -10 once when caught; each predator its own distance), mpe2's boundary penalty kept"
+    set: {env.reward: paper}
+  paper_reward_literal:
+    about: "eq. 15-16 with nothing else: no boundary penalty for the prey"
+    set: {env.reward: paper, env.prey_boundary_penalty: false}
+  port_keep_warmup:
+    about: "the port with today's warm-up (25,600 transitions)"
+    set: {train.explore: softmax_noise, train.logits_l2: 0.0, train.grad_clip: null}
+  port_gumbel:
+    about: "the port with today's Gumbel exploration"
+    set: {train.warmup_steps: 1024, train.logits_l2: 0.0, train.grad_clip: null}
+  port_keep_l2:
+    about: "the port with today's logit penalty 1e-3"
+    set: {train.warmup_steps: 1024, train.explore: softmax_noise, train.grad_clip: null}
+  port_keep_clip:
+    about: "the port with today's gradient clipping 0.5"
+    set: {train.warmup_steps: 1024, train.explore: softmax_noise, train.logits_l2: 0.0}
+  warmup_only:
+    about: "today's recipe, learning from the first minibatch"
+    set: {train.warmup_steps: 1024}

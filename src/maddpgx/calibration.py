@@ -1,0 +1,80 @@
+"""Calibration pilots (issue #12): which of the paper's open choices reproduce its regime.
+
+A pilot is params.yaml with the spec's ``defaults`` and then its own ``set`` applied as dotted
+keys (``data/calibration/pilots.yaml``). The summaries compare per-seed counts with the paper's
+``normal`` column as distributions: the share of runs near zero and far above, and a distance
+between the sorted per-seed log-counts.
+"""
+
+from __future__ import annotations
+
+import copy
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from maddpgx.config import Params, parse_params
+from maddpgx.errors import ParamsError
+
+# The paper's two modes, in episodes of 25,000 (Table 1's `normal`: 20-70 in five runs, 436-20,575 in three).
+LOW_MODE_BELOW = 100
+HIGH_MODE_ABOVE = 1000
+
+
+def _set_dotted(raw: dict[str, Any], key: str, value: Any, source: str) -> None:
+    parts = key.split(".")
+    node = raw
+    for part in parts[:-1]:
+        child = node.get(part)
+        if not isinstance(child, dict):
+            raise ParamsError(f"{source}: {key!r} does not name a key inside a mapping of params.yaml")
+        node = child
+    node[parts[-1]] = value
+
+
+def pilot_params(base: dict[str, Any], spec: dict[str, Any], name: str, episodes: int | None = None) -> Params:
+    """The validated params of pilot ``name``: ``base`` (params.yaml, loaded) + defaults + the pilot's set."""
+    source = "data/calibration/pilots.yaml"
+    pilots = spec.get("pilots") or {}
+    if name not in pilots:
+        raise ParamsError(f"{source}: no pilot named {name!r}; known: {', '.join(sorted(pilots))}")
+    raw = copy.deepcopy(base)
+    for key, value in {**(spec.get("defaults") or {}), **(pilots[name].get("set") or {})}.items():
+        _set_dotted(raw, key, value, source)
+    if episodes is not None:
+        raw["train"]["episodes"] = episodes
+    return parse_params(raw, source=f"{source} (pilot {name})")
+
+
+def per_seed_counts(log: pd.DataFrame, first_episodes: int | None = None) -> pd.DataFrame:
+    """Per seed: episodes with prey reward > 0, > the predators' sum, and the run's length."""
+    if first_episodes is not None:
+        log = log[log["episode"] < first_episodes]
+    per_episode = log.pivot_table(index=["seed", "episode"], columns="team", values="reward", aggfunc="sum")
+    grouped = per_episode.groupby(level="seed")
+    return pd.DataFrame(
+        {
+            "prey_above_zero": grouped["prey"].apply(lambda r: int((r > 0).sum())),
+            "prey_above_predator_sum": grouped.apply(lambda d: int((d["prey"] > d["predator"]).sum())),
+            "episodes": grouped.size(),
+        }
+    )
+
+
+def mode_shares(counts: np.ndarray) -> tuple[float, float]:
+    """The share of runs in the low mode (< 100 episodes) and in the high mode (> 1,000)."""
+    counts = np.asarray(counts)
+    return float((counts < LOW_MODE_BELOW).mean()), float((counts > HIGH_MODE_ABOVE).mean())
+
+
+def log_count_distance(ours: np.ndarray, paper: np.ndarray) -> float:
+    """Mean |log10(1 + ours) - log10(1 + paper)| between the sorted per-seed counts.
+
+    The 1-Wasserstein distance between the two empirical distributions of log-counts when
+    both have the same number of runs; 1.0 means a factor of ten per run on average.
+    """
+    a, b = np.sort(np.log10(1.0 + np.asarray(ours, float))), np.sort(np.log10(1.0 + np.asarray(paper, float)))
+    if len(a) != len(b):
+        raise ValueError(f"need as many runs on both sides, got {len(a)} and {len(b)}")
+    return float(np.abs(a - b).mean())

@@ -14,13 +14,14 @@ import shutil
 import sys
 from pathlib import Path
 
-from maddpgx.atomic import atomic_path
+from ruamel.yaml import YAML
+
+from maddpgx.atomic import atomic_path, check_writable
 from maddpgx.calibration import per_seed_counts, pilot_params
 from maddpgx.cli import guarded
 from maddpgx.config import read_yaml
 from maddpgx.logs import write_log
 from maddpgx.train import configure_process, train_config
-from ruamel.yaml import YAML
 
 
 @guarded
@@ -34,7 +35,7 @@ def main() -> None:
     args = parser.parse_args()
 
     params = pilot_params(read_yaml(args.params), read_yaml(args.spec), args.name, args.episodes)
-    args.out.mkdir(parents=True, exist_ok=True)
+    check_writable(args.out)
     with atomic_path(args.out / "params.yaml") as tmp:
         YAML().dump(params.model_dump(mode="json"), tmp)
     configure_process()

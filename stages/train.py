@@ -13,7 +13,7 @@ from pathlib import Path
 
 import torch
 
-from maddpgx.atomic import atomic_path
+from maddpgx.atomic import atomic_path, check_writable
 from maddpgx.cli import guarded
 from maddpgx.config import load_params
 from maddpgx.logs import write_log
@@ -32,6 +32,8 @@ def main() -> None:
 
     params = load_params(args.params)
     params.config(args.config)  # an unknown name fails here, before anything runs
+    for folder in (args.runs_dir, args.models_dir, args.checkpoints_dir):
+        check_writable(folder)  # hours of training must not end in an unwritable folder
     configure_process()
     checkpoints = Path(args.checkpoints_dir) / args.config
     result = train_config(params, args.config, checkpoint_dir=checkpoints)

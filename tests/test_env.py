@@ -15,8 +15,10 @@ def _random_actions(env, rng):
     return {a: int(rng.integers(5)) for a in env.agents}
 
 
-def _expected_shaped(world) -> dict[str, float]:
-    """Paper eq. 15-16 (mpe2's shape=True branch), recomputed from world positions."""
+def _expected(world, form: str = "mpe2", boundary: bool = True) -> dict[str, float]:
+    """The shaped rewards recomputed from world positions: mpe2's shape=True branch, or the
+    paper's eq. 15 (prey: c * (-10) + 0.1 * sum of distances, c a boolean) and eq. 16
+    (predator: 10 * all contacts - 0.1 * its own distance to the nearest prey)."""
     preds = [a for a in world.agents if a.adversary]
     preys = [a for a in world.agents if not a.adversary]
 
@@ -31,10 +33,15 @@ def _expected_shaped(world) -> dict[str, float]:
 
     hits = sum(touching(p, q) for p in preds for q in preys)
     team = -0.1 * sum(min(dist(q, p) for q in preys) for p in preds) + 10 * hits
-    out = {p.name: team for p in preds}
+    if form == "paper":
+        out = {p.name: 10 * hits - 0.1 * min(dist(q, p) for q in preys) for p in preds}
+    else:
+        out = {p.name: team for p in preds}
     for q in preys:
-        r = 0.1 * sum(dist(q, p) for p in preds) - 10 * sum(touching(p, q) for p in preds)
-        r -= sum(bound(abs(x)) for x in q.state.p_pos)
+        caught = sum(touching(p, q) for p in preds)
+        r = 0.1 * sum(dist(q, p) for p in preds) - 10 * (min(caught, 1) if form == "paper" else caught)
+        if boundary:
+            r -= sum(bound(abs(x)) for x in q.state.p_pos)
         out[q.name] = r
     return out
 
@@ -48,8 +55,9 @@ def test_make_env_rejects_unknown_keys():
         make_env(num_preys=2)
 
 
-def test_shaped_rewards_match_independent_computation():
-    env = make_env(**EnvParams().model_dump())
+@pytest.mark.parametrize(("form", "boundary"), [("mpe2", True), ("paper", True), ("paper", False)])
+def test_shaped_rewards_match_independent_computation(form, boundary):
+    env = make_env(**EnvParams(reward=form, prey_boundary_penalty=boundary).model_dump())
     rng = np.random.default_rng(0)
     seen_touch = seen_bound = False
     for episode in range(30):
@@ -57,7 +65,7 @@ def test_shaped_rewards_match_independent_computation():
         world = env.unwrapped.world
         for _ in range(25):
             _, rewards, _, _, _ = env.step(_random_actions(env, rng))
-            expected = _expected_shaped(world)
+            expected = _expected(world, form, boundary)
             for name, r in rewards.items():
                 assert r == pytest.approx(expected[name], abs=1e-12), name
             seen_touch |= rewards["adversary_0"] > 5
@@ -109,3 +117,27 @@ def test_batched_env_matches_single_envs():
         for b, env in enumerate(singles):
             o, _ = env.reset()
             np.testing.assert_array_equal(obs[-1][b], o["agent_0"])
+
+
+@pytest.mark.parametrize("form", ["mpe2", "paper"])
+def test_two_predators_on_the_prey(form):
+    """The forms differ where eq. 15-16 says: c is a boolean for the prey, distances are per predator."""
+    env = make_env(**EnvParams(reward=form).model_dump())
+    env.reset(seed=0)
+    world, scenario = env.unwrapped.world, env.unwrapped.scenario
+    preds, prey = world.agents[:3], world.agents[3]
+    prey.state.p_pos = np.array([0.2, 0.1])
+    preds[0].state.p_pos = np.array([0.25, 0.1])  # touching (0.05 < 0.075 + 0.05)
+    preds[1].state.p_pos = np.array([0.2, 0.2])  # touching
+    preds[2].state.p_pos = np.array([-0.6, 0.1])  # 0.8 away
+    expected = _expected(world, form)
+    for agent in world.agents:
+        assert scenario.reward(agent, world) == pytest.approx(expected[agent.name], abs=1e-12)
+    prey_reward, far_predator = scenario.reward(prey, world), scenario.reward(preds[2], world)
+    distances = 0.1 * (0.05 + 0.1 + 0.8)
+    if form == "paper":
+        assert prey_reward == pytest.approx(distances - 10)  # caught once, by two
+        assert far_predator == pytest.approx(20 - 0.1 * 0.8)  # both contacts, its own distance
+    else:
+        assert prey_reward == pytest.approx(distances - 20)
+        assert far_predator == pytest.approx(20 - distances)

@@ -263,3 +263,58 @@ def test_update_round_uses_dropout_only_where_configured():
     acting_before = pred.actor_dropout_rng.counter
     learner.act([o[:, 0] for o in buffer.sample(torch.zeros(2, 1, dtype=torch.long)).obs])
     assert pred.actor_dropout_rng.counter == acting_before  # ... and none when acting
+
+
+def _learner(**train):
+    params = tiny_params(**train)
+    env = BatchedTagEnv(params.env, 2)
+    spec = EnvSpec(env.agents, env.teams, env.obs_dims, env.act_dim, False)
+    learner = Learner(params.config("normal"), params.train, spec, [0, 1])
+    return learner, [torch.from_numpy(o) for o in env.reset(env_seeds([0, 1]))]
+
+
+def test_softmax_noise_acts_by_the_argmax_of_noisy_probabilities():
+    """explore: softmax_noise takes argmax(softmax(logits) + N(0, noise_std)); the buffer gets its one-hot."""
+    learner, obs = _learner(explore="softmax_noise", noise_std=0.0)
+    with torch.no_grad():
+        logits = torch.stack([a.actor(obs[a.index].unsqueeze(1)).squeeze(1) for a in learner.agents], dim=1)
+    acting = learner.act(obs)
+    np.testing.assert_array_equal(acting.env_actions, logits.argmax(-1).numpy())  # no noise: greedy
+    np.testing.assert_array_equal(acting.actions, F.one_hot(logits.argmax(-1), 5).numpy())
+    # With the noise, the draw is the same N(0, 1) stream scaled by noise_std.
+    noisy, _ = _learner(explore="softmax_noise", noise_std=0.1)
+    draws = noisy.explore_rng.normal_np(5) * np.float32(0.1)
+    noisy.explore_rng.counter = 0  # act replays the same draw
+    expected = (F.softmax(logits, -1).numpy() + draws).argmax(-1)
+    np.testing.assert_array_equal(noisy.act(obs).env_actions, expected)
+
+
+def test_softmax_noise_explores_less_than_gumbel_once_logits_grow():
+    """Scaled-up logits: Gumbel sampling still spreads over actions, softmax + N(0, 0.1) repeats the argmax."""
+    counts = {}
+    for rule in ("gumbel", "softmax_noise"):
+        learner, obs = _learner(explore=rule)
+        with torch.no_grad():
+            for a in learner.agents:
+                a.actor.weights[2].mul_(0.0)
+                a.actor.biases[2].copy_(torch.tensor([0.0, 1.5, 0.0, 0.0, 0.0]))  # logit margin 1.5
+        learner._acting = None
+        taken = np.stack([learner.act(obs).env_actions for _ in range(400)])
+        counts[rule] = (taken == 1).mean()
+    assert counts["softmax_noise"] > 0.97  # p = (0.53, 0.12 x 4): a 0.41 margin against noise of 0.1
+    assert 0.40 < counts["gumbel"] < 0.65  # the softmax's own probability, 0.53
+
+
+def test_grad_clip_null_leaves_gradients_unclipped(monkeypatch):
+    import maddpgx.learner as learner_module
+
+    calls = []
+    monkeypatch.setattr(learner_module, "clip_grad_norm_per_seed", lambda params, norm: calls.append(norm))
+    for clip, expected in ((0.5, [0.5, 0.5]), (None, [])):
+        learner, buffer, batch = _setup("normal")
+        learner.train = learner.train.model_copy(update={"grad_clip": clip})
+        calls.clear()
+        agent = learner.agents[0]
+        learner.critic_step(agent, batch)
+        learner.actor_step(agent, batch)
+        assert calls == expected

@@ -73,6 +73,10 @@ CASES = [
     ("unknown device", _set("train.device", "tpu"), ["train.device", "'cuda'"]),
     ("table names no config", _set("report.tables.0.columns", ["pred", "prde"]), ["report.tables[0]", "'prde'"]),
     ("no configs", _set("configs", {}), ["configs", "empty"]),
+    ("unknown reward form", _set("env.reward", "papr"), ["env.reward", "'paper'"]),
+    ("unknown explore rule", _set("train.explore", "softmax"), ["train.explore", "'softmax_noise'"]),
+    ("grad_clip zero", _set("train.grad_clip", 0), ["train.grad_clip"]),
+    ("boundary as text", _set("env.prey_boundary_penalty", "no"), ["env.prey_boundary_penalty"]),
 ]
 
 

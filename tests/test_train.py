@@ -52,14 +52,27 @@ def test_same_params_give_identical_parquet(tiny, tmp_path):
     assert (tmp_path / "a.parquet").read_bytes() == (tmp_path / "b.parquet").read_bytes()
 
 
-def test_continuous_actions_run():
+def test_continuous_actions_write_their_log(tmp_path):
+    """Through the stage: the NaN entropy of continuous actions is written as NaN, not refused as null."""
     raw = tiny_raw(episodes=4)
     raw["env"]["continuous_actions"] = True
-    from maddpgx.config import parse_params
-
-    log = run(parse_params(raw), "pred_online_all")
-    assert log.reward.notna().all()
+    (tmp_path / "params.yaml").write_text(yaml.safe_dump(raw))
+    proc = run_stage("train", tmp_path, "--config", "pred_online_all")
+    assert proc.returncode == 0, proc.stderr
+    log = read_log(tmp_path / "data/runs/pred_online_all.parquet")
+    assert len(log) == 2 * 4 * 4 and log.reward.notna().all()
     assert log[log.team == "predator"].policy_entropy.isna().all()
+
+
+def test_unwritable_output_fails_before_training(tmp_path):
+    (tmp_path / "params.yaml").write_text(yaml.safe_dump(tiny_raw(episodes=400)))  # minutes, were it to train
+    (tmp_path / "data").mkdir()
+    (tmp_path / "data/models").write_text("a file where the models folder should be")
+    proc = run_stage("train", tmp_path, "--config", "normal", timeout=60)
+    assert proc.returncode == 2 and "Traceback" not in proc.stderr
+    assert proc.stderr.strip().splitlines() == [proc.stderr.strip()]
+    assert "data/models" in proc.stderr and "cannot be written" in proc.stderr
+    assert not (tmp_path / "data/runs/normal.parquet").exists()
 
 
 def test_stage_script_writes_log_and_models(tmp_path):

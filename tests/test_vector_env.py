@@ -74,8 +74,15 @@ def test_bit_identical_to_mpe2(policy):
     assert all(seen.values()), seen
 
 
-def test_bit_identical_unshaped_and_continuous():
-    for params in (EnvParams(shaped_reward=False), EnvParams(continuous_actions=True)):
+def test_bit_identical_unshaped_continuous_and_paper_rewards():
+    variants = (
+        EnvParams(shaped_reward=False),
+        EnvParams(continuous_actions=True),
+        EnvParams(reward="paper"),
+        EnvParams(reward="paper", prey_boundary_penalty=False),
+        EnvParams(shaped_reward=False, reward="paper", prey_boundary_penalty=False),
+    )
+    for params in variants:
         _compare(params, episodes=8, batch=8, policy="chase_and_flee")
 
 

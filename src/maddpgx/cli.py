@@ -5,9 +5,9 @@ from __future__ import annotations
 import sys
 from collections.abc import Callable
 
-from maddpgx.errors import LogError, NumericsError, ParamsError
+from maddpgx.errors import LogError, NumericsError, OutputError, ParamsError
 
-USER_ERRORS = (ParamsError, LogError)
+USER_ERRORS = (ParamsError, LogError, OutputError)
 # Not the user's input, but a clear stop all the same (exit status 3).
 RUN_ERRORS = (NumericsError,)
 

@@ -13,3 +13,7 @@ class LogError(ValueError):
 
 class NumericsError(RuntimeError):
     """A NaN or inf in training; the message names config, seed, agent, episode and quantity."""
+
+
+class OutputError(ValueError):
+    """An output location that cannot be written; names the folder."""

@@ -32,9 +32,15 @@ SCHEMA = pa.schema(
 TEAMS = ("predator", "prey")
 
 
+def to_table(df: pd.DataFrame) -> pa.Table:
+    """The log as an Arrow table of SCHEMA. NaN stays NaN (pandas' conversion would make it a
+    null, which the non-nullable policy_entropy refuses: continuous actions have NaN there)."""
+    columns = [pa.array(df[f.name].to_numpy(), type=f.type, from_pandas=False) for f in SCHEMA]
+    return pa.Table.from_arrays(columns, schema=SCHEMA)
+
+
 def write_log(df: pd.DataFrame, path: str | Path) -> None:
-    table = pa.Table.from_pandas(df[SCHEMA.names], schema=SCHEMA, preserve_index=False)
-    table = table.replace_schema_metadata(None)
+    table = to_table(df)
     with atomic_path(path) as tmp:
         pq.write_table(table, tmp, compression="zstd")
 

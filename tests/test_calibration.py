@@ -1,0 +1,72 @@
+"""Calibration pilots: their params, and the distribution summaries that compare them with the paper."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from maddpgx.calibration import log_count_distance, mode_shares, per_seed_counts, pilot_params
+from maddpgx.config import read_yaml
+from maddpgx.errors import ParamsError
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+@pytest.fixture(scope="module")
+def spec():
+    return read_yaml(ROOT / "data/calibration/pilots.yaml")
+
+
+@pytest.fixture(scope="module")
+def base():
+    return read_yaml(ROOT / "params.yaml")
+
+
+def test_every_pilot_is_valid_and_names_every_varied_choice(spec, base):
+    for name in spec["pilots"]:
+        params = pilot_params(base, spec, name)
+        assert params.train.episodes == base["train"]["episodes"]
+    port = pilot_params(base, spec, "port", episodes=5000)
+    assert port.train.episodes == 5000
+    assert (port.train.warmup_steps, port.train.explore, port.train.logits_l2, port.train.grad_clip) == (
+        1024, "softmax_noise", 0.0, None,
+    )  # fmt: skip
+    baseline = pilot_params(base, spec, "baseline")
+    assert (baseline.train.warmup_steps, baseline.train.explore, baseline.env.reward) == (25600, "gumbel", "mpe2")
+
+
+def test_bad_pilot_names_and_keys_are_one_line_errors(spec, base):
+    with pytest.raises(ParamsError, match="no pilot named 'prot'; known: .*port"):
+        pilot_params(base, spec, "prot")
+    broken = {"defaults": {}, "pilots": {"x": {"set": {"train.learning_rate": 0.1}}}}
+    with pytest.raises(ParamsError, match="train.learning_rate is not a known key"):
+        pilot_params(base, broken, "x")
+    broken = {"defaults": {}, "pilots": {"x": {"set": {"trian.lr": 0.1}}}}
+    with pytest.raises(ParamsError, match="'trian.lr' does not name a key"):
+        pilot_params(base, broken, "x")
+
+
+def test_per_seed_counts():
+    rows = []
+    for seed, prey in ((0, [1.0, -1.0, 3.0]), (1, [-2.0, -1.0, -0.5])):
+        for episode, r in enumerate(prey):
+            rows += [(seed, episode, f"adversary_{k}", "predator", -1.0) for k in range(3)]
+            rows.append((seed, episode, "agent_0", "prey", r))
+    log = pd.DataFrame(rows, columns=["seed", "episode", "agent", "team", "reward"])
+    counts = per_seed_counts(log)
+    assert counts.loc[0].tolist() == [2, 3, 3]  # above zero: 1, 3; above the predators' -3: all
+    assert counts.loc[1].tolist() == [0, 3, 3]
+    assert per_seed_counts(log, first_episodes=1).loc[0].tolist() == [1, 1, 1]
+
+
+def test_mode_shares_and_distance():
+    paper = np.array([20, 21, 49, 70, 2314, 20575, 1646, 436])
+    assert mode_shares(paper) == (0.5, 0.375)  # 436 is in neither mode
+    assert log_count_distance(paper, paper) == 0.0
+    assert log_count_distance(paper * 0 + 9, paper * 0 + 99) == pytest.approx(1.0)
+    assert log_count_distance(paper[::-1], paper) == 0.0  # sorted: a distance between distributions
+    with pytest.raises(ValueError, match="as many runs"):
+        log_count_distance(paper[:3], paper)

@@ -39,13 +39,13 @@ def test_every_pilot_is_valid_and_names_every_varied_choice(spec, base):
 
 
 def test_bad_pilot_names_and_keys_are_one_line_errors(spec, base):
-    with pytest.raises(ParamsError, match="no pilot named 'prot'; known: .*port"):
+    with pytest.raises(ParamsError, match=r"no pilot named 'prot'; known: .*port"):
         pilot_params(base, spec, "prot")
     broken = {"defaults": {}, "pilots": {"x": {"set": {"train.learning_rate": 0.1}}}}
-    with pytest.raises(ParamsError, match="train.learning_rate is not a known key"):
+    with pytest.raises(ParamsError, match=r"train\.learning_rate is not a known key"):
         pilot_params(base, broken, "x")
     broken = {"defaults": {}, "pilots": {"x": {"set": {"trian.lr": 0.1}}}}
-    with pytest.raises(ParamsError, match="'trian.lr' does not name a key"):
+    with pytest.raises(ParamsError, match=r"'trian\.lr' does not name a key"):
         pilot_params(base, broken, "x")
 
 

@@ -311,7 +311,7 @@ def test_grad_clip_null_leaves_gradients_unclipped(monkeypatch):
     calls = []
     monkeypatch.setattr(learner_module, "clip_grad_norm_per_seed", lambda params, norm: calls.append(norm))
     for clip, expected in ((0.5, [0.5, 0.5]), (None, [])):
-        learner, buffer, batch = _setup("normal")
+        learner, _, batch = _setup("normal")
         learner.train = learner.train.model_copy(update={"grad_clip": clip})
         calls.clear()
         agent = learner.agents[0]

@@ -1,9 +1,11 @@
 """Train one calibration pilot of `normal` (issue #12); see data/calibration/pilots.yaml.
 
-    python scripts/pilot.py port --out pilots/port            # full scale (params.yaml's episodes)
-    python scripts/pilot.py port --episodes 5000 --out ...    # a screen
+    python scripts/pilot.py port --out pilots/port                # full scale (params.yaml's episodes)
+    python scripts/pilot.py port --episodes 5000 --out pilots/s   # a screen
 
-Writes OUT/params.yaml (what ran), OUT/normal.parquet (the reward log) and OUT/counts.csv.
+The raw outputs go to OUT (params.yaml as run, normal.parquet, models.pt); what the calibration
+report keeps goes to reports/calibration/{full,screens}/: NAME.summary.csv (per seed and 500
+episodes), NAME.greedy.csv (greedy episodes of the final policies), NAME.episode.png.
 Resumes from OUT/checkpoints after a crash, as the train stage does.
 """
 
@@ -14,13 +16,16 @@ import shutil
 import sys
 from pathlib import Path
 
+import torch
 from ruamel.yaml import YAML
 
-from maddpgx.atomic import atomic_path, check_writable
-from maddpgx.calibration import per_seed_counts, pilot_params
+from maddpgx import plots
+from maddpgx.atomic import atomic_path, check_writable, write_text
+from maddpgx.calibration import binned_summary, pilot_params
 from maddpgx.cli import guarded
 from maddpgx.config import read_yaml
-from maddpgx.logs import write_log
+from maddpgx.logs import read_log, write_log
+from maddpgx.rollout import greedy_stats, load_models, play_episode
 from maddpgx.train import configure_process, train_config
 
 
@@ -32,17 +37,30 @@ def main() -> None:
     parser.add_argument("--episodes", type=int, help="a screen: train this many episodes only")
     parser.add_argument("--params", default="params.yaml")
     parser.add_argument("--spec", default="data/calibration/pilots.yaml")
+    parser.add_argument("--report-dir", type=Path, help="default: reports/calibration/full or .../screens")
+    parser.add_argument("--summarise-only", action="store_true", help="no training: summarise OUT's log and models")
     args = parser.parse_args()
 
     params = pilot_params(read_yaml(args.params), read_yaml(args.spec), args.name, args.episodes)
-    check_writable(args.out)
+    report = args.report_dir or Path("reports/calibration") / ("screens" if args.episodes else "full")
+    for folder in (args.out, report):
+        check_writable(folder)
     with atomic_path(args.out / "params.yaml") as tmp:
         YAML().dump(params.model_dump(mode="json"), tmp)
     configure_process()
-    result = train_config(params, "normal", checkpoint_dir=args.out / "checkpoints")
-    write_log(result.log, args.out / "normal.parquet")
-    with atomic_path(args.out / "counts.csv") as tmp:
-        per_seed_counts(result.log).to_csv(tmp)
+    if args.summarise_only:
+        log = read_log(args.out / "normal.parquet")
+        models = load_models(args.out / "models.pt")
+    else:
+        result = train_config(params, "normal", checkpoint_dir=args.out / "checkpoints")
+        log, models = result.log, {"seeds": params.train.seeds, "agents": result.models}
+        write_log(log, args.out / "normal.parquet")
+        with atomic_path(args.out / "models.pt") as tmp:
+            torch.save(models, tmp)
+    write_text(report / f"{args.name}.summary.csv", binned_summary(log).to_csv(index=False))
+    write_text(report / f"{args.name}.greedy.csv", greedy_stats(params, "normal", models).to_csv(index=False))
+    episode = plots.plot_episode(play_episode(params, "normal", models), args.name)
+    plots.save(episode, report / f"{args.name}.episode.png")
     shutil.rmtree(args.out / "checkpoints", ignore_errors=True)  # up to GBs; the outputs are written
 
 

@@ -14,20 +14,10 @@ from maddpgx import plots
 from maddpgx.atomic import write_text
 from maddpgx.cli import guarded
 from maddpgx.config import load_params
-from maddpgx.errors import LogError
 from maddpgx.logs import read_log
 from maddpgx.metrics import read_counts
-from maddpgx.rollout import play_episode
+from maddpgx.rollout import load_models, play_episode
 from maddpgx.tables import our_table, paper_table, read_paper_tables
-
-
-def _load_models(path: str) -> dict[str, object]:
-    try:
-        return torch.load(path, weights_only=True)
-    except FileNotFoundError:
-        raise LogError(f"{path}: model file not found") from None
-    except Exception as exc:  # a corrupt or foreign file: say which, not a traceback
-        raise LogError(f"{path}: not a loadable model file ({type(exc).__name__})") from None
 
 
 @guarded
@@ -47,7 +37,7 @@ def main() -> None:
     counts = read_counts(args.counts)
     paper = read_paper_tables(report.paper_tables)
     logs = {name: read_log(f"{args.runs_dir}/{name}.parquet") for name in params.configs}
-    models = {name: _load_models(f"{args.models_dir}/{name}.pt") for name in params.configs}
+    models = {name: load_models(f"{args.models_dir}/{name}.pt") for name in params.configs}
 
     for name, log in logs.items():
         curve = plots.learning_curves(log, report.rolling_window)

@@ -8,7 +8,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from maddpgx.calibration import log_count_distance, mode_shares, per_seed_counts, pilot_params
+from maddpgx.calibration import binned_summary, counts_from_summary, log_count_distance, mode_shares, pilot_params
 from maddpgx.config import read_yaml
 from maddpgx.errors import ParamsError
 
@@ -49,17 +49,21 @@ def test_bad_pilot_names_and_keys_are_one_line_errors(spec, base):
         pilot_params(base, broken, "x")
 
 
-def test_per_seed_counts():
+def test_binned_summary_and_counts():
     rows = []
     for seed, prey in ((0, [1.0, -1.0, 3.0]), (1, [-2.0, -1.0, -0.5])):
         for episode, r in enumerate(prey):
-            rows += [(seed, episode, f"adversary_{k}", "predator", -1.0) for k in range(3)]
-            rows.append((seed, episode, "agent_0", "prey", r))
-    log = pd.DataFrame(rows, columns=["seed", "episode", "agent", "team", "reward"])
-    counts = per_seed_counts(log)
-    assert counts.loc[0].tolist() == [2, 3, 3]  # above zero: 1, 3; above the predators' -3: all
-    assert counts.loc[1].tolist() == [0, 3, 3]
-    assert per_seed_counts(log, first_episodes=1).loc[0].tolist() == [1, 1, 1]
+            rows += [(seed, episode, f"adversary_{k}", "predator", -1.0, episode, 0.5) for k in range(3)]
+            rows.append((seed, episode, "agent_0", "prey", r, episode, 1.5))
+    log = pd.DataFrame(rows, columns=["seed", "episode", "agent", "team", "reward", "touches", "policy_entropy"])
+    summary = binned_summary(log, bin_size=2)
+    assert summary[["seed", "bin_start", "episodes"]].values.tolist() == [[0, 0, 2], [0, 2, 1], [1, 0, 2], [1, 2, 1]]
+    first = summary.iloc[0]
+    assert (first.prey_above_zero, first.prey_above_predator_sum) == (1, 2)  # above the predators' -3: both
+    assert (first.prey_reward, first.touches, first.predator_entropy, first.prey_entropy) == (0.0, 0.5, 0.5, 1.5)
+    counts = counts_from_summary(summary)
+    assert counts.loc[0].tolist() == [2, 3, 3] and counts.loc[1].tolist() == [0, 3, 3]
+    assert counts_from_summary(summary, first_episodes=2).loc[0].tolist() == [1, 2, 2]
 
 
 def test_mode_shares_and_distance():

@@ -47,19 +47,42 @@ def pilot_params(base: dict[str, Any], spec: dict[str, Any], name: str, episodes
     return parse_params(raw, source=f"{source} (pilot {name})")
 
 
-def per_seed_counts(log: pd.DataFrame, first_episodes: int | None = None) -> pd.DataFrame:
-    """Per seed: episodes with prey reward > 0, > the predators' sum, and the run's length."""
-    if first_episodes is not None:
-        log = log[log["episode"] < first_episodes]
-    per_episode = log.pivot_table(index=["seed", "episode"], columns="team", values="reward", aggfunc="sum")
-    grouped = per_episode.groupby(level="seed")
+def binned_summary(log: pd.DataFrame, bin_size: int = 500) -> pd.DataFrame:
+    """Per seed and bin of ``bin_size`` episodes: both counts, the prey's mean reward, touches per
+    episode, and each team's mean action entropy (what a pilot keeps once its raw log is gone)."""
+    teams = log.pivot_table(index=["seed", "episode"], columns="team", values="reward", aggfunc="sum")
+    per_agent = log.groupby(["seed", "episode"])
+    entropy = log.pivot_table(index=["seed", "episode"], columns="team", values="policy_entropy", aggfunc="mean")
+    ep = pd.DataFrame(
+        {
+            "above_zero": teams["prey"] > 0,
+            "above_predator_sum": teams["prey"] > teams["predator"],
+            "prey_reward": teams["prey"],
+            "touches": per_agent["touches"].first(),
+            "predator_entropy": entropy["predator"],
+            "prey_entropy": entropy["prey"],
+        }
+    ).reset_index()
+    ep["bin_start"] = ep["episode"] // bin_size * bin_size
+    grouped = ep.groupby(["seed", "bin_start"])
     return pd.DataFrame(
         {
-            "prey_above_zero": grouped["prey"].apply(lambda r: int((r > 0).sum())),
-            "prey_above_predator_sum": grouped.apply(lambda d: int((d["prey"] > d["predator"]).sum())),
             "episodes": grouped.size(),
+            "prey_above_zero": grouped["above_zero"].sum().astype(int),
+            "prey_above_predator_sum": grouped["above_predator_sum"].sum().astype(int),
+            "prey_reward": grouped["prey_reward"].mean(),
+            "touches": grouped["touches"].mean(),
+            "predator_entropy": grouped["predator_entropy"].mean(),
+            "prey_entropy": grouped["prey_entropy"].mean(),
         }
-    )
+    ).reset_index()
+
+
+def counts_from_summary(summary: pd.DataFrame, first_episodes: int | None = None) -> pd.DataFrame:
+    """Per seed counts over the whole run (or its first episodes, a multiple of the bin size)."""
+    if first_episodes is not None:
+        summary = summary[summary["bin_start"] < first_episodes]
+    return summary.groupby("seed")[["prey_above_zero", "prey_above_predator_sum", "episodes"]].sum()
 
 
 def mode_shares(counts: np.ndarray) -> tuple[float, float]:

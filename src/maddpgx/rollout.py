@@ -3,13 +3,16 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
+import pandas as pd
 import torch
 
 from maddpgx.backends import BatchedEnv, make_batched_env
 from maddpgx.config import Params
 from maddpgx.env import env_seeds
+from maddpgx.errors import LogError
 from maddpgx.learner import EnvSpec, Learner
 
 
@@ -22,6 +25,16 @@ class Trajectory:
     sizes: np.ndarray  # [N] agent radii
     obstacle_size: float
     touches: int
+
+
+def load_models(path: str | Path) -> dict[str, object]:
+    """A models file as the train stage writes it, read as data only; a bad one is a LogError naming it."""
+    try:
+        return torch.load(path, weights_only=True)
+    except FileNotFoundError:
+        raise LogError(f"{path}: model file not found") from None
+    except Exception as exc:  # a corrupt or foreign file: say which, not a traceback
+        raise LogError(f"{path}: not a loadable model file ({type(exc).__name__})") from None
 
 
 def load_learner(params: Params, config: str, models: dict[str, object], env: BatchedEnv) -> Learner:
@@ -59,4 +72,39 @@ def play_episode(params: Params, config: str, models: dict[str, object], seed_in
         sizes=agent_sizes,
         obstacle_size=obstacle_size,
         touches=touches,
+    )
+
+
+@torch.no_grad()
+def greedy_stats(params: Params, config: str, models: dict[str, object], episodes: int = 20) -> pd.DataFrame:
+    """Per seed, greedy episodes of its final policies from resets no training episode used:
+    the prey's mean episode reward, touches per episode, and the share of steps the prey spends
+    outside the arena (|x| or |y| > 1, where mpe2's boundary penalty grows to its cap)."""
+    seeds = list(models["seeds"])  # type: ignore[call-overload]
+    env = make_batched_env(params.env, len(seeds))
+    learner = load_learner(params, config, models, env)
+    prey = [i for i, t in enumerate(env.teams) if t == "prey"]
+    reward = np.zeros(len(seeds))
+    touches = np.zeros(len(seeds))
+    outside = np.zeros(len(seeds))
+    obs = env.reset([s + 1 for s in env_seeds(seeds)])
+    for episode in range(episodes):
+        if episode:
+            obs = env.reset()
+        for _ in range(params.env.max_cycles):
+            tensors = [torch.from_numpy(o).unsqueeze(1) for o in obs]
+            actions = torch.stack([a.greedy(tensors).squeeze(1) for a in learner.agents], dim=1)
+            act = actions.numpy() if params.env.continuous_actions else actions.argmax(-1).numpy()
+            obs, rewards, step_touches = env.step(act)
+            reward += rewards[:, prey].sum(1)
+            touches += step_touches
+            outside += (np.abs(env.positions()[0][:, prey]).max(-1) > 1.0).any(-1)
+    steps = episodes * params.env.max_cycles
+    return pd.DataFrame(
+        {
+            "seed": seeds,
+            "greedy_prey_reward": reward / episodes,
+            "greedy_touches": touches / episodes,
+            "greedy_prey_outside": outside / steps,
+        }
     )

@@ -38,6 +38,7 @@ stages:
         - train.warmup_steps
         - train.grad_clip
         - train.logits_l2
+        - train.explore
         - train.noise_std
         - train.device
         - env

@@ -101,3 +101,40 @@ def log_count_distance(ours: np.ndarray, paper: np.ndarray) -> float:
     if len(a) != len(b):
         raise ValueError(f"need as many runs on both sides, got {len(a)} and {len(b)}")
     return float(np.abs(a - b).mean())
+
+
+def paper_normal(paper_tables: pd.DataFrame) -> pd.DataFrame:
+    """The paper's eight `normal` runs: Table 1 (prey > 0) and Table 2 (prey > predators' sum), by row."""
+    normal = paper_tables[paper_tables["column"] == "normal"]
+    out = {}
+    for table, metric in ((1, "prey_above_zero"), (2, "prey_above_predator_sum")):
+        values = normal[normal["table"] == table].set_index("row")["value"]
+        out[metric] = values.astype(int)
+    return pd.DataFrame(out)
+
+
+def compare_with_paper(summary: pd.DataFrame, paper: pd.DataFrame, early_episodes: int = 2500) -> dict[str, Any]:
+    """One pilot against the paper's `normal` on distributions: sorted per-seed counts, mode shares,
+    the log-count distance for both metrics, and the signs that tell the regimes apart early."""
+    counts = counts_from_summary(summary)
+    early = counts_from_summary(summary, first_episodes=early_episodes)
+    last = summary[summary["bin_start"] == summary["bin_start"].max()]
+    low, high = mode_shares(counts["prey_above_zero"].to_numpy())
+    row: dict[str, Any] = {
+        "runs": len(counts),
+        "episodes": int(counts["episodes"].iloc[0]),
+        "above_zero": sorted(counts["prey_above_zero"].tolist()),
+        "above_sum": sorted(counts["prey_above_predator_sum"].tolist()),
+        "low_share": low,
+        "high_share": high,
+        "early_above_zero_share": float((early["prey_above_zero"] / early["episodes"]).mean()),
+        "final_touches": float(last["touches"].mean()),
+        "final_predator_entropy": float(last["predator_entropy"].mean()),
+        "final_prey_entropy": float(last["prey_entropy"].mean()),
+    }
+    if len(counts) == len(paper) and row["episodes"] == 25_000:
+        row["distance_above_zero"] = log_count_distance(counts["prey_above_zero"], paper["prey_above_zero"])
+        row["distance_above_sum"] = log_count_distance(
+            counts["prey_above_predator_sum"], paper["prey_above_predator_sum"]
+        )
+    return row

@@ -135,3 +135,44 @@ def plot_episode(traj: Trajectory, config: str) -> Figure:
     ax.set_aspect("equal")
     ax.set_title(f"{config}: one greedy episode, {traj.touches} touches\n(open circle: start; disc: end)", fontsize=9)
     return fig
+
+
+def plot_calibration_counts(runs: dict[str, pd.DataFrame], paper: pd.DataFrame) -> Figure:
+    """Per-seed counts of each pilot beside the paper's `normal` runs, both metrics, with the modes' lines.
+
+    ``runs``: pilot name -> per-seed counts (columns prey_above_zero, prey_above_predator_sum)."""
+    names = ["paper", *runs]
+    fig, axes = plt.subplots(1, 2, figsize=(max(7.0, 1.1 * len(names) * 2), 3.9), sharey=True)
+    rng = np.random.default_rng(0)  # horizontal jitter only
+    for ax, metric in zip(axes, ("prey_above_zero", "prey_above_predator_sum"), strict=True):
+        for k, name in enumerate(names):
+            values = (paper if name == "paper" else runs[name])[metric].to_numpy(float)
+            colour = "black" if name == "paper" else "tab:blue"
+            ax.scatter(k + rng.uniform(-0.12, 0.12, len(values)), values, color=colour, s=20,
+                       marker="x" if name == "paper" else "o")  # fmt: skip
+        for line in (100, 1000):
+            ax.axhline(line, color="grey", lw=0.6, ls=":")
+        ax.set_yscale("symlog", linthresh=10)
+        ax.set_xticks(range(len(names)), names, rotation=30, ha="right", fontsize=8)
+        ax.set_title(CAPTIONS[metric], fontsize=9)
+    axes[0].set_ylabel("episodes of 25,000, one mark a run (symlog)")
+    return fig
+
+
+def plot_calibration_curves(summaries: dict[str, pd.DataFrame]) -> Figure:
+    """Per pilot: each seed's share of episodes with prey reward > 0, and each team's action entropy,
+    per bin of episodes."""
+    fig, axes = plt.subplots(2, len(summaries), figsize=(3.0 * len(summaries), 5.2), sharex=True, squeeze=False)
+    for k, (name, summary) in enumerate(summaries.items()):
+        for _, seed in summary.groupby("seed"):
+            share = seed["prey_above_zero"] / seed["episodes"]
+            axes[0, k].plot(seed["bin_start"], share, color="tab:blue", lw=0.9, alpha=0.7)
+            axes[1, k].plot(seed["bin_start"], seed["predator_entropy"], color=PRED_COLOUR, lw=0.8, alpha=0.6)
+            axes[1, k].plot(seed["bin_start"], seed["prey_entropy"], color=PREY_COLOUR, lw=0.8, alpha=0.6)
+        axes[0, k].set_ylim(-0.02, 1.02)
+        axes[1, k].set_ylim(-0.05, np.log(5) + 0.05)
+        axes[0, k].set_title(name, fontsize=9)
+        axes[1, k].set_xlabel("episode")
+    axes[0, 0].set_ylabel("share of episodes, prey reward > 0")
+    axes[1, 0].set_ylabel("action entropy (nats)\nred predators, green prey")
+    return fig

@@ -1,0 +1,205 @@
+"""Build reports/calibration.md (issue #12) from what the pilots kept in reports/calibration/.
+
+    python scripts/calibration_report.py
+
+Reads reports/calibration/{full,screens}/NAME.summary.csv and NAME.greedy.csv (written by
+scripts/pilot.py), the pilots' descriptions (data/calibration/pilots.yaml), the findings written
+by hand (data/calibration/findings.md) and the paper's tables; writes the page, its figures and
+reports/calibration/per_seed_counts.csv.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+import pandas as pd
+
+from maddpgx import plots
+from maddpgx.atomic import write_text
+from maddpgx.calibration import (
+    HIGH_MODE_ABOVE,
+    LOW_MODE_BELOW,
+    compare_with_paper,
+    counts_from_summary,
+    mode_shares,
+    paper_normal,
+)
+from maddpgx.cli import guarded
+from maddpgx.config import read_yaml
+from maddpgx.errors import LogError
+from maddpgx.metrics import read_checked_csv
+from maddpgx.tables import read_paper_tables
+
+SUMMARY_COLUMNS = ["seed", "bin_start", "episodes", "prey_above_zero", "prey_above_predator_sum", "prey_reward",
+                   "touches", "predator_entropy", "prey_entropy"]  # fmt: skip
+GREEDY_COLUMNS = ["seed", "greedy_prey_reward", "greedy_touches", "greedy_prey_outside"]
+
+
+def _read(folder: Path, order: list[str]) -> dict[str, tuple[pd.DataFrame, pd.DataFrame | None]]:
+    """Pilot name -> (summary, greedy stats), in the spec's order."""
+    found = {}
+    for name in order:
+        path = folder / f"{name}.summary.csv"
+        if path.exists():
+            greedy = folder / f"{name}.greedy.csv"
+            found[name] = (
+                read_checked_csv(path, SUMMARY_COLUMNS, "pilot summary"),
+                read_checked_csv(greedy, GREEDY_COLUMNS, "greedy stats") if greedy.exists() else None,
+            )
+    return found
+
+
+def _ints(values: list[int]) -> str:
+    return ", ".join(f"{v:,}" for v in values)
+
+
+def _full_table(rows: dict[str, dict], paper: pd.DataFrame) -> str:
+    low, high = mode_shares(paper["prey_above_zero"].to_numpy())
+    lines = [
+        "| run | prey > 0, per seed (sorted) | prey > predators' sum, per seed (sorted) | runs < 100 | runs > 1,000 "
+        "| d(prey > 0) | d(> sum) | prey > 0 in the first 2,500 | touches / ep. at the end | entropy at the end "
+        "(pred / prey) | greedy prey outside |",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
+        f"| **paper** `normal` | {_ints(sorted(paper['prey_above_zero']))} "
+        f"| {_ints(sorted(paper['prey_above_predator_sum']))} | {low:.0%} | {high:.0%} | 0 | 0 | — | — | — | — |",
+    ]
+    for name, r in rows.items():
+        lines.append(
+            f"| `{name}` | {_ints(r['above_zero'])} | {_ints(r['above_sum'])} | {r['low_share']:.0%} "
+            f"| {r['high_share']:.0%} | {r.get('distance_above_zero', float('nan')):.2f} "
+            f"| {r.get('distance_above_sum', float('nan')):.2f} | {r['early_above_zero_share']:.0%} "
+            f"| {r['final_touches']:.2f} | {r['final_predator_entropy']:.2f} / {r['final_prey_entropy']:.2f} "
+            f"| {r['greedy_outside']} |"
+        )
+    return "\n".join(lines)
+
+
+def _screen_table(rows: dict[str, dict]) -> str:
+    lines = [
+        "| screen | episodes | prey > 0, per seed (sorted) | runs < 100 | prey > 0 in the first 2,500 "
+        "| entropy at the end (pred / prey) | greedy prey outside |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for name, r in rows.items():
+        lines.append(
+            f"| `{name}` | {r['episodes']:,} | {_ints(r['above_zero'])} | {r['low_share']:.0%} "
+            f"| {r['early_above_zero_share']:.0%} | {r['final_predator_entropy']:.2f} / {r['final_prey_entropy']:.2f} "
+            f"| {r['greedy_outside']} |"
+        )
+    return "\n".join(lines)
+
+
+def _early_sign(full: dict[str, tuple[pd.DataFrame, pd.DataFrame | None]], first: int) -> str:
+    """Does a run's count over its first episodes already say which mode it ends in?"""
+    agree = total = 0
+    for summary, _ in full.values():
+        early = counts_from_summary(summary, first_episodes=first)["prey_above_zero"] < LOW_MODE_BELOW
+        final = counts_from_summary(summary)["prey_above_zero"] < LOW_MODE_BELOW
+        agree += int((early == final).sum())
+        total += len(final)
+    return (
+        f"Over the full-scale runs, a run with < {LOW_MODE_BELOW} episodes of prey reward > 0 in its first "
+        f"{first:,} episodes ends with < {LOW_MODE_BELOW} over all 25,000, and one above stays above, in "
+        f"{agree} of {total} runs."
+    )
+
+
+@guarded
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--dir", type=Path, default=Path("reports/calibration"))
+    parser.add_argument("--spec", default="data/calibration/pilots.yaml")
+    parser.add_argument("--findings", type=Path, default=Path("data/calibration/findings.md"))
+    parser.add_argument("--paper-tables", default="data/paper/tables.csv")
+    parser.add_argument("--out", type=Path, default=Path("reports/calibration.md"))
+    args = parser.parse_args()
+
+    spec = read_yaml(args.spec)
+    order = list(spec["pilots"])
+    paper = paper_normal(read_paper_tables(args.paper_tables))
+    full, screens = _read(args.dir / "full", order), _read(args.dir / "screens", order)
+    if not full:
+        raise LogError(f"{args.dir}/full: no pilot summaries (run scripts/pilot.py first)")
+
+    def rows(found: dict[str, tuple[pd.DataFrame, pd.DataFrame | None]]) -> dict[str, dict]:
+        out = {}
+        for name, (summary, greedy) in found.items():
+            r = compare_with_paper(summary, paper)
+            r["greedy_outside"] = (
+                "—" if greedy is None else f"{(greedy['greedy_prey_outside'] > 0.5).sum()} of {len(greedy)}"
+            )
+            out[name] = r
+        return out
+
+    full_rows, screen_rows = rows(full), rows(screens)
+    per_seed = pd.concat(
+        {name: counts_from_summary(s).join(g.set_index("seed")) if g is not None else counts_from_summary(s)
+         for name, (s, g) in full.items()},
+        names=["pilot"],
+    )  # fmt: skip
+    write_text(args.dir / "per_seed_counts.csv", per_seed.to_csv())
+    counts = {name: counts_from_summary(s) for name, (s, _) in full.items()}
+    plots.save(plots.plot_calibration_counts(counts, paper), args.dir / "counts.png")
+    plots.save(plots.plot_calibration_curves({n: s for n, (s, _) in full.items()}), args.dir / "curves.png")
+    if screens:
+        plots.save(plots.plot_calibration_curves({n: s for n, (s, _) in screens.items()}), args.dir / "screens.png")
+
+    def changes(pilot: dict) -> str:
+        return ", ".join(f"`{k}: {'null' if v is None else v}`" for k, v in (pilot.get("set") or {}).items()) or "—"
+
+    about = "\n".join(
+        f"| `{name}` | {p.get('about', '')} | {changes(p)} |"
+        for name, p in spec["pilots"].items()
+        if name in full or name in screens
+    )
+    findings = args.findings.read_text() if args.findings.exists() else ""
+    page = f"""# Calibration: which of the paper's open choices reproduce its regime (`normal`)
+
+Written by `scripts/calibration_report.py` from the pilots' summaries in `reports/calibration/`
+(each pilot: `python scripts/pilot.py NAME`; settings in `data/calibration/pilots.yaml`).
+
+{findings}
+## The pilots
+
+Each is today's settings before this calibration (`defaults` in `data/calibration/pilots.yaml`:
+original MADDPG's recipe — Gumbel-softmax exploration, warm-up 25,600 transitions, logit penalty
+1e-3, gradient clipping 0.5 — on mpe2's shaped reward) with the listed changes.
+
+| pilot | what it is | changes |
+|---|---|---|
+{about}
+
+## Full scale: 8 seeds × 25,000 episodes, beside the paper's `normal` runs
+
+Modes as in the paper: a run is *low* with < {LOW_MODE_BELOW} episodes of prey reward > 0 and *high*
+with > {HIGH_MODE_ABOVE:,}. d is the mean |log10(1 + ours) − log10(1 + paper)| over the sorted per-seed
+counts (the 1-Wasserstein distance of the log-counts; 1.0 is a factor of ten per run). "Greedy prey
+outside": runs whose final prey, played greedily for 20 episodes, spends more than half its steps
+beyond the arena's edge (|x| or |y| > 1). Entropy at the end: over the last 500 episodes (ln 5 = 1.61
+is uniform, ≈ 0 a policy collapsed onto one action).
+
+{_full_table(full_rows, paper)}
+
+![per-seed counts beside the paper's](calibration/counts.png)
+
+![per seed: share of episodes with prey reward > 0, and action entropy, per 500 episodes](calibration/curves.png)
+
+{_early_sign(full, 5000)}
+
+## Screens: the first episodes only
+
+{_screen_table(screen_rows) if screens else "None."}
+
+{"![screens: share of episodes with prey reward > 0, and action entropy](calibration/screens.png)" if screens else ""}
+
+Per-seed counts and greedy statistics of every full-scale pilot: `reports/calibration/per_seed_counts.csv`;
+per seed and 500 episodes: `reports/calibration/{{full,screens}}/NAME.summary.csv`; one greedy episode of
+each pilot's final policies: `reports/calibration/{{full,screens}}/NAME.episode.png`.
+"""
+    write_text(args.out, page)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -74,3 +74,48 @@ def test_mode_shares_and_distance():
     assert log_count_distance(paper[::-1], paper) == 0.0  # sorted: a distance between distributions
     with pytest.raises(ValueError, match="as many runs"):
         log_count_distance(paper[:3], paper)
+
+
+def test_report_script_writes_the_page_and_figures(tmp_path):
+    """From synthetic pilot summaries: the paper's row, a pilot's sorted counts, the early-sign line."""
+    import subprocess
+    import sys
+
+    rows = []
+    for seed in range(8):
+        for episode in range(25_000):
+            low = seed < 4  # four runs whose prey is above zero only in its first 30 episodes
+            prey = 1.0 if (episode < 30 if low else episode % 10 == 0) else -1.0
+            rows.append((seed, episode // 500 * 500, prey))
+    ep = pd.DataFrame(rows, columns=["seed", "bin_start", "prey"])
+    summary = (
+        ep.assign(above=ep.prey > 0)
+        .groupby(["seed", "bin_start"])
+        .agg(episodes=("prey", "size"), prey_above_zero=("above", "sum"), prey_reward=("prey", "mean"))
+        .reset_index()
+    )
+    summary["prey_above_predator_sum"] = summary["prey_above_zero"]
+    summary["touches"], summary["predator_entropy"], summary["prey_entropy"] = 0.5, 0.1, 0.2
+    cols = ["seed", "bin_start", "episodes", "prey_above_zero", "prey_above_predator_sum", "prey_reward",
+            "touches", "predator_entropy", "prey_entropy"]  # fmt: skip
+    (tmp_path / "full").mkdir()
+    summary[cols].to_csv(tmp_path / "full/port.summary.csv", index=False)
+    out = tmp_path / "calibration.md"
+    proc = subprocess.run(
+        [sys.executable, str(ROOT / "scripts/calibration_report.py"), "--dir", str(tmp_path), "--out", str(out),
+         "--spec", str(ROOT / "data/calibration/pilots.yaml"), "--paper-tables", str(ROOT / "data/paper/tables.csv"),
+         "--findings", str(tmp_path / "none.md")],
+        capture_output=True, text=True, timeout=120,
+    )  # fmt: skip
+    assert proc.returncode == 0, proc.stderr
+    page = out.read_text()
+    assert "| **paper** `normal` | 20, 21, 49, 70, 436, 1,646, 2,314, 20,575 |" in page
+    assert "| `port` | 30, 30, 30, 30, 2,500, 2,500, 2,500, 2,500 |" in page
+    assert "50% | 50% |" in page  # four runs low, four high
+    assert "in 8 of 8 runs" in page
+    assert (tmp_path / "counts.png").stat().st_size > 0 and (tmp_path / "curves.png").stat().st_size > 0
+    empty = tmp_path / "empty"
+    (empty / "full").mkdir(parents=True)
+    proc = subprocess.run([sys.executable, str(ROOT / "scripts/calibration_report.py"), "--dir", str(empty),
+                           "--out", str(tmp_path / "x.md")], capture_output=True, text=True, cwd=ROOT)  # fmt: skip
+    assert proc.returncode == 2 and "no pilot summaries" in proc.stderr and not (tmp_path / "x.md").exists()

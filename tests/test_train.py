@@ -95,3 +95,16 @@ def test_stage_script_unknown_config(tmp_path):
     assert proc.returncode == 2
     assert "'nope'" in proc.stderr and "normal" in proc.stderr and "Traceback" not in proc.stderr
     assert not (tmp_path / "data").exists()
+
+
+def test_progress_lines_when_not_a_terminal():
+    """Under pytest stderr is no TTY: progress=None writes lines (episode, elapsed, ETA) through notify."""
+    from maddpgx.train import train_config
+
+    lines: list[str] = []
+    train_config(tiny_params(), "normal", notify=lines.append, progress_every_s=0.0)
+    assert len(lines) == 8 and lines[-1].startswith("normal: episode 8/8, ")
+    assert "elapsed, ETA 0m00s; last 100: prey " in lines[-1]
+    quiet: list[str] = []
+    train_config(tiny_params(), "normal", progress=False, notify=quiet.append, progress_every_s=0.0)
+    assert quiet == []

@@ -13,6 +13,7 @@ the last good one; the finished log is identical to an uninterrupted run's.
 from __future__ import annotations
 
 import sys
+import time
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -65,8 +66,10 @@ def train_config(
     progress: bool | None = None,
     checkpoint_dir: str | Path | None = None,
     notify: Callable[[str], None] = _stderr,
+    progress_every_s: float = 180.0,
 ) -> TrainResult:
-    """Train configuration ``name``; ``progress=None`` shows a bar only on a TTY."""
+    """Train configuration ``name``; ``progress=None`` shows a bar on a TTY and otherwise (a CI or
+    nohup log) a line through ``notify`` every ``progress_every_s`` seconds: episode, elapsed, ETA."""
     config = params.config(name)
     tp, ep = params.train, params.env
     seeds, dev = tp.seeds, tp.device
@@ -118,6 +121,8 @@ def train_config(
         total=tp.episodes,
     )
     steps = start * ep.max_cycles  # env steps so far: every episode has max_cycles
+    progress_lines = progress is None and bar.disable
+    started = last_line = time.monotonic()
     for episode in bar:
         obs_np = np.concatenate(env.reset(env_seeds(seeds)) if episode == 0 else env.reset(), axis=1)
         ep_entropy = np.zeros((len(seeds), n_agents))
@@ -156,12 +161,27 @@ def train_config(
                 "touches": torch.from_numpy(touches[:done].copy()),
                 "entropy": torch.from_numpy(entropy[:done].copy()),
             })  # fmt: skip
+        now = time.monotonic()
+        if progress_lines and (now - last_line >= progress_every_s or done == tp.episodes):
+            last_line = now
+            eta = (now - started) / (done - start) * (tp.episodes - done)
+            window = slice(max(0, episode - 99), done)
+            notify(
+                f"{name}: episode {done:,}/{tp.episodes:,}, {_clock(now - started)} elapsed, ETA {_clock(eta)}; "
+                f"last 100: prey {rewards[window][..., prey].sum(-1).mean():.1f}, touches {touches[window].mean():.2f}"
+            )
         if not bar.disable and episode % 10 == 0:
             recent = rewards[max(0, episode - 99) : episode + 1]
             bar.set_postfix(prey=f"{recent[..., prey].sum(-1).mean():.1f}",
                             pred=f"{recent[..., pred].sum(-1).mean():.1f}")  # fmt: skip
     bar.close()
     return TrainResult(_as_frame(rewards, touches, entropy, seeds, spec), learner.state_dict(), learner, buffer)
+
+
+def _clock(seconds: float) -> str:
+    minutes, secs = divmod(round(seconds), 60)
+    hours, minutes = divmod(minutes, 60)
+    return f"{hours}h{minutes:02d}m" if hours else f"{minutes}m{secs:02d}s"
 
 
 def _as_frame(

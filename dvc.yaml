@@ -1,4 +1,4 @@
-# params -> train -> Parquet logs -> counts -> tables / claims / plots -> report.
+# params -> train -> Parquet logs -> counts -> tables / claims / plots -> report; models -> crossplay -> report.
 # Each stage lists its own script and exactly the library modules it imports
 # (tests/test_pipeline_deps.py checks this), so that editing a plot does not retrain.
 stages:
@@ -62,6 +62,8 @@ stages:
       - configs
     outs:
       - reports/counts.csv:
+          cache: false
+      - reports/outcomes.md:
           cache: false
     metrics:
       - reports/metrics.json:
@@ -151,6 +153,44 @@ stages:
           y: prey_reward
           title: Prey reward (rolling mean, mean over seeds), one line per configuration
 
+  crossplay:
+    cmd: python stages/crossplay.py
+    deps:
+      - stages/crossplay.py
+      - src/maddpgx/__init__.py
+      - src/maddpgx/approximator.py
+      - src/maddpgx/atomic.py
+      - src/maddpgx/backends.py
+      - src/maddpgx/cli.py
+      - src/maddpgx/config.py
+      - src/maddpgx/crossplay.py
+      - src/maddpgx/env.py
+      - src/maddpgx/errors.py
+      - src/maddpgx/learner.py
+      - src/maddpgx/metrics.py
+      - src/maddpgx/networks.py
+      - src/maddpgx/plots.py
+      - src/maddpgx/replay.py
+      - src/maddpgx/rng.py
+      - src/maddpgx/rollout.py
+      - src/maddpgx/tables.py
+      - src/maddpgx/vector_env.py
+      - data/models
+    params:
+      - crossplay
+      - report.bootstrap_resamples
+      - report.bootstrap_seed
+      - env
+      - train
+      - configs
+    outs:
+      - reports/crossplay.csv:
+          cache: false
+      - reports/crossplay.md:
+          cache: false
+      - reports/crossplay.png:
+          cache: false
+
   report:
     cmd: python stages/report.py
     deps:
@@ -163,6 +203,8 @@ stages:
       - src/maddpgx/report.py
       - reports/tables
       - reports/claims.md
+      - reports/outcomes.md
+      - reports/crossplay.md
       - reports/figures
     params:
       - report

@@ -80,3 +80,8 @@ report:
   rolling_window: 10
   bootstrap_resamples: 1000
   bootstrap_seed: 0
+
+# Every configuration's final predators against every configuration's final prey (stage crossplay).
+crossplay:
+  episodes: 4
+  seed: 1000

@@ -71,3 +71,9 @@ report:
   rolling_window: 500
   bootstrap_resamples: 10000
   bootstrap_seed: 0
+
+# Every configuration's final predators against every configuration's final prey (stage crossplay):
+# all seed pairs, greedy, `episodes` per pairing, from resets derived from `seed` (not a training seed).
+crossplay:
+  episodes: 20
+  seed: 1000

@@ -1,7 +1,8 @@
 """DVC stage counts: the paper's two counts per configuration and seed.
 
 Reads data/runs/<config>.parquet for every configuration in params.yaml; writes
-reports/metrics.json (for dvc metrics) and reports/counts.csv (tidy).
+reports/metrics.json (for dvc metrics), reports/counts.csv (tidy) and reports/outcomes.md
+(the share of runs whose prey escaped, per configuration).
 """
 
 from __future__ import annotations
@@ -14,7 +15,7 @@ from maddpgx.atomic import write_text
 from maddpgx.cli import guarded
 from maddpgx.config import load_params
 from maddpgx.logs import read_log
-from maddpgx.metrics import metrics_json, tidy_counts
+from maddpgx.metrics import metrics_json, outcome_markdown, outcome_shares, tidy_counts
 
 
 @guarded
@@ -31,6 +32,7 @@ def main() -> None:
     tidy = tidy_counts(logs)
     write_text(f"{args.out_dir}/counts.csv", tidy.to_csv(index=False))
     write_text(f"{args.out_dir}/metrics.json", json.dumps(metrics_json(tidy), indent=2) + "\n")
+    write_text(f"{args.out_dir}/outcomes.md", outcome_markdown(outcome_shares(tidy)))
 
 
 if __name__ == "__main__":

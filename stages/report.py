@@ -32,7 +32,8 @@ def main() -> None:
     tables = {t.number: _read(root / "tables" / f"table{t.number}.md") for t in report.tables}
     claims = _read(root / "claims.md")
     figures = sorted(p.name for p in (root / "figures").glob("*.png"))
-    write_text(root / "README.md", build_report(params, tables, claims, figures))
+    outcomes, crossplay = _read(root / "outcomes.md"), _read(root / "crossplay.md")
+    write_text(root / "README.md", build_report(params, tables, claims, figures, outcomes, crossplay))
 
 
 if __name__ == "__main__":

@@ -10,7 +10,14 @@ import pytest
 
 from maddpgx.claims import CLAIMS, Comparison, dominance, score, uncertainty, wins
 from maddpgx.config import load_params
-from maddpgx.metrics import counts_per_seed, metrics_json, tidy_counts
+from maddpgx.metrics import (
+    counts_per_seed,
+    escaped_per_seed,
+    metrics_json,
+    outcome_markdown,
+    outcome_shares,
+    tidy_counts,
+)
 from maddpgx.tables import our_table, paper_table, read_paper_tables, render_markdown
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -40,12 +47,27 @@ def test_metrics_json_layout():
     m = metrics_json(tidy_counts(logs))
     assert m == {
         "a": {
-            "seed_0": {"prey_above_zero": 3, "prey_above_predator_sum": 3},
-            "seed_4": {"prey_above_zero": 0, "prey_above_predator_sum": 0},
-            "mean": {"prey_above_zero": 1.5, "prey_above_predator_sum": 1.5},
-            "median": {"prey_above_zero": 1.5, "prey_above_predator_sum": 1.5},
+            "seed_0": {"prey_above_zero": 3, "prey_above_predator_sum": 3, "prey_escaped": 1},
+            "seed_4": {"prey_above_zero": 0, "prey_above_predator_sum": 0, "prey_escaped": 0},
+            "mean": {"prey_above_zero": 1.5, "prey_above_predator_sum": 1.5, "prey_escaped": 0.5},
+            "median": {"prey_above_zero": 1.5, "prey_above_predator_sum": 1.5, "prey_escaped": 0.5},
         }
     }
+
+
+def test_outcome_mode_reads_the_last_fifth_of_a_run():
+    # 100 episodes: prey reward > 0 in the first 80 only (early luck), or once in the last 20 (1/20 >= 1 %).
+    early = _log([(1.0, 0.0)] * 80 + [(-1.0, 0.0)] * 20, seed=0)
+    late = _log([(-1.0, 0.0)] * 99 + [(1.0, 0.0)], seed=1)
+    never = _log([(-1.0, 0.0)] * 100, seed=2)
+    escaped = escaped_per_seed(pd.concat([early, late, never]))
+    assert escaped.to_dict() == {0: 0, 1: 1, 2: 0}
+    tidy = tidy_counts({"a": pd.concat([early, late, never]), "b": late})
+    shares = outcome_shares(tidy)
+    assert shares[["config", "runs", "escaped"]].values.tolist() == [["a", 3, 1], ["b", 1, 1]]
+    a = shares.iloc[0]
+    assert a.low == pytest.approx(0.0615, abs=1e-3) and a.high == pytest.approx(0.7923, abs=1e-3)  # Wilson, 1 of 3
+    assert "| `a` | 1 / 3 | 33% | 6%–79% |" in outcome_markdown(shares)
 
 
 @pytest.fixture(scope="module")

@@ -155,11 +155,28 @@ class ReportParams(_Strict):
     bootstrap_seed: Annotated[int, Field(ge=0)] = 0
 
 
+class CrossplayParams(_Strict):
+    """The crossplay stage: every configuration's predators against every configuration's prey."""
+
+    # Greedy episodes per pairing of a predator team (config, seed) with a prey (config, seed).
+    episodes: PositiveInt = 20
+    # The evaluation seed: worlds reset from seeds derived from it and the seed pair, on a stream
+    # no training run uses; it must not be a training seed either.
+    seed: Annotated[int, Field(ge=0, lt=2**31)] = 1000
+
+
 class Params(_Strict):
     env: EnvParams
     train: TrainParams
     configs: Annotated[dict[str, RunConfig], Field(min_length=1)]
     report: ReportParams | None = None
+    crossplay: CrossplayParams | None = None
+
+    @model_validator(mode="after")
+    def _evaluation_seed_is_not_a_training_seed(self) -> Params:
+        if self.crossplay is not None and self.crossplay.seed in self.train.seeds:
+            raise ValueError(f"crossplay.seed {self.crossplay.seed} is one of train.seeds; pick another")
+        return self
 
     @model_validator(mode="after")
     def _tables_name_configs(self) -> Params:
@@ -171,6 +188,11 @@ class Params(_Strict):
                             f"report.tables[{k}] (table {table.number}) names {name!r}, which is not a key of configs"
                         )
         return self
+
+    def require_crossplay(self) -> CrossplayParams:
+        if self.crossplay is None:
+            raise ParamsError("params.yaml: crossplay is missing (the crossplay stage needs it)")
+        return self.crossplay
 
     def require_report(self) -> ReportParams:
         if self.report is None:

@@ -6,6 +6,10 @@
 
 The paper speaks of "mean" rewards; for a fixed 25-step episode, sums and per-step
 means order the same way, so the counts are equal.
+
+Beside them, each run's outcome mode (the paper's per-seed counts are bimodal: a run's prey
+either stays near zero or escapes in thousands of episodes): ``prey_escaped`` is 1 when the
+prey's reward is > 0 in at least 1 % of the run's last 20 % of episodes, else 0.
 """
 
 from __future__ import annotations
@@ -14,10 +18,14 @@ from collections.abc import Mapping
 from pathlib import Path
 
 import pandas as pd
+from scipy import stats
 
 from maddpgx.errors import LogError
 
 METRICS = ("prey_above_zero", "prey_above_predator_sum")
+OUTCOME = "prey_escaped"
+ESCAPE_TAIL = 0.2  # the last fifth of a run's episodes
+ESCAPE_SHARE = 0.01  # prey reward > 0 in at least 1 % of them
 
 
 def episode_totals(log: pd.DataFrame) -> pd.DataFrame:
@@ -34,27 +42,63 @@ def counts_per_seed(log: pd.DataFrame) -> pd.DataFrame:
     return ep.groupby("seed")[list(METRICS)].sum().astype(int)
 
 
+def escaped_per_seed(log: pd.DataFrame) -> pd.Series:
+    """Index: seed; 1 where the run's prey escaped (module docstring), else 0."""
+    ep = episode_totals(log)
+    n = int(ep["episode"].max()) + 1
+    tail = ep[ep["episode"] >= n - max(1, round(ESCAPE_TAIL * n))]
+    share = (tail["prey"] > 0).groupby(tail["seed"]).mean()
+    return (share >= ESCAPE_SHARE).astype(int).rename(OUTCOME)
+
+
 def tidy_counts(logs: Mapping[str, pd.DataFrame]) -> pd.DataFrame:
-    """Long table: config, seed, metric, value (rows in the order given, then seed, metric)."""
+    """Long table: config, seed, metric, value (rows in the order given, then seed, metric);
+    the metrics are the two counts and the run's outcome mode."""
     rows = []
     for config, log in logs.items():
-        per_seed = counts_per_seed(log)
+        per_seed = counts_per_seed(log).join(escaped_per_seed(log))
         for seed, row in per_seed.iterrows():
-            for metric in METRICS:
+            for metric in (*METRICS, OUTCOME):
                 rows.append({"config": config, "seed": int(seed), "metric": metric, "value": int(row[metric])})
     return pd.DataFrame(rows, columns=["config", "seed", "metric", "value"])
+
+
+def outcome_shares(tidy: pd.DataFrame) -> pd.DataFrame:
+    """Per configuration: runs, runs whose prey escaped, the share and its Wilson 95 % interval."""
+    rows = []
+    for config, group in tidy[tidy["metric"] == OUTCOME].groupby("config", sort=False):
+        k, n = int(group["value"].sum()), len(group)
+        ci = stats.binomtest(k, n).proportion_ci(confidence_level=0.95, method="wilson")
+        rows.append({"config": config, "runs": n, "escaped": k, "share": k / n, "low": ci.low, "high": ci.high})
+    return pd.DataFrame(rows, columns=["config", "runs", "escaped", "share", "low", "high"])
+
+
+def outcome_markdown(shares: pd.DataFrame) -> str:
+    lines = [
+        "## Outcome modes: runs whose prey escaped",
+        "",
+        f"A run's prey escaped when its reward is > 0 in at least {ESCAPE_SHARE:.0%} of the run's last "
+        f"{ESCAPE_TAIL:.0%} of episodes. Interval: Wilson 95 %.",
+        "",
+        "| configuration | escaped / runs | share | 95 % interval |",
+        "|---|---|---|---|",
+    ]
+    for r in shares.itertuples():
+        lines.append(f"| `{r.config}` | {r.escaped} / {r.runs} | {r.share:.0%} | {r.low:.0%}–{r.high:.0%} |")
+    return "\n".join(lines) + "\n"
 
 
 def metrics_json(tidy: pd.DataFrame) -> dict[str, dict[str, dict[str, float]]]:
     """``{config: {"seed_<s>": {metric: int}, "mean": {...}, "median": {...}}}`` for ``dvc metrics``."""
     out: dict[str, dict[str, dict[str, float]]] = {}
     for config, group in tidy.groupby("config", sort=False):
-        wide = group.pivot(index="seed", columns="metric", values="value")[list(METRICS)]
+        names = [m for m in (*METRICS, OUTCOME) if m in set(group["metric"])]
+        wide = group.pivot(index="seed", columns="metric", values="value")[names]
         entry: dict[str, dict[str, float]] = {
-            f"seed_{seed}": {m: int(row[m]) for m in METRICS} for seed, row in wide.iterrows()
+            f"seed_{seed}": {m: int(row[m]) for m in names} for seed, row in wide.iterrows()
         }
-        entry["mean"] = {m: round(float(wide[m].mean()), 3) for m in METRICS}
-        entry["median"] = {m: float(wide[m].median()) for m in METRICS}
+        entry["mean"] = {m: round(float(wide[m].mean()), 3) for m in names}  # of prey_escaped: the share
+        entry["median"] = {m: float(wide[m].median()) for m in names}
         out[str(config)] = entry
     return out
 
@@ -79,7 +123,7 @@ def read_checked_csv(path: str | Path, columns: list[str], what: str) -> pd.Data
 def read_counts(path: str | Path) -> pd.DataFrame:
     """reports/counts.csv, checked (the tables, claims and plots stages read it)."""
     df = read_checked_csv(path, COUNTS_COLUMNS, "counts file (run the counts stage first)")
-    bad = set(df.metric) - set(METRICS)
+    bad = set(df.metric) - {*METRICS, OUTCOME}
     if bad:
         raise LogError(f"{path}: unknown metrics {sorted(bad)}")
     return df

@@ -176,3 +176,26 @@ def plot_calibration_curves(summaries: dict[str, pd.DataFrame]) -> Figure:
     axes[0, 0].set_ylabel("share of episodes, prey reward > 0")
     axes[1, 0].set_ylabel("action entropy (nats)\nred predators, green prey")
     return fig
+
+
+def plot_crossplay(matrix: pd.DataFrame) -> Figure:
+    """Predator configurations × prey configurations: touches per episode, as a heatmap."""
+    fig, ax = plt.subplots(figsize=(0.75 * len(matrix.columns) + 2.5, 0.55 * len(matrix.index) + 1.8))
+    image = ax.imshow(matrix.to_numpy(float), cmap="viridis", aspect="auto")  # rows: predators
+    for (r, c), v in np.ndenumerate(matrix.to_numpy(float)):
+        ax.text(
+            c,
+            r,
+            f"{v:.2f}",
+            ha="center",
+            va="center",
+            fontsize=7,
+            color="white" if v < matrix.values.mean() else "black",
+        )
+    ax.set_xticks(range(len(matrix.columns)), matrix.columns, rotation=35, ha="right", fontsize=8)
+    ax.set_yticks(range(len(matrix.index)), matrix.index, fontsize=8)
+    ax.set_xlabel("prey configuration")
+    ax.set_ylabel("predator configuration")
+    fig.colorbar(image, ax=ax, label="touches per episode (greedy, all seed pairs)")
+    ax.set_title("Cross-play: trained predators against trained prey", fontsize=9)
+    return fig

@@ -13,7 +13,19 @@ QUIRKS = (
 )
 
 
-def build_report(params: Params, tables_md: Mapping[int, str], claims_md: str, figures: Sequence[str]) -> str:
+def _nested(markdown: str) -> str:
+    """A page with its own title, one heading level down (it becomes a section here)."""
+    return "\n".join(("#" + ln) if ln.startswith("#") else ln for ln in markdown.splitlines())
+
+
+def build_report(
+    params: Params,
+    tables_md: Mapping[int, str],
+    claims_md: str,
+    figures: Sequence[str],
+    outcomes_md: str = "",
+    crossplay_md: str = "",
+) -> str:
     tp = params.train
     lines = [
         "# maddpgx: results",
@@ -30,9 +42,12 @@ def build_report(params: Params, tables_md: Mapping[int, str], claims_md: str, f
     ]
     for number in sorted(tables_md):
         lines += [tables_md[number], f"![Table {number}](figures/table{number}.png)", ""]
-    # The claims page has its own title; nest it one level down here.
-    claims_body = "\n".join(("#" + ln) if ln.startswith("#") else ln for ln in claims_md.splitlines())
-    lines += [claims_body, "", "## Learning curves", ""]
+    lines += [_nested(claims_md), ""]
+    if outcomes_md:
+        lines += [outcomes_md, ""]
+    if crossplay_md:
+        lines += [_nested(crossplay_md), "", "![cross-play heatmap](crossplay.png)", ""]
+    lines += ["## Learning curves", ""]
     for name in params.configs:
         if f"curves_{name}.png" in figures:
             lines.append(f"![{name}](figures/curves_{name}.png)")

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -76,8 +77,11 @@ def play_episode(params: Params, config: str, models: dict[str, object], seed_in
 
 
 @torch.no_grad()
-def greedy_stats(params: Params, config: str, models: dict[str, object], episodes: int = 20) -> pd.DataFrame:
-    """Per seed, greedy episodes of its final policies from resets no training episode used:
+def greedy_stats(
+    params: Params, config: str, models: dict[str, object], episodes: int = 20, reset_seeds: Sequence[int] | None = None
+) -> pd.DataFrame:
+    """Per seed, greedy episodes of its final policies from resets no training episode used
+    (by default; ``reset_seeds``: each seed's world's first reset):
     the prey's mean episode reward, touches per episode, and the share of steps the prey spends
     outside the arena (|x| or |y| > 1, where mpe2's boundary penalty grows to its cap)."""
     seeds = list(models["seeds"])  # type: ignore[call-overload]
@@ -87,7 +91,7 @@ def greedy_stats(params: Params, config: str, models: dict[str, object], episode
     reward = np.zeros(len(seeds))
     touches = np.zeros(len(seeds))
     outside = np.zeros(len(seeds))
-    obs = env.reset([s + 1 for s in env_seeds(seeds)])
+    obs = env.reset(list(reset_seeds) if reset_seeds is not None else [s + 1 for s in env_seeds(seeds)])
     for episode in range(episodes):
         if episode:
             obs = env.reset()

@@ -1,0 +1,204 @@
+"""Cross-play: every configuration's trained predators against every configuration's trained prey.
+
+Training counts come from co-adapted pairs; here each final predator team meets prey it never
+trained with. Every (predator config, predator seed) meets every (prey config, prey seed): all
+seed pairs, not seed s against seed s, because a seed index means nothing across configurations
+and 8 × 8 opponents per pairing say more than 8. The pairing with the same configuration and the
+same seed is that run's greedy self-play.
+
+All pairings play at once on the vector backend: world ``(p, i, q, j)`` holds predator config p's
+seed i and prey config q's seed j. Each actor runs as the stacked network it was trained as, on a
+batch that is every world it plays in. World ``(p, i, q, j)`` resets from a seed derived from
+``(crossplay.seed, i, j)``, so every pairing of the same seed pair starts from the same states
+(common random numbers) and no training episode's start is reused (another stream).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+
+import numpy as np
+import pandas as pd
+import torch
+from scipy import stats
+
+from maddpgx.config import Params
+from maddpgx.errors import LogError
+from maddpgx.learner import EnvSpec, Learner
+from maddpgx.vector_env import VectorTagEnv
+
+COLUMNS = ["predator_config", "predator_seed", "prey_config", "prey_seed", "episodes", "touches",
+           "prey_above_zero", "prey_above_predator_sum"]  # fmt: skip
+
+
+# A stream of its own beside maddpgx.rng.STREAMS (1-7), kept here so that cross-play touches no
+# module the train stage depends on.
+CROSSPLAY_STREAM = 101
+
+
+def pair_seed(seed: int, i: int, j: int) -> int:
+    """The first-reset seed of every world where predator seed index i meets prey seed index j."""
+    return int(np.random.SeedSequence([seed, CROSSPLAY_STREAM, i, j]).generate_state(1, dtype=np.uint32)[0])
+
+
+def world_seeds(seed: int, n_configs: int, n_seeds: int) -> list[int]:
+    """The first-reset seed of world (p, i, q, j), in that order: it depends on (i, j) only."""
+    per_pair = [[pair_seed(seed, i, j) for j in range(n_seeds)] for i in range(n_seeds)]
+    return [per_pair[i][j] for _p in range(n_configs) for i in range(n_seeds) for _q in range(n_configs)
+            for j in range(n_seeds)]  # fmt: skip
+
+
+def _learners(params: Params, models: Mapping[str, dict], env: VectorTagEnv) -> tuple[list[int], dict[str, Learner]]:
+    seeds: list[int] | None = None
+    learners = {}
+    spec = EnvSpec(env.agents, env.teams, env.obs_dims, env.act_dim, params.env.continuous_actions)
+    for name, model in models.items():
+        if seeds is None:
+            seeds = list(model["seeds"])
+        elif list(model["seeds"]) != seeds:
+            raise LogError(f"{name}: its models are of seeds {list(model['seeds'])}, the others' of {seeds}")
+        learner = Learner(params.config(name), params.train, spec, seeds)
+        learner.load_state_dict(model["agents"])
+        learners[name] = learner
+    assert seeds is not None
+    return seeds, learners
+
+
+@torch.no_grad()
+def play(params: Params, models: Mapping[str, dict], episodes: int, seed: int) -> pd.DataFrame:
+    """Greedy episodes of every pairing; one row per (predator config, seed, prey config, seed)."""
+    names = list(models)
+    c = len(names)
+    env_params = params.env.model_copy(update={"backend": "vector"})  # bit-identical to mpe2, and batched
+    probe = VectorTagEnv(env_params, 1)
+    seeds, learners = _learners(params, models, probe)
+    s = len(seeds)
+    env = VectorTagEnv(env_params, c * s * c * s)
+    prey_idx = [k for k, t in enumerate(env.teams) if t == "prey"]
+    pred_idx = [k for k, t in enumerate(env.teams) if t == "predator"]
+    touches = np.zeros(env.batch)
+    above_zero = np.zeros(env.batch)
+    above_sum = np.zeros(env.batch)
+    obs = env.reset(world_seeds(seed, c, s))
+    for episode in range(episodes):
+        if episode:
+            obs = env.reset()
+        episode_reward = np.zeros((env.batch, len(env.agents)))
+        for _ in range(params.env.max_cycles):
+            actions = _actions(obs, learners, names, s, pred_idx, prey_idx, params.env.continuous_actions)
+            obs, rewards, step_touches = env.step(actions)
+            episode_reward += rewards
+            touches += step_touches
+        prey, predators = episode_reward[:, prey_idx].sum(1), episode_reward[:, pred_idx].sum(1)
+        above_zero += prey > 0
+        above_sum += prey > predators
+    p, i, q, j = np.unravel_index(np.arange(env.batch), (c, s, c, s))
+    return pd.DataFrame(
+        {
+            "predator_config": np.asarray(names, dtype=object)[p],
+            "predator_seed": np.asarray(seeds)[i],
+            "prey_config": np.asarray(names, dtype=object)[q],
+            "prey_seed": np.asarray(seeds)[j],
+            "episodes": episodes,
+            "touches": touches / episodes,
+            "prey_above_zero": above_zero / episodes,
+            "prey_above_predator_sum": above_sum / episodes,
+        }
+    )
+
+
+def _actions(
+    obs: Sequence[np.ndarray],
+    learners: Mapping[str, Learner],
+    names: list[str],
+    s: int,
+    pred_idx: list[int],
+    prey_idx: list[int],
+    continuous: bool,
+) -> np.ndarray:
+    """Every agent's greedy action in every world, each team from its own configuration's networks."""
+    c = len(names)
+    shaped = [torch.from_numpy(o).view(c, s, c, s, -1) for o in obs]  # world (p, i, q, j)
+    out = np.zeros((c, s, c, s, len(obs), 5), dtype=np.float32)
+    for p, name in enumerate(names):
+        # Predator config p: its stack is its seeds i, its batch every (q, j) it meets.
+        view = [o[p].reshape(s, c * s, -1) for o in shaped]
+        for k in pred_idx:
+            out[p, :, :, :, k] = learners[name].agents[k].greedy(view).view(s, c, s, -1).numpy()
+    for q, name in enumerate(names):
+        # Prey config q: its stack is its seeds j, its batch every (p, i) it meets.
+        view = [o[:, :, q].permute(2, 0, 1, 3).reshape(s, c * s, -1) for o in shaped]
+        for k in prey_idx:
+            out[:, :, q, :, k] = learners[name].agents[k].greedy(view).view(s, c, s, -1).permute(1, 2, 0, 3).numpy()
+    actions = out.reshape(c * s * c * s, len(obs), 5)
+    return actions if continuous else actions.argmax(-1)
+
+
+def ranking(results: pd.DataFrame, side: str, metric: str, resamples: int, rng_seed: int) -> pd.DataFrame:
+    """Configurations of one side ranked by ``metric`` averaged over every opponent, with a
+    percentile-bootstrap 95 % interval over that side's seeds (each seed's mean over opponents)."""
+    own = f"{side}_config"
+    per_seed = results.groupby([own, f"{side}_seed"])[metric].mean()
+    rows = []
+    for name, values in per_seed.groupby(level=0):
+        x = values.to_numpy()
+        low = high = float(x.mean())
+        if len(x) >= 2 and np.ptp(x) > 0:
+            ci = stats.bootstrap((x,), np.mean, n_resamples=resamples, confidence_level=0.95, method="percentile",
+                                 rng=np.random.default_rng(rng_seed)).confidence_interval  # fmt: skip
+            low, high = float(ci.low), float(ci.high)
+        rows.append({"config": name, "mean": float(x.mean()), "low": low, "high": high, "seeds": len(x)})
+    table = pd.DataFrame(rows)
+    # Predators are better with more touches, the prey with fewer.
+    return table.sort_values("mean", ascending=(side == "prey")).reset_index(drop=True)
+
+
+def matrix(results: pd.DataFrame, metric: str) -> pd.DataFrame:
+    """Predator configs (rows) × prey configs (columns): ``metric`` averaged over all seed pairs."""
+    return results.pivot_table(index="predator_config", columns="prey_config", values=metric, aggfunc="mean")
+
+
+CAPTION = {
+    "touches": "predator-prey touches per episode",
+    "prey_above_zero": "share of episodes with prey reward > 0",
+    "prey_above_predator_sum": "share of episodes with prey reward > the predators' sum",
+}
+
+
+def render_markdown(results: pd.DataFrame, resamples: int, rng_seed: int) -> str:
+    """The matrices and the two rankings (reports/crossplay.md)."""
+    n_pred = results.groupby("predator_config")["predator_seed"].nunique().iloc[0]
+    episodes = int(results["episodes"].iloc[0])
+    lines = [
+        "# Cross-play: trained predators against trained prey",
+        "",
+        f"Every configuration's final predator team (each of its {n_pred} seeds) against every configuration's "
+        f"final prey (each seed): all seed pairs, {episodes} greedy episodes each, from evaluation resets no "
+        "training episode used. Rows: the predators' configuration; columns: the prey's. A cell is the mean over "
+        "its seed pairs; the diagonal's same-seed pairs are each run's greedy self-play.",
+        "",
+    ]
+    for metric in ("touches", "prey_above_zero"):
+        m = matrix(results, metric)
+        header = " | ".join(f"`{c}`" for c in m.columns)
+        lines += [f"## {CAPTION[metric].capitalize()}", "", f"| predators \\ prey | {header} |",
+                  "|---|" + "---|" * len(m.columns)]  # fmt: skip
+        fmt = "{:.2f}" if metric == "touches" else "{:.0%}"
+        for name, row in m.iterrows():
+            lines.append(f"| `{name}` | " + " | ".join(fmt.format(v) for v in row) + " |")
+        lines.append("")
+    for side, metric, better in (("predator", "touches", "more touches"), ("prey", "touches", "fewer touches")):
+        table = ranking(results, side, metric, resamples, rng_seed)
+        lines += [
+            f"## {side.capitalize()} configurations ranked ({better} is better)",
+            "",
+            f"Mean over every opponent of {CAPTION[metric]}; "
+            f"95 % percentile-bootstrap interval over the {side}'s seeds.",
+            "",
+            "| rank | configuration | mean | 95 % interval |",
+            "|---|---|---|---|",
+        ]
+        for k, r in enumerate(table.itertuples(), 1):
+            lines.append(f"| {k} | `{r.config}` | {r.mean:.2f} | {r.low:.2f}–{r.high:.2f} |")
+        lines.append("")
+    return "\n".join(lines)

@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from maddpgx.logs import read_log
-from maddpgx.metrics import counts_per_seed, read_counts
+from maddpgx.metrics import counts_per_seed, escaped_per_seed, read_counts
 
 from .conftest import edit_params, sh
 
@@ -40,12 +40,18 @@ def test_every_output_exists_and_is_well_formed(pipeline):
     readme = (reports / "README.md").read_text()
     assert "figures/table1.png" in readme and "\n## C1." not in readme and "\n### C1." in readme
     read_counts(reports / "counts.csv")
+    assert "## Outcome modes" in readme and "\n## Cross-play" in readme and "crossplay.png" in readme
+    assert (reports / "crossplay.png").read_bytes()[:4] == b"\x89PNG"
+    crossplay = (reports / "crossplay.csv").read_text().splitlines()
+    assert crossplay[0].startswith("predator_config,predator_seed,prey_config,prey_seed")
+    assert len(crossplay) == 1 + 10 * 2 * 10 * 2  # every predator team against every prey, all seed pairs
 
 
 def test_metrics_equal_counts_recomputed_from_logs(pipeline):
     metrics = json.loads((pipeline / "reports/metrics.json").read_text())
     for name, entry in metrics.items():
-        recomputed = counts_per_seed(read_log(pipeline / "data/runs" / f"{name}.parquet"))
+        log = read_log(pipeline / "data/runs" / f"{name}.parquet")
+        recomputed = counts_per_seed(log).join(escaped_per_seed(log))
         for seed, row in recomputed.iterrows():
             assert entry[f"seed_{seed}"] == {k: int(v) for k, v in row.items()}
         assert entry["mean"]["prey_above_zero"] == pytest.approx(recomputed["prey_above_zero"].mean(), abs=1e-3)
@@ -57,6 +63,18 @@ def test_second_repro_runs_nothing(pipeline):
     assert sh(["dvc", "status"], cwd=pipeline).stdout.strip() == "Data and pipelines are up to date."
 
 
+def test_crossplay_params_rerun_crossplay_only(pipeline, tmp_path):
+    params = pipeline / "params.yaml"
+    before = params.read_text()
+    try:
+        edit_params(params, lambda d: d["crossplay"].update(episodes=7))
+        dry = _stages_run(sh(["dvc", "repro", "--dry"], cwd=pipeline).stdout)
+        # No train@ stage; --dry cannot know that crossplay.md will change, so it may leave out report.
+        assert "crossplay" in dry and dry <= {"crossplay", "report"}
+    finally:
+        params.write_text(before)
+
+
 def test_editing_one_config_reruns_only_it_and_downstream(pipeline):
     sh(["git", "add", "-A"], cwd=pipeline)
     sh(["git", "-c", "user.email=t@localhost", "-c", "user.name=t", "commit", "-qm", "first results"], cwd=pipeline)
@@ -65,7 +83,7 @@ def test_editing_one_config_reruns_only_it_and_downstream(pipeline):
         d["configs"]["pred_dropout_actor"]["predator"]["algo"] = "random"
 
     edit_params(pipeline / "params.yaml", edit)
-    downstream = {"counts", "tables", "claims", "plots", "report"}
+    downstream = {"counts", "tables", "claims", "plots", "crossplay", "report"}
     dry = _stages_run(sh(["dvc", "repro", "--dry"], cwd=pipeline).stdout)
     # --dry cannot know that counts.csv will change, so it may leave out tables and claims.
     assert {s for s in dry if s.startswith("train@")} == {"train@pred_dropout_actor"}

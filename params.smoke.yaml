@@ -6,6 +6,8 @@ env:
   num_obstacles: 2
   max_cycles: 25
   shaped_reward: true
+  reward: mpe2
+  prey_boundary_penalty: true
   continuous_actions: false
   backend: vector
 
@@ -24,6 +26,7 @@ train:
   warmup_steps: 256
   grad_clip: 0.5
   logits_l2: 0.001
+  explore: gumbel
   noise_std: 0.1
   device: cpu
 

@@ -155,7 +155,9 @@ def ranking(results: pd.DataFrame, side: str, metric: str, resamples: int, rng_s
 
 def matrix(results: pd.DataFrame, metric: str) -> pd.DataFrame:
     """Predator configs (rows) × prey configs (columns): ``metric`` averaged over all seed pairs."""
-    return results.pivot_table(index="predator_config", columns="prey_config", values=metric, aggfunc="mean")
+    table = results.pivot_table(index="predator_config", columns="prey_config", values=metric, aggfunc="mean")
+    order = list(dict.fromkeys(results["predator_config"]))  # params.yaml's order, not alphabetical
+    return table.reindex(index=order, columns=order)
 
 
 CAPTION = {

@@ -76,6 +76,12 @@ def _full_table(rows: dict[str, dict], paper: pd.DataFrame) -> str:
     return "\n".join(lines)
 
 
+def _code(name: str) -> str:
+    """`name`, or `name` (note) for a row that is part of a pilot."""
+    pilot, _, note = name.partition(" ")
+    return f"`{pilot}` {note}".strip()
+
+
 def _screen_table(rows: dict[str, dict]) -> str:
     lines = [
         "| screen | episodes | prey > 0, per seed (sorted) | runs < 100 | prey > 0 in the first 2,500 "
@@ -84,7 +90,7 @@ def _screen_table(rows: dict[str, dict]) -> str:
     ]
     for name, r in rows.items():
         lines.append(
-            f"| `{name}` | {r['episodes']:,} | {_ints(r['above_zero'])} | {r['low_share']:.0%} "
+            f"| {_code(name)} | {r['episodes']:,} | {_ints(r['above_zero'])} | {r['low_share']:.0%} "
             f"| {r['early_above_zero_share']:.0%} | {r['final_predator_entropy']:.2f} / {r['final_prey_entropy']:.2f} "
             f"| {r['greedy_outside']} |"
         )
@@ -134,6 +140,12 @@ def main() -> None:
         return out
 
     full_rows, screen_rows = rows(full), rows(screens)
+    # The full-scale pilots' first episodes, beside the screens of the same length.
+    screen_length = max((r["episodes"] for r in screen_rows.values()), default=0)
+    if screen_length:
+        note = f"(first {screen_length:,} of the full run)"
+        head = {f"{name} {note}": (summary[summary["bin_start"] < screen_length], None) for name, (summary, _) in full.items()}
+        screen_rows = {**rows(head), **screen_rows}
     per_seed = pd.concat(
         {name: counts_from_summary(s).join(g.set_index("seed")) if g is not None else counts_from_summary(s)
          for name, (s, g) in full.items()},

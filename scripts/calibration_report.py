@@ -144,7 +144,10 @@ def main() -> None:
     screen_length = max((r["episodes"] for r in screen_rows.values()), default=0)
     if screen_length:
         note = f"(first {screen_length:,} of the full run)"
-        head = {f"{name} {note}": (summary[summary["bin_start"] < screen_length], None) for name, (summary, _) in full.items()}
+        head = {
+            f"{name} {note}": (summary[summary["bin_start"] < screen_length], None)
+            for name, (summary, _) in full.items()
+        }
         screen_rows = {**rows(head), **screen_rows}
     per_seed = pd.concat(
         {name: counts_from_summary(s).join(g.set_index("seed")) if g is not None else counts_from_summary(s)

@@ -39,3 +39,6 @@ pilots:
   warmup_only:
     about: "today's recipe, learning from the first minibatch"
     set: {train.warmup_steps: 1024}
+  port_keep_clip_paper_reward:
+    about: "the port with today's gradient clipping, on the paper's eq. 15-16"
+    set: {train.warmup_steps: 1024, train.explore: softmax_noise, train.logits_l2: 0.0, env.reward: paper}

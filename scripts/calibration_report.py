@@ -58,17 +58,19 @@ def _ints(values: list[int]) -> str:
 def _full_table(rows: dict[str, dict], paper: pd.DataFrame) -> str:
     low, high = mode_shares(paper["prey_above_zero"].to_numpy())
     lines = [
-        "| run | prey > 0, per seed (sorted) | prey > predators' sum, per seed (sorted) | runs < 100 | runs > 1,000 "
-        "| d(prey > 0) | d(> sum) | prey > 0 in the first 2,500 | touches / ep. at the end | entropy at the end "
+        "| run | prey > 0, per seed (sorted) | prey > predators' sum, per seed (sorted) "
+        "| runs < 100 | 100–1,000 | > 1,000 | d(prey > 0) | d(> sum) | prey > 0 in the first 2,500 | touches / ep. at the end | entropy at the end "
         "(pred / prey) | greedy prey outside |",
-        "|---|---|---|---|---|---|---|---|---|---|---|",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|",
         f"| **paper** `normal` | {_ints(sorted(paper['prey_above_zero']))} "
-        f"| {_ints(sorted(paper['prey_above_predator_sum']))} | {low:.0%} | {high:.0%} | 0 | 0 | — | — | — | — |",
+        f"| {_ints(sorted(paper['prey_above_predator_sum']))} | {low:.0%} | {1 - low - high:.0%} | {high:.0%} "
+        "| 0 | 0 | — | — | — | — |",
     ]
     for name, r in rows.items():
         lines.append(
             f"| `{name}` | {_ints(r['above_zero'])} | {_ints(r['above_sum'])} | {r['low_share']:.0%} "
-            f"| {r['high_share']:.0%} | {r.get('distance_above_zero', float('nan')):.2f} "
+            f"| {1 - r['low_share'] - r['high_share']:.0%} | {r['high_share']:.0%} "
+            f"| {r.get('distance_above_zero', float('nan')):.2f} "
             f"| {r.get('distance_above_sum', float('nan')):.2f} | {r['early_above_zero_share']:.0%} "
             f"| {r['final_touches']:.2f} | {r['final_predator_entropy']:.2f} / {r['final_prey_entropy']:.2f} "
             f"| {r['greedy_outside']} |"

@@ -59,8 +59,8 @@ def _full_table(rows: dict[str, dict], paper: pd.DataFrame) -> str:
     low, high = mode_shares(paper["prey_above_zero"].to_numpy())
     lines = [
         "| run | prey > 0, per seed (sorted) | prey > predators' sum, per seed (sorted) "
-        "| runs < 100 | 100–1,000 | > 1,000 | d(prey > 0) | d(> sum) | prey > 0 in the first 2,500 | touches / ep. at the end | entropy at the end "
-        "(pred / prey) | greedy prey outside |",
+        "| runs < 100 | 100–1,000 | > 1,000 | d(prey > 0) | d(> sum) | prey > 0 in the first 2,500 "
+        "| touches / ep. at the end | entropy at the end (pred / prey) | greedy prey outside |",
         "|---|---|---|---|---|---|---|---|---|---|---|---|",
         f"| **paper** `normal` | {_ints(sorted(paper['prey_above_zero']))} "
         f"| {_ints(sorted(paper['prey_above_predator_sum']))} | {low:.0%} | {1 - low - high:.0%} | {high:.0%} "

@@ -98,13 +98,13 @@ def test_stage_script_unknown_config(tmp_path):
 
 
 def test_progress_lines_when_not_a_terminal():
-    """Under pytest stderr is no TTY: progress=None writes lines (episode, elapsed, ETA) through notify."""
+    """Under pytest stderr is no TTY: progress=None writes lines (episode, elapsed, ETA)."""
     from maddpgx.train import train_config
 
     lines: list[str] = []
-    train_config(tiny_params(), "normal", notify=lines.append, progress_every_s=0.0)
+    train_config(tiny_params(), "normal", progress_line=lines.append, progress_every_s=0.0)
     assert len(lines) == 8 and lines[-1].startswith("normal: episode 8/8, ")
     assert "elapsed, ETA 0m00s; last 100: prey " in lines[-1]
     quiet: list[str] = []
-    train_config(tiny_params(), "normal", progress=False, notify=quiet.append, progress_every_s=0.0)
+    train_config(tiny_params(), "normal", progress=False, progress_line=quiet.append, progress_every_s=0.0)
     assert quiet == []

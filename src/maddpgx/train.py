@@ -67,9 +67,12 @@ def train_config(
     checkpoint_dir: str | Path | None = None,
     notify: Callable[[str], None] = _stderr,
     progress_every_s: float = 180.0,
+    progress_line: Callable[[str], None] = _stderr,
 ) -> TrainResult:
-    """Train configuration ``name``; ``progress=None`` shows a bar on a TTY and otherwise (a CI or
-    nohup log) a line through ``notify`` every ``progress_every_s`` seconds: episode, elapsed, ETA."""
+    """Train configuration ``name``; ``notify`` gets the resume and checkpoint messages.
+
+    ``progress=None`` shows a bar on a TTY and otherwise (a CI or nohup log) a ``progress_line``
+    every ``progress_every_s`` seconds and at the end: episode, elapsed, ETA."""
     config = params.config(name)
     tp, ep = params.train, params.env
     seeds, dev = tp.seeds, tp.device
@@ -166,7 +169,7 @@ def train_config(
             last_line = now
             eta = (now - started) / (done - start) * (tp.episodes - done)
             window = slice(max(0, episode - 99), done)
-            notify(
+            progress_line(
                 f"{name}: episode {done:,}/{tp.episodes:,}, {_clock(now - started)} elapsed, ETA {_clock(eta)}; "
                 f"last 100: prey {rewards[window][..., prey].sum(-1).mean():.1f}, touches {touches[window].mean():.2f}"
             )

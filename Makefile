@@ -2,7 +2,9 @@
 VENV ?= .venv
 PY := $(VENV)/bin/python
 DVC := $(abspath $(VENV))/bin/dvc
-JOBS ?= 1
+# train@ stages side by side: one per core, as many as memory holds (one paper-scale configuration
+# holds up to 6 GB). `make repro JOBS=1` trains one at a time.
+JOBS ?= $(shell python3 -c "import os; print(max(1, min(os.cpu_count() or 1, os.sysconf('SC_PAGE_SIZE') * os.sysconf('SC_PHYS_PAGES') // (6 * 2**30))))")
 SMOKE_DIR ?= .smoke
 
 .PHONY: install test test-slow lint repro smoke worker assemble clean

@@ -119,3 +119,12 @@ def test_report_script_writes_the_page_and_figures(tmp_path):
     proc = subprocess.run([sys.executable, str(ROOT / "scripts/calibration_report.py"), "--dir", str(empty),
                            "--out", str(tmp_path / "x.md")], capture_output=True, text=True, cwd=ROOT)  # fmt: skip
     assert proc.returncode == 2 and "no pilot summaries" in proc.stderr and not (tmp_path / "x.md").exists()
+
+
+def test_params_yaml_carries_the_chosen_pilot(spec, base):
+    """params.yaml runs the settings reports/calibration.md chose: every choice the pilots vary."""
+    chosen = pilot_params(base, spec, spec["chosen"])
+    ours = pilot_params(base, {"defaults": {}, "pilots": {"as is": {}}}, "as is")
+    for key in spec["defaults"]:
+        section, name = key.split(".")
+        assert getattr(getattr(ours, section), name) == getattr(getattr(chosen, section), name), key

@@ -16,8 +16,10 @@ import pandas as pd
 
 from maddpgx.config import Params, parse_params
 from maddpgx.errors import ParamsError
+from maddpgx.metrics import episode_totals
 
-# The paper's two modes, in episodes of 25,000 (Table 1's `normal`: 20-70 in five runs, 436-20,575 in three).
+# The paper's two modes, in episodes of 25,000 (Table 1's `normal`: 20-70 in four runs, 1,646-20,575 in three,
+# and one run, 436, between them).
 LOW_MODE_BELOW = 100
 HIGH_MODE_ABOVE = 1000
 
@@ -50,15 +52,15 @@ def pilot_params(base: dict[str, Any], spec: dict[str, Any], name: str, episodes
 def binned_summary(log: pd.DataFrame, bin_size: int = 500) -> pd.DataFrame:
     """Per seed and bin of ``bin_size`` episodes: both counts, the prey's mean reward, touches per
     episode, and each team's mean action entropy (what a pilot keeps once its raw log is gone)."""
-    teams = log.pivot_table(index=["seed", "episode"], columns="team", values="reward", aggfunc="sum")
-    per_agent = log.groupby(["seed", "episode"])
+    totals = episode_totals(log).set_index(["seed", "episode"])
+    per_episode = log.groupby(["seed", "episode"])
     entropy = log.pivot_table(index=["seed", "episode"], columns="team", values="policy_entropy", aggfunc="mean")
     ep = pd.DataFrame(
         {
-            "above_zero": teams["prey"] > 0,
-            "above_predator_sum": teams["prey"] > teams["predator"],
-            "prey_reward": teams["prey"],
-            "touches": per_agent["touches"].first(),
+            "above_zero": totals["prey"] > 0,
+            "above_predator_sum": totals["prey"] > totals["predator_sum"],
+            "prey_reward": totals["prey"],
+            "touches": per_episode["touches"].first(),
             "predator_entropy": entropy["predator"],
             "prey_entropy": entropy["prey"],
         }

@@ -205,6 +205,10 @@ is uniform, ≈ 0 a policy collapsed onto one action).
 
 {_early_sign(full, 5000)}
 
+One greedy episode of each full-scale pilot's final policies (seed 0; does the prey stay inside the arena?):
+
+{" ".join(f"![{name}](calibration/full/{name}.episode.png)" for name in full)}
+
 ## Screens: the first episodes only
 
 {_screen_table(screen_rows) if screens else "None."}

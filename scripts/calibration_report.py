@@ -99,19 +99,26 @@ def _screen_table(rows: dict[str, dict]) -> str:
     return "\n".join(lines)
 
 
-def _early_sign(full: dict[str, tuple[pd.DataFrame, pd.DataFrame | None]], first: int) -> str:
-    """Does a run's count over its first episodes already say which mode it ends in?"""
+def _early_sign(full: dict[str, tuple[pd.DataFrame, pd.DataFrame | None]], first: int, share: float = 0.04) -> str:
+    """Does a run's share of episodes with prey reward > 0 over its first episodes already say which
+    side of ``share`` it ends on? (4 % lies between the modes: the paper's low runs are below 0.3 %,
+    its 436-episode run at 1.7 %, the rest above 6 %.)"""
     agree = total = 0
-    for summary, _ in full.values():
-        early = counts_from_summary(summary, first_episodes=first)["prey_above_zero"] < LOW_MODE_BELOW
-        final = counts_from_summary(summary)["prey_above_zero"] < LOW_MODE_BELOW
-        agree += int((early == final).sum())
+    missed = []
+    for name, (summary, _) in full.items():
+        early = counts_from_summary(summary, first_episodes=first)
+        final = counts_from_summary(summary)
+        early_low = early["prey_above_zero"] / early["episodes"] < share
+        final_low = final["prey_above_zero"] / final["episodes"] < share
+        agree += int((early_low == final_low).sum())
         total += len(final)
-    return (
-        f"Over the full-scale runs, a run with < {LOW_MODE_BELOW} episodes of prey reward > 0 in its first "
-        f"{first:,} episodes ends with < {LOW_MODE_BELOW} over all 25,000, and one above stays above, in "
-        f"{agree} of {total} runs."
+        missed += [f"`{name}` seed {seed}" for seed in final.index[early_low != final_low]]
+    line = (
+        f"The early sign: a run whose prey reward is > 0 in fewer than {share:.0%} of its first {first:,} "
+        f"episodes ends below {share:.0%} of all its episodes, and one above stays above, in {agree} of the "
+        f"{total} full-scale runs"
     )
+    return line + (f"; not in {', '.join(missed)} (low early, escaped later)." if missed else ".")
 
 
 @guarded

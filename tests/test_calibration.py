@@ -112,7 +112,7 @@ def test_report_script_writes_the_page_and_figures(tmp_path):
     assert "| **paper** `normal` | 20, 21, 49, 70, 436, 1,646, 2,314, 20,575 |" in page
     assert "| `port` | 30, 30, 30, 30, 2,500, 2,500, 2,500, 2,500 |" in page
     assert "| 50% | 0% | 50% |" in page  # four runs low, none between, four high
-    assert "in 8 of 8 runs" in page
+    assert "in 8 of the 8 full-scale runs." in page
     assert (tmp_path / "counts.png").stat().st_size > 0 and (tmp_path / "curves.png").stat().st_size > 0
     empty = tmp_path / "empty"
     (empty / "full").mkdir(parents=True)

@@ -24,9 +24,10 @@ train:
   buffer_size: 100000
   update_every: 25
   warmup_steps: 256
-  grad_clip: 0.5
-  logits_l2: 0.001
-  explore: gumbel
+  # params.yaml's recipe (reports/calibration.md); learning starts after 4 minibatches here.
+  grad_clip: null
+  logits_l2: 0.0
+  explore: softmax_noise
   noise_std: 0.1
   device: cpu
 

@@ -20,10 +20,15 @@ train:
   hidden: 64
   buffer_size: 1000000
   update_every: 100
-  warmup_steps: 25600
-  grad_clip: 0.5
-  logits_l2: 0.001
-  explore: gumbel
+  # The recipe: the settings that put `normal` closest to the paper's regime (reports/calibration.md):
+  # learn from the first minibatch, act by the argmax of softmax + N(0, noise_std), no logit penalty,
+  # no clipping. Policies collapse under it, as the paper's low runs suggest theirs did. Original
+  # MADDPG's recipe, which learns without collapsing, is these four lines instead:
+  #   warmup_steps: 25600, explore: gumbel, logits_l2: 0.001, grad_clip: 0.5
+  warmup_steps: 1024
+  explore: softmax_noise
+  logits_l2: 0.0
+  grad_clip: null
   noise_std: 0.1
   device: cpu
 

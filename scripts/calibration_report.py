@@ -212,7 +212,8 @@ is uniform, ≈ 0 a policy collapsed onto one action).
 
 {_early_sign(full, 5000)}
 
-One greedy episode of each full-scale pilot's final policies (seed 0; does the prey stay inside the arena?):
+One greedy episode of each full-scale pilot's final policies, of the seed whose greedy prey does worst (does
+the prey stay inside the arena?):
 
 {" ".join(f"![{name}](calibration/full/{name}.episode.png)" for name in full)}
 

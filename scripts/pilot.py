@@ -58,8 +58,12 @@ def main() -> None:
         with atomic_path(args.out / "models.pt") as tmp:
             torch.save(models, tmp)
     write_text(report / f"{args.name}.summary.csv", binned_summary(log).to_csv(index=False))
-    write_text(report / f"{args.name}.greedy.csv", greedy_stats(params, "normal", models).to_csv(index=False))
-    episode = plots.plot_episode(play_episode(params, "normal", models), args.name)
+    greedy = greedy_stats(params, "normal", models)
+    write_text(report / f"{args.name}.greedy.csv", greedy.to_csv(index=False))
+    # One greedy episode: of the seed whose prey does worst (a low-mode run, if there is one).
+    worst = int(greedy["greedy_prey_reward"].to_numpy().argmin())
+    label = f"{args.name}, seed {params.train.seeds[worst]}"
+    episode = plots.plot_episode(play_episode(params, "normal", models, seed_index=worst), label)
     plots.save(episode, report / f"{args.name}.episode.png")
     shutil.rmtree(args.out / "checkpoints", ignore_errors=True)  # up to GBs; the outputs are written
 

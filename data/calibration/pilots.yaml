@@ -11,6 +11,8 @@ defaults:
   env.reward: mpe2
   env.prey_boundary_penalty: true
   env.continuous_actions: false
+# The pilot whose settings params.yaml runs (tests/test_calibration.py checks it): the closest to the paper.
+chosen: port
 pilots:
   baseline:
     about: today's settings (original MADDPG's recipe, mpe2's shaped reward)

@@ -24,12 +24,9 @@ from scipy import stats
 
 from maddpgx.config import Params
 from maddpgx.errors import LogError
-from maddpgx.learner import EnvSpec, Learner
+from maddpgx.learner import Learner
+from maddpgx.rollout import load_learner
 from maddpgx.vector_env import VectorTagEnv
-
-COLUMNS = ["predator_config", "predator_seed", "prey_config", "prey_seed", "episodes", "touches",
-           "prey_above_zero", "prey_above_predator_sum"]  # fmt: skip
-
 
 # A stream of its own beside maddpgx.rng.STREAMS (1-7), kept here so that cross-play touches no
 # module the train stage depends on.
@@ -49,19 +46,12 @@ def world_seeds(seed: int, n_configs: int, n_seeds: int) -> list[int]:
 
 
 def _learners(params: Params, models: Mapping[str, dict], env: VectorTagEnv) -> tuple[list[int], dict[str, Learner]]:
-    seeds: list[int] | None = None
-    learners = {}
-    spec = EnvSpec(env.agents, env.teams, env.obs_dims, env.act_dim, params.env.continuous_actions)
+    """Every configuration's final policies; all must be of the same seeds (the worlds' layout)."""
+    seeds = list(next(iter(models.values()))["seeds"])
     for name, model in models.items():
-        if seeds is None:
-            seeds = list(model["seeds"])
-        elif list(model["seeds"]) != seeds:
+        if list(model["seeds"]) != seeds:
             raise LogError(f"{name}: its models are of seeds {list(model['seeds'])}, the others' of {seeds}")
-        learner = Learner(params.config(name), params.train, spec, seeds)
-        learner.load_state_dict(model["agents"])
-        learners[name] = learner
-    assert seeds is not None
-    return seeds, learners
+    return seeds, {name: load_learner(params, name, model, env) for name, model in models.items()}
 
 
 @torch.no_grad()
@@ -70,10 +60,9 @@ def play(params: Params, models: Mapping[str, dict], episodes: int, seed: int) -
     names = list(models)
     c = len(names)
     env_params = params.env.model_copy(update={"backend": "vector"})  # bit-identical to mpe2, and batched
-    probe = VectorTagEnv(env_params, 1)
-    seeds, learners = _learners(params, models, probe)
-    s = len(seeds)
+    s = len(next(iter(models.values()))["seeds"])
     env = VectorTagEnv(env_params, c * s * c * s)
+    seeds, learners = _learners(params, models, env)
     prey_idx = [k for k, t in enumerate(env.teams) if t == "prey"]
     pred_idx = [k for k, t in enumerate(env.teams) if t == "predator"]
     touches = np.zeros(env.batch)
@@ -85,7 +74,7 @@ def play(params: Params, models: Mapping[str, dict], episodes: int, seed: int) -
             obs = env.reset()
         episode_reward = np.zeros((env.batch, len(env.agents)))
         for _ in range(params.env.max_cycles):
-            actions = _actions(obs, learners, names, s, pred_idx, prey_idx, params.env.continuous_actions)
+            actions = _actions(obs, learners, names, s, pred_idx, prey_idx, env.act_dim, params.env.continuous_actions)
             obs, rewards, step_touches = env.step(actions)
             episode_reward += rewards
             touches += step_touches
@@ -114,12 +103,13 @@ def _actions(
     s: int,
     pred_idx: list[int],
     prey_idx: list[int],
+    act_dim: int,
     continuous: bool,
 ) -> np.ndarray:
     """Every agent's greedy action in every world, each team from its own configuration's networks."""
     c = len(names)
     shaped = [torch.from_numpy(o).view(c, s, c, s, -1) for o in obs]  # world (p, i, q, j)
-    out = np.zeros((c, s, c, s, len(obs), 5), dtype=np.float32)
+    out = np.zeros((c, s, c, s, len(obs), act_dim), dtype=np.float32)
     for p, name in enumerate(names):
         # Predator config p: its stack is its seeds i, its batch every (q, j) it meets.
         view = [o[p].reshape(s, c * s, -1) for o in shaped]
@@ -130,7 +120,7 @@ def _actions(
         view = [o[:, :, q].permute(2, 0, 1, 3).reshape(s, c * s, -1) for o in shaped]
         for k in prey_idx:
             out[:, :, q, :, k] = learners[name].agents[k].greedy(view).view(s, c, s, -1).permute(1, 2, 0, 3).numpy()
-    actions = out.reshape(c * s * c * s, len(obs), 5)
+    actions = out.reshape(c * s * c * s, len(obs), act_dim)
     return actions if continuous else actions.argmax(-1)
 
 

@@ -36,15 +36,21 @@ def episode_totals(log: pd.DataFrame) -> pd.DataFrame:
 
 def counts_per_seed(log: pd.DataFrame) -> pd.DataFrame:
     """Index: seed; columns: the two counts (int)."""
-    ep = episode_totals(log)
-    ep["prey_above_zero"] = ep["prey"] > 0
-    ep["prey_above_predator_sum"] = ep["prey"] > ep["predator_sum"]
-    return ep.groupby("seed")[list(METRICS)].sum().astype(int)
+    return _counts(episode_totals(log))
 
 
 def escaped_per_seed(log: pd.DataFrame) -> pd.Series:
     """Index: seed; 1 where the run's prey escaped (module docstring), else 0."""
-    ep = episode_totals(log)
+    return _escaped(episode_totals(log))
+
+
+def _counts(ep: pd.DataFrame) -> pd.DataFrame:
+    above = pd.DataFrame({"seed": ep["seed"], "prey_above_zero": ep["prey"] > 0,
+                          "prey_above_predator_sum": ep["prey"] > ep["predator_sum"]})  # fmt: skip
+    return above.groupby("seed")[list(METRICS)].sum().astype(int)
+
+
+def _escaped(ep: pd.DataFrame) -> pd.Series:
     n = int(ep["episode"].max()) + 1
     tail = ep[ep["episode"] >= n - max(1, round(ESCAPE_TAIL * n))]
     share = (tail["prey"] > 0).groupby(tail["seed"]).mean()
@@ -56,7 +62,8 @@ def tidy_counts(logs: Mapping[str, pd.DataFrame]) -> pd.DataFrame:
     the metrics are the two counts and the run's outcome mode."""
     rows = []
     for config, log in logs.items():
-        per_seed = counts_per_seed(log).join(escaped_per_seed(log))
+        ep = episode_totals(log)
+        per_seed = _counts(ep).join(_escaped(ep))
         for seed, row in per_seed.iterrows():
             for metric in (*METRICS, OUTCOME):
                 rows.append({"config": config, "seed": int(seed), "metric": metric, "value": int(row[metric])})
@@ -92,7 +99,8 @@ def metrics_json(tidy: pd.DataFrame) -> dict[str, dict[str, dict[str, float]]]:
     """``{config: {"seed_<s>": {metric: int}, "mean": {...}, "median": {...}}}`` for ``dvc metrics``."""
     out: dict[str, dict[str, dict[str, float]]] = {}
     for config, group in tidy.groupby("config", sort=False):
-        names = [m for m in (*METRICS, OUTCOME) if m in set(group["metric"])]
+        present = set(group["metric"])
+        names = [m for m in (*METRICS, OUTCOME) if m in present]
         wide = group.pivot(index="seed", columns="metric", values="value")[names]
         entry: dict[str, dict[str, float]] = {
             f"seed_{seed}": {m: int(row[m]) for m in names} for seed, row in wide.iterrows()

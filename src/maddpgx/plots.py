@@ -181,17 +181,11 @@ def plot_calibration_curves(summaries: dict[str, pd.DataFrame]) -> Figure:
 def plot_crossplay(matrix: pd.DataFrame) -> Figure:
     """Predator configurations × prey configurations: touches per episode, as a heatmap."""
     fig, ax = plt.subplots(figsize=(0.75 * len(matrix.columns) + 2.5, 0.55 * len(matrix.index) + 1.8))
-    image = ax.imshow(matrix.to_numpy(float), cmap="viridis", aspect="auto")  # rows: predators
-    for (r, c), v in np.ndenumerate(matrix.to_numpy(float)):
-        ax.text(
-            c,
-            r,
-            f"{v:.2f}",
-            ha="center",
-            va="center",
-            fontsize=7,
-            color="white" if v < matrix.values.mean() else "black",
-        )
+    values = matrix.to_numpy(float)
+    image = ax.imshow(values, cmap="viridis", aspect="auto")  # rows: predators
+    threshold = values.mean()  # light text on the dark half of the colour map
+    for (r, c), v in np.ndenumerate(values):
+        ax.text(c, r, f"{v:.2f}", ha="center", va="center", fontsize=7, color="white" if v < threshold else "black")
     ax.set_xticks(range(len(matrix.columns)), matrix.columns, rotation=35, ha="right", fontsize=8)
     ax.set_yticks(range(len(matrix.index)), matrix.index, fontsize=8)
     ax.set_xlabel("prey configuration")

@@ -48,6 +48,14 @@ def load_learner(params: Params, config: str, models: dict[str, object], env: Ba
 
 
 @torch.no_grad()
+def greedy_actions(learner: Learner, obs: list[np.ndarray], continuous: bool) -> np.ndarray:
+    """Every agent's greedy action for the env: ``[S, N]`` indices, or ``[S, N, act_dim]``."""
+    tensors = [torch.from_numpy(o).unsqueeze(1) for o in obs]
+    actions = torch.stack([a.greedy(tensors).squeeze(1) for a in learner.agents], dim=1)
+    return actions.numpy() if continuous else actions.argmax(-1).numpy()
+
+
+@torch.no_grad()
 def play_episode(params: Params, config: str, models: dict[str, object], seed_index: int = 0) -> Trajectory:
     """One greedy episode of every seed's final policies, from a fresh reset; returns seed ``seed_index``'s."""
     seeds = list(models["seeds"])  # type: ignore[call-overload]
@@ -58,10 +66,7 @@ def play_episode(params: Params, config: str, models: dict[str, object], seed_in
     positions = [env.positions()[0][seed_index]]
     touches = 0
     for _ in range(params.env.max_cycles):
-        tensors = [torch.from_numpy(o).unsqueeze(1) for o in obs]
-        actions = torch.stack([a.greedy(tensors).squeeze(1) for a in learner.agents], dim=1)
-        act = actions.numpy() if params.env.continuous_actions else actions.argmax(-1).numpy()
-        obs, _, step_touches = env.step(act)
+        obs, _, step_touches = env.step(greedy_actions(learner, obs, params.env.continuous_actions))
         touches += int(step_touches[seed_index])
         positions.append(env.positions()[0][seed_index])
     agent_sizes, obstacle_size = env.sizes()
@@ -96,10 +101,7 @@ def greedy_stats(
         if episode:
             obs = env.reset()
         for _ in range(params.env.max_cycles):
-            tensors = [torch.from_numpy(o).unsqueeze(1) for o in obs]
-            actions = torch.stack([a.greedy(tensors).squeeze(1) for a in learner.agents], dim=1)
-            act = actions.numpy() if params.env.continuous_actions else actions.argmax(-1).numpy()
-            obs, rewards, step_touches = env.step(act)
+            obs, rewards, step_touches = env.step(greedy_actions(learner, obs, params.env.continuous_actions))
             reward += rewards[:, prey].sum(1)
             touches += step_touches
             outside += (np.abs(env.positions()[0][:, prey]).max(-1) > 1.0).any(-1)

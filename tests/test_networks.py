@@ -3,9 +3,10 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 import torch
 
-from maddpgx.networks import StackedMLP, clip_grad_norm_per_seed, init_generators
+from maddpgx.networks import StackedMLP, adam, clip_grad_norm_per_seed, init_generators
 from maddpgx.rng import CounterRNG, open_unit
 
 
@@ -65,3 +66,30 @@ def test_grad_clip_is_per_seed():
     assert torch.allclose(norms, torch.tensor([5.0, 0.05]))
     assert torch.allclose(w.grad[0].norm(), torch.tensor(0.5), atol=1e-6)
     assert torch.allclose(w.grad[1], torch.tensor([0.03, 0.04, 0.0]))  # under the limit: untouched
+
+
+@pytest.mark.parametrize("flush_denormal", [False, True])
+def test_adam_matches_torch_adam_bit_for_bit(flush_denormal):
+    """networks.Adam takes sqrt of max(v, smallest normal) for speed; its steps stay torch's exactly,
+    with gradients that are exactly zero for some weights (never moved) or tiny (denormal moments)."""
+    gen = torch.Generator().manual_seed(0)
+    shapes = [(3, 7, 5), (3, 1, 5), (11,)]
+    ours = [torch.randn(s, generator=gen) for s in shapes]
+    theirs = [p.clone() for p in ours]
+    opt_ours = adam(ours, 0.01)
+    opt_theirs = torch.optim.Adam(theirs, lr=0.01, foreach=True)
+    torch.set_flush_denormal(flush_denormal)
+    try:
+        for step in range(60):
+            for a, b in zip(ours, theirs, strict=True):
+                g = torch.randn(a.shape, generator=gen) * (1e-21 if step % 3 else 1.0)
+                g[..., :2] = 0.0  # never a gradient: v stays exactly 0
+                a.grad, b.grad = g.clone(), g.clone()
+            opt_ours.step()
+            opt_theirs.step()
+            assert all(torch.equal(a, b) for a, b in zip(ours, theirs, strict=True))
+    finally:
+        torch.set_flush_denormal(False)  # torch's default
+    # The state is torch's: each optimizer loads the other's.
+    torch.optim.Adam(theirs, lr=0.01, foreach=True).load_state_dict(opt_ours.state_dict())
+    adam(ours, 0.01).load_state_dict(opt_theirs.state_dict())

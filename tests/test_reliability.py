@@ -68,17 +68,20 @@ def test_kill_and_resume_gives_the_uninterrupted_log(tmp_path):
     assert not ckpt.parent.exists()  # removed once the outputs are written
 
 
-def _checkpoint_after(params, tmp_path: Path, config: str = "pred") -> Path:
-    """Run until the first checkpoint, then stop (as a crash would) and return its path."""
+def _checkpoint_after(params, tmp_path: Path, config: str = "pred", saves: int = 1) -> Path:
+    """Run until the ``saves``-th checkpoint, then stop (as a crash would) and return its path."""
 
     class Stop(Exception):
         pass
 
     original = checkpoint.save
+    done = []
 
     def save_then_stop(path, state):
         original(path, state)
-        raise Stop
+        done.append(path)
+        if len(done) == saves:
+            raise Stop
 
     checkpoint.save = save_then_stop
     try:
@@ -97,6 +100,69 @@ def test_resume_is_exact_with_shared_online_approximators(tmp_path):
     _checkpoint_after(params, tmp_path, "pred_online_all")
     resumed = train_config(params, "pred_online_all", checkpoint_dir=tmp_path, notify=lambda _: None).log
     pd.testing.assert_frame_equal(resumed, clean, check_exact=True)
+
+
+def _rows_per_episode(params) -> int:
+    return params.env.max_cycles
+
+
+def test_a_checkpoint_writes_only_the_rows_added_since_the_last(tmp_path):
+    """state.pt holds no buffer rows; each checkpoint adds one segment with its new rows only,
+    and the run resumed from the second checkpoint is the uninterrupted one."""
+    params = tiny_params(episodes=9, checkpoint_every=3)
+    path = _checkpoint_after(params, tmp_path, saves=2)
+    segments = sorted(tmp_path.glob("buffer-*.pt"))
+    assert [p.name for p in segments] == ["buffer-e0000003.pt", "buffer-e0000006.pt"]
+    rows = [torch.load(p, weights_only=True)["rows"] for p in segments]
+    new_rows = 3 * _rows_per_episode(params)
+    assert [r.shape[1] for r in rows] == [new_rows, new_rows]
+    state = torch.load(path, weights_only=True)
+    expected = [["buffer-e0000003.pt", 0, new_rows], ["buffer-e0000006.pt", new_rows, 2 * new_rows]]
+    assert state["buffer"]["segments"] == expected
+    assert set(state["buffer"]) == {"size", "pos", "added", "segments"}  # no rows in state.pt
+    resumed = train_config(params, "pred", checkpoint_dir=tmp_path, notify=lambda _: None).log
+    pd.testing.assert_frame_equal(resumed, train_config(params, "pred").log, check_exact=True)
+
+
+def test_a_wrapped_buffer_is_checkpointed_whole_and_resumes_exactly(tmp_path):
+    """Once the ring buffer overwrites old rows, segments would be stale: a checkpoint writes all rows."""
+    params = tiny_params(episodes=10, checkpoint_every=3, buffer_size=100, batch_size=32)  # 4 episodes of rows
+    path = _checkpoint_after(params, tmp_path, saves=2)
+    assert torch.load(path, weights_only=True)["buffer"]["segments"] == [["buffer-e0000006.pt", 0, 100]]
+    assert torch.load(tmp_path / "buffer-e0000006.pt", weights_only=True)["rows"].shape[1] == 100
+    resumed = train_config(params, "pred", checkpoint_dir=tmp_path, notify=lambda _: None).log
+    pd.testing.assert_frame_equal(resumed, train_config(params, "pred").log, check_exact=True)
+
+
+@pytest.mark.parametrize("damage", ["missing", "foreign"])
+def test_a_missing_or_foreign_segment_starts_fresh(tmp_path, damage):
+    params = tiny_params(episodes=9, checkpoint_every=3)
+    _checkpoint_after(params, tmp_path, saves=2)
+    first = tmp_path / "buffer-e0000003.pt"
+    if damage == "missing":
+        first.unlink()
+    else:  # a segment of another run under the same name
+        segment = torch.load(first, weights_only=True)
+        torch.save({**segment, "fingerprint": "another run"}, first)
+    messages: list[str] = []
+    log = train_config(params, "pred", checkpoint_dir=tmp_path, notify=messages.append).log
+    assert len(messages) == 1 and "buffer segment buffer-e0000003.pt" in messages[0] and "starting fresh" in messages[0]
+    assert log.equals(train_config(params, "pred").log)
+
+
+def test_an_orphaned_segment_is_removed_at_the_next_checkpoint(tmp_path):
+    """A crash between writing a segment and the state.pt that lists it leaves a file no checkpoint
+    lists: the resumed run ignores it, and its next checkpoint replaces or removes such files."""
+    params = tiny_params(episodes=9, checkpoint_every=3)
+    _checkpoint_after(params, tmp_path, saves=1)
+    (tmp_path / "buffer-e0000006.pt").write_bytes(b"half a segment")
+    stale = tmp_path / "buffer-e0000042.pt"
+    stale.write_bytes(b"from a run long gone")
+    log = train_config(params, "pred", checkpoint_dir=tmp_path, notify=lambda _: None).log  # saves at 6
+    pd.testing.assert_frame_equal(log, train_config(params, "pred").log, check_exact=True)
+    assert not stale.exists()
+    assert sorted(p.name for p in tmp_path.glob("buffer-*.pt")) == ["buffer-e0000003.pt", "buffer-e0000006.pt"]
+    assert torch.load(tmp_path / "buffer-e0000006.pt", weights_only=True)["start"] == 3 * _rows_per_episode(params)
 
 
 def test_cuda_without_a_gpu_is_a_params_error(monkeypatch, tmp_path):

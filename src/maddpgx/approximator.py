@@ -142,10 +142,12 @@ class SharedApproximators:
     """Online approximators of several agents, stacked into one network with one optimizer.
 
     The online variant steps at every env step on batches of one transition per seed, where
-    each torch op costs far more than its arithmetic: stacking the predators' approximators
-    makes a step one forward, one backward and one Adam step for all of them. Each member
-    keeps predicting from its own rows; the rows are disjoint, so the summed loss gives each
-    its own gradient, exactly as separate optimizers would.
+    each torch op costs far more than its arithmetic. So the members' approximators are one
+    stacked network whose parameters are views of one flat tensor, stepped by a hand-written
+    forward and backward (the ops autograd would run, without its graph: ~20 ops a step) and
+    one Adam step on the flat tensor. The rows are disjoint, so each member gets its own
+    gradient, exactly as separate networks and optimizers would
+    (``tests/test_learner.py::test_shared_online_approximators_step_as_separate_ones``).
     """
 
     def __init__(self, members: Sequence[OpponentApproximator]) -> None:
@@ -155,18 +157,53 @@ class SharedApproximators:
         assert first.optimizer is not None
         lr = first.optimizer.param_groups[0]["lr"]
         self.members = list(members)
+        self.continuous = first.continuous
         self.net = StackedMLP.concat([m.net for m in members], max(first.in_dims))
-        self.optimizer = adam(self.net.parameters(), lr)
+        params = list(self.net.parameters())
+        self.flat = torch.cat([p.detach().flatten() for p in params])
+        self.flat.grad = torch.zeros_like(self.flat)
+        grads: dict[int, torch.Tensor] = {}
+        start = 0
+        for p in params:  # each parameter now aliases its stretch of the flat tensor
+            p.data = self.flat[start : start + p.numel()].view_as(p)
+            grads[id(p)] = self.flat.grad[start : start + p.numel()].view_as(p)
+            start += p.numel()
+        self._grads = [grads[id(t)] for layer in self.net._layers for t in layer]  # (w1, b1, w2, b2, w3, b3)
+        self.optimizer = adam([self.flat], lr)
         size = len(first.tracked) * first.num_seeds
         for g, m in enumerate(members):
             m.net, m.rows, m.optimizer = self.net, slice(g * size, (g + 1) * size), None
 
     def step(self, obs: Sequence[torch.Tensor], actions: Sequence[torch.Tensor]) -> list[torch.Tensor]:
         """One Adam step of every member on (obs, actions); returns each member's losses ``[S]``."""
-        out = self.net(torch.cat([m._input(obs) for m in self.members]))
-        size = out.shape[0] // len(self.members)
-        losses = [m._loss(m._shaped(out[g * size : (g + 1) * size]), actions) for g, m in enumerate(self.members)]
-        self.optimizer.zero_grad(set_to_none=True)
-        torch.stack(losses).sum().backward()
+        x = torch.cat([m._input(obs) for m in self.members])  # [G, B, in], G = members * K * S
+        taken = torch.cat([m._taken(actions).flatten(0, 1) for m in self.members])  # [G, B, act_dim]
+        batch = x.shape[1]
+        with torch.no_grad():
+            (w1, b1), (w2, b2), (w3, b3) = self.net._layers
+            gw1, gb1, gw2, gb2, gw3, gb3 = self._grads
+            h1 = torch.baddbmm(b1, x, w1).relu_()
+            h2 = torch.baddbmm(b2, h1, w2).relu_()
+            z = torch.baddbmm(b3, h2, w3)
+            if self.continuous:  # MSE on (tanh(z) + 1) / 2, mean over batch and action
+                t = torch.tanh(z)
+                diff = (t + 1.0) * 0.5 - taken
+                loss = diff.pow(2).mean(dim=(1, 2))
+                dz = diff * (2.0 / (batch * z.shape[-1])) * 0.5 * (1.0 - t * t)
+            else:  # cross-entropy against the one-hot taken action, mean over the batch
+                log_p = torch.log_softmax(z.mT.contiguous(), dim=-2)  # the layout of networks.log_softmax
+                loss = -(log_p.mT * taken).sum(-1).mean(-1)
+                grad = (taken * (-1.0 / batch)).mT
+                dz = torch._log_softmax_backward_data(grad, log_p, -2, log_p.dtype).mT
+            # Backward through the three baddbmm layers and the in-place ReLUs, as autograd does.
+            torch.bmm(h2.mT, dz, out=gw3)
+            torch.sum(dz, 1, keepdim=True, out=gb3)
+            d2 = torch.ops.aten.threshold_backward(torch.bmm(dz, w3.mT), h2, 0)
+            torch.bmm(h1.mT, d2, out=gw2)
+            torch.sum(d2, 1, keepdim=True, out=gb2)
+            d1 = torch.ops.aten.threshold_backward(torch.bmm(d2, w2.mT), h1, 0)
+            torch.bmm(x.mT, d1, out=gw1)
+            torch.sum(d1, 1, keepdim=True, out=gb1)
         self.optimizer.step()
-        return [loss.detach() for loss in losses]
+        k = len(self.members[0].tracked)
+        return list(loss.view(len(self.members), k, -1).sum(1).unbind(0))

@@ -123,13 +123,67 @@ def one_hot_argmax(x: torch.Tensor) -> torch.Tensor:
     return torch.zeros_like(x).scatter_(-1, x.argmax(-1, keepdim=True), 1.0)
 
 
-def adam(params: Iterable[torch.Tensor], lr: float) -> torch.optim.Adam:
+# The smallest normal float32. Adam's second moments are 0 or at least this (denormals flush
+# to zero in training processes; see train.configure_process).
+_SMALLEST_NORMAL = float(torch.finfo(torch.float32).tiny)
+
+
+class Adam(torch.optim.Adam):
+    """``torch.optim.Adam`` (foreach, no weight decay, no amsgrad), bit for bit, with one change of
+    speed: the square root of the second moments is taken of ``max(v, 1.2e-38)``.
+
+    ``sqrt`` of an exact zero runs ~10x slower than of any other value on this CPU (1.1 ms against
+    0.11 ms for 392 k floats), and weights that have never had a gradient (dead ReLUs, one-sample
+    online steps) keep v = 0. Raising 0 (or a denormal) to the smallest normal leaves the step
+    unchanged: sqrt(1.2e-38) / sqrt(1 - beta2) is below half an ulp of eps, so the denominator
+    sqrt(v) / sqrt(1 - beta2^t) + eps rounds to eps exactly as before; every other v is untouched.
+    The state (step, exp_avg, exp_avg_sq) is torch's, so checkpoints load either way.
+    """
+
+    def __init__(self, params: Iterable[torch.Tensor], lr: float) -> None:
+        super().__init__(params, lr=lr, foreach=True)
+        beta2, eps = self.defaults["betas"][1], self.defaults["eps"]
+        if _SMALLEST_NORMAL**0.5 / (1.0 - beta2) ** 0.5 >= eps * 2.0**-25:  # half an ulp of eps, at least
+            raise ValueError("Adam: eps too small for the zero-moment shortcut to be exact")
+
+    @torch.no_grad()
+    def step(self, closure: None = None) -> None:  # type: ignore[override]
+        for group in self.param_groups:
+            params = [p for p in group["params"] if p.grad is not None]
+            if not params:
+                continue
+            for p in params:
+                if not self.state[p]:  # torch's lazy initialisation
+                    self.state[p]["step"] = torch.tensor(0.0, dtype=torch.float32)
+                    self.state[p]["exp_avg"] = torch.zeros_like(p, memory_format=torch.preserve_format)
+                    self.state[p]["exp_avg_sq"] = torch.zeros_like(p, memory_format=torch.preserve_format)
+            grads = [p.grad for p in params]
+            states = [self.state[p] for p in params]
+            exp_avgs = [st["exp_avg"] for st in states]
+            exp_avg_sqs = [st["exp_avg_sq"] for st in states]
+            steps = [st["step"] for st in states]
+            (beta1, beta2), lr, eps = group["betas"], group["lr"], group["eps"]
+            # The ops and their order are torch's _multi_tensor_adam (capturable=False).
+            torch._foreach_add_(steps, torch.tensor(1.0), alpha=1.0)
+            torch._foreach_lerp_(exp_avgs, grads, 1 - beta1)
+            torch._foreach_mul_(exp_avg_sqs, beta2)
+            torch._foreach_addcmul_(exp_avg_sqs, grads, grads, 1 - beta2)
+            step_size = [(lr / (1 - beta1 ** s.item())) * -1 for s in steps]
+            bias_correction2_sqrt = [(1 - beta2 ** s.item()) ** 0.5 for s in steps]
+            denom = torch._foreach_clamp_min(exp_avg_sqs, _SMALLEST_NORMAL)  # the one change
+            torch._foreach_sqrt_(denom)
+            torch._foreach_div_(denom, bias_correction2_sqrt)
+            torch._foreach_add_(denom, eps)
+            torch._foreach_addcdiv_(params, exp_avgs, denom, step_size)
+
+
+def adam(params: Iterable[torch.Tensor], lr: float) -> Adam:
     """Adam with multi-tensor ("foreach") kernels: ~10 ops per step instead of ~10 per tensor.
 
     Not ``fused=True``: its SIMD tails round differently with the tensor's size, so a
     seed's numbers would depend on how many seeds share the batch.
     """
-    return torch.optim.Adam(params, lr=lr, foreach=True)
+    return Adam(params, lr)
 
 
 @torch.no_grad()

@@ -33,6 +33,7 @@ class ReplayBuffer:
         self.capacity = capacity
         self.size = 0
         self.pos = 0
+        self.added = 0  # rows ever added; beyond capacity the ring has overwritten old rows
         n = len(obs_dims)
         obs_total = sum(obs_dims)
         self._obs_slices = _consecutive(0, obs_dims)
@@ -59,20 +60,20 @@ class ReplayBuffer:
         self.rows[:, self.pos] = row
         self.pos = (self.pos + 1) % self.capacity
         self.size = min(self.size + 1, self.capacity)
-
-    def state_dict(self) -> dict[str, object]:
-        """The stored part only (a checkpoint need not hold the empty tail)."""
-        return {"size": self.size, "pos": self.pos, "rows": self.rows[:, : self.size].clone()}
+        self.added += 1
 
     def load_state_dict(self, state: dict[str, object]) -> None:
+        """``size``, ``pos``, ``added`` and ``parts``: the stored rows in consecutive pieces ``[S, n_k, row_dim]``."""
         n = int(state["size"])  # type: ignore[call-overload]
         if n > self.capacity:
             raise ValueError(f"the saved buffer holds {n} transitions, more than the capacity {self.capacity}")
-        rows = state["rows"]
-        if not isinstance(rows, torch.Tensor) or rows.shape[::2] != self.rows.shape[::2]:
-            raise ValueError("the saved buffer's rows do not match this configuration's layout")
-        self.size, self.pos = n, int(state["pos"])  # type: ignore[call-overload]
-        self.rows[:, :n] = rows
+        start = 0
+        for rows in state["parts"]:  # type: ignore[attr-defined]
+            if not isinstance(rows, torch.Tensor) or rows.shape[::2] != self.rows.shape[::2]:
+                raise ValueError("the saved buffer's rows do not match this configuration's layout")
+            self.rows[:, start : start + rows.shape[1]] = rows
+            start += rows.shape[1]
+        self.size, self.pos, self.added = n, int(state["pos"]), int(state["added"])  # type: ignore[call-overload]
 
     def fields(self, rows: torch.Tensor) -> Batch:
         """Per-agent views of packed rows ``[..., row_dim]``."""

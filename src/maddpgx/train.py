@@ -92,9 +92,11 @@ def train_config(
     pred = [i for i, t in enumerate(spec.teams) if t == "predator"]
 
     ckpt_path = Path(checkpoint_dir) / CHECKPOINT_FILE if checkpoint_dir is not None else None
-    fingerprint = checkpoint.run_fingerprint(params, name)
+    checkpoints = None
+    if ckpt_path is not None:
+        checkpoints = checkpoint.Checkpointer(ckpt_path, checkpoint.run_fingerprint(params, name), notify)
     start = 0
-    state = checkpoint.load(ckpt_path, fingerprint, notify) if ckpt_path is not None else None
+    state = checkpoints.load() if checkpoints is not None else None
     if state is not None:
         start = int(state["episode"])
         learner.load_training_state(state["learner"])
@@ -156,14 +158,14 @@ def train_config(
             obs_np = next_np
         entropy[episode] = ep_entropy / ep.max_cycles
         done = episode + 1
-        if ckpt_path is not None and tp.checkpoint_every and done % tp.checkpoint_every == 0 and done < tp.episodes:
-            checkpoint.save(ckpt_path, {
-                "fingerprint": fingerprint, "episode": done,
-                "learner": learner.training_state(), "buffer": buffer.state_dict(), "env_rng": env.rng_states(),
+        if checkpoints is not None and tp.checkpoint_every and done % tp.checkpoint_every == 0 and done < tp.episodes:
+            checkpoints.save({
+                "fingerprint": checkpoints.fingerprint, "episode": done,
+                "learner": learner.training_state(), "env_rng": env.rng_states(),
                 "rewards": torch.from_numpy(rewards[:done].copy()),
                 "touches": torch.from_numpy(touches[:done].copy()),
                 "entropy": torch.from_numpy(entropy[:done].copy()),
-            })  # fmt: skip
+            }, buffer, done)  # fmt: skip
         now = time.monotonic()
         if progress_lines and (now - last_line >= progress_every_s or done == tp.episodes):
             last_line = now

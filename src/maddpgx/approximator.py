@@ -85,11 +85,14 @@ class OpponentApproximator:
     @torch.no_grad()
     def predict(self, obs: Sequence[torch.Tensor]) -> torch.Tensor:
         """m_i: the approximations ``[S, B, K * act_dim]`` in tracked-agent order, detached."""
-        out = self.raw(obs)
-        if not self.continuous:
-            out = softmax(out)
-        k, s, b, a = out.shape
-        return out.permute(1, 2, 0, 3).reshape(s, b, k * a)
+        return self._shaped_predictions(self.net(self._input(obs), rows=self.rows), 1)
+
+    def _shaped_predictions(self, out: torch.Tensor, members: int) -> torch.Tensor:
+        """``[G * K * S, B, act_dim]`` outputs of G such approximators -> their m_i ``[G * S, B, K * act_dim]``."""
+        k, s = len(self.tracked), self.num_seeds
+        out = out.view(members, k, s, *out.shape[1:])
+        out = (torch.tanh(out) + 1.0) * 0.5 if self.continuous else softmax(out)
+        return out.permute(0, 2, 3, 1, 4).reshape(members * s, out.shape[3], k * self.act_dim)
 
     def _taken(self, actions: Sequence[torch.Tensor]) -> torch.Tensor:
         return torch.stack([actions[j] for j in self.tracked])  # [K, S, B, act_dim]
@@ -136,6 +139,14 @@ class OpponentApproximator:
                 v[rows] = state["net"][k]  # type: ignore[index]
         if self.optimizer is not None:
             self.optimizer.load_state_dict(state["optimizer"])  # type: ignore[arg-type]
+
+
+@torch.no_grad()
+def predict_stacked(net: StackedMLP, approximators: Sequence[OpponentApproximator], obs: Sequence[torch.Tensor]):
+    """Each approximator's ``predict(obs)``, one after another ``[G * S, B, K * act_dim]``, from ``net``: their
+    networks stacked in that order (a SharedApproximators' own, or a copy). One forward for a team when acting."""
+    out = net(torch.cat([a._input(obs) for a in approximators]))
+    return approximators[0]._shaped_predictions(out, len(approximators))
 
 
 class SharedApproximators:

@@ -26,7 +26,7 @@ import numpy as np
 import torch
 import torch.nn.functional as F
 
-from maddpgx.approximator import OpponentApproximator, SharedApproximators, tracked_agents
+from maddpgx.approximator import OpponentApproximator, SharedApproximators, predict_stacked, tracked_agents
 from maddpgx.config import RunConfig, SideParams, TrainParams
 from maddpgx.networks import (
     StackedMLP,
@@ -48,6 +48,15 @@ class Acting:
     actions: np.ndarray  # [S, N, act_dim] float32: one-hot, or in [0, 1]; what the buffer stores
     env_actions: np.ndarray  # what the env receives: [S, N] indices, or the actions themselves
     entropy: np.ndarray  # [S, N] policy entropy in nats (NaN for continuous actions)
+
+
+@dataclass(frozen=True)
+class ActingTeam:
+    """Agents whose actors (and approximators) act as one stacked network."""
+
+    members: list[Agent]
+    actor: StackedMLP
+    approximators: StackedMLP | None  # the members' approximators stacked in member order, if they stack
 
 
 @dataclass(frozen=True)
@@ -229,7 +238,7 @@ class Learner:
         self.online = [SharedApproximators(members) for members in online.values()]
         self._one_hot = np.eye(spec.act_dim, dtype=np.float32)
         self._obs_total = sum(spec.obs_dims)
-        self._acting: list[tuple[list[Agent], StackedMLP]] | None = None  # see _acting_actors
+        self._acting: list[ActingTeam] | None = None  # see _acting_teams
 
     @torch.no_grad()
     def act(self, obs: Sequence[torch.Tensor]) -> Acting:
@@ -243,9 +252,15 @@ class Learner:
         batched = [o.unsqueeze(1) for o in obs]
         s = obs[0].shape[0]
         out_t = torch.zeros(s, len(self.agents), self.spec.act_dim, device=obs[0].device)
-        for members, actor in self._acting_actors():
-            y = actor(torch.cat([m.actor_input(batched) for m in members]))  # [G * S, 1, act_dim]
-            out_t[:, [m.index for m in members]] = y.view(len(members), s, -1).transpose(0, 1)
+        for team in self._acting_teams():
+            x = torch.cat([batched[m.index] for m in team.members])  # [G * S, 1, obs_dim]
+            approximators = [m.approximator for m in team.members if m.approximator is not None]
+            if team.approximators is not None:
+                x = torch.cat([x, predict_stacked(team.approximators, approximators, batched)], dim=-1)
+            elif approximators:  # online ones that share no single network: each predicts itself
+                x = torch.cat([x, torch.cat([a.predict(batched) for a in approximators])], dim=-1)
+            y = team.actor(x)  # [G * S, 1, act_dim]
+            out_t[:, [m.index for m in team.members]] = y.view(len(team.members), s, -1).transpose(0, 1)
         out = out_t.cpu().numpy()  # [S, N, act_dim]
         if self.spec.continuous:
             noise = self.explore_rng.normal_np(self.spec.act_dim) * np.float32(self.train.noise_std)
@@ -262,21 +277,31 @@ class Learner:
             index = (p + self.explore_rng.normal_np(self.spec.act_dim) * np.float32(self.train.noise_std)).argmax(-1)
         return Acting(self._one_hot[index], index, entropy)
 
-    def _acting_actors(self) -> list[tuple[list[Agent], StackedMLP]]:
-        """The learning agents' actors stacked by shape (a team's, in practice), for acting.
+    def _acting_teams(self) -> list[ActingTeam]:
+        """The learning agents' actors (and approximators) stacked by shape (a team's, in practice).
 
-        One forward per team instead of one per agent. It is a copy, made again after an
-        actor step or a load (which drop it), the only times actors change.
+        One forward per team instead of one per agent. The stacks are copies, made again after
+        an update round or a load (which drop them), the only times actors and replay-trained
+        approximators change; online approximators, which change every step, are read from
+        their shared network itself.
         """
         if self._acting is None:
             teams: dict[tuple[int, ...], list[Agent]] = {}
             for a in self.agents:
                 if a.learns:
                     teams.setdefault(tuple(a.actor.weights[0].shape[1:]), []).append(a)
-            self._acting = [
-                (members, StackedMLP.concat([m.actor for m in members], members[0].actor.weights[0].shape[1]))
-                for members in teams.values()
-            ]
+            self._acting = []
+            for members in teams.values():
+                actor = StackedMLP.concat([m.actor for m in members], members[0].actor.weights[0].shape[1])
+                approximators = [m.approximator for m in members if m.approximator is not None]
+                stack = None
+                if approximators:
+                    shared = next((g for g in self.online if g.members == approximators), None)
+                    if shared is not None:
+                        stack = shared.net
+                    elif all(a.params.update == "replay" for a in approximators):
+                        stack = StackedMLP.concat([a.net for a in approximators], max(approximators[0].in_dims))
+                self._acting.append(ActingTeam(members, actor, stack))
         return self._acting
 
     def observe(self, obs: Sequence[torch.Tensor], actions: Sequence[torch.Tensor]) -> None:

@@ -93,3 +93,22 @@ def test_adam_matches_torch_adam_bit_for_bit(flush_denormal):
     # The state is torch's: each optimizer loads the other's.
     torch.optim.Adam(theirs, lr=0.01, foreach=True).load_state_dict(opt_ours.state_dict())
     adam(ours, 0.01).load_state_dict(opt_theirs.state_dict())
+
+
+@pytest.mark.parametrize("dropout_p", [0.0, 0.5])
+def test_forward_through_columns_is_autograd_on_the_written_input(dropout_p):
+    """The actor step's critic pass: the output and the gradient for the written columns are, bit for bit,
+    those of writing the columns into a copy and differentiating the ordinary forward."""
+    net = StackedMLP(init_generators([0, 1], 3), 20, 16, 1, dropout_p)
+    gen = torch.Generator().manual_seed(1)
+    x = torch.randn(2, 64, 20, generator=gen)
+    values = torch.rand(2, 64, 5, generator=gen, requires_grad=True)
+    rngs = [CounterRNG([0, 1], "dropout", 7) for _ in range(2)]
+    written = x.clone()
+    written[..., 10:15] = values
+    expected = net(written, rngs[0] if dropout_p else None)
+    (expected_grad,) = torch.autograd.grad(expected.sum(), values)
+    out = net.forward_through_columns(x.clone(), slice(10, 15), values, rngs[1] if dropout_p else None)
+    grad, *weights = torch.autograd.grad(out.sum(), [values, *net.parameters()], allow_unused=True)
+    assert torch.equal(out, expected) and torch.equal(grad, expected_grad)
+    assert all(g is None for g in weights)  # the critic's weights are not in the graph

@@ -368,9 +368,11 @@ class Learner:
     def actor_step(self, agent: Agent, batch: Batch) -> torch.Tensor:
         """Gradient only through agent i's fresh action; the others' actions come from the buffer."""
         action_i, logits = agent.policy_action(batch.obs)
-        x = batch.critic_input.clone()  # the others' actions from the buffer: no gradient
-        x[..., self._action_columns(agent.index)] = action_i
-        q_pi = agent.q(agent.critic, x, dropout=True)
+        # The others' actions from the buffer (no gradient); agent i's fresh one is written over its
+        # own in a copy (the actor's input is a view of the minibatch, saved for its backward).
+        rng = agent.critic_dropout_rng if agent.critic.dropout_p > 0 else None
+        x = batch.critic_input.clone()
+        q_pi = agent.critic.forward_through_columns(x, self._action_columns(agent.index), action_i, rng).squeeze(-1)
         # Original MADDPG's regulariser on the actor's pre-activation outputs.
         per_seed = -q_pi.mean(1) + self.train.logits_l2 * logits.pow(2).mean(dim=(1, 2))
         params = agent.parameters_of("actor")

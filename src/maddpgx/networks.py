@@ -80,18 +80,41 @@ class StackedMLP(nn.Module):
         self, x: torch.Tensor, dropout_rng: CounterRNG | None = None, rows: slice | None = None
     ) -> torch.Tensor:
         """``rows``: compute with only those slices of the stack (a network sharing a larger one)."""
+        return self._layers_from(x, 0, dropout_rng, rows)
+
+    def forward_through_columns(
+        self, x: torch.Tensor, columns: slice, values: torch.Tensor, dropout_rng: CounterRNG | None = None
+    ) -> torch.Tensor:
+        """The output for input ``x`` with ``x[..., columns] = values``, differentiable in ``values`` only.
+
+        ``x`` (which must not need a gradient) is written in place. The actor step's critic input is
+        the buffer's (o, a) with agent i's fresh action: the gradient of the first layer is computed
+        for i's five columns only, not for all of them (bit-identical: the same dot products)."""
+        x[..., columns] = values.detach()
+        w, b = self._layers[0]
+        h = _HiddenLayerByColumns.apply(x, values, w.detach(), b.detach(), columns)
+        return self._layers_from(self._dropout(h, dropout_rng), 1, dropout_rng, None, detach=True)
+
+    def _layers_from(
+        self, x: torch.Tensor, first: int, dropout_rng: CounterRNG | None, rows: slice | None, detach: bool = False
+    ) -> torch.Tensor:
         last = len(self._layers) - 1
-        for i, (w, b) in enumerate(self._layers):
+        for i, (w, b) in enumerate(self._layers[first:], start=first):
             if rows is not None:
                 w, b = w[rows], b[rows]
+            if detach:  # the actor step: the critic's weights get no gradient
+                w, b = w.detach(), b.detach()
             x = torch.baddbmm(b, x, w)
             if i < last:
                 # In place: baddbmm's backward does not need its output, and a fresh
                 # [S, B, hidden] allocation costs more than the ReLU itself.
-                x = x.relu_()
-                if dropout_rng is not None and self.dropout_p > 0.0:
-                    x = x * dropout_rng.dropout_scale(self.dropout_p, *x.shape[1:])
+                x = self._dropout(x.relu_(), dropout_rng)
         return x
+
+    def _dropout(self, h: torch.Tensor, dropout_rng: CounterRNG | None) -> torch.Tensor:
+        if dropout_rng is not None and self.dropout_p > 0.0:
+            return h * dropout_rng.dropout_scale(self.dropout_p, *h.shape[1:])
+        return h
 
     def target_copy(self) -> StackedMLP:
         """A frozen copy for use as a target network."""
@@ -99,6 +122,26 @@ class StackedMLP(nn.Module):
         for p in target.parameters():
             p.requires_grad_(False)
         return target
+
+
+class _HiddenLayerByColumns(torch.autograd.Function):
+    """relu(x @ w + b) of an input whose ``columns`` hold ``values``; the gradient goes to ``values`` only.
+
+    Forward and backward are the ops autograd runs for ``baddbmm(b, x, w).relu_()``, but the input's
+    gradient is the product with those rows of ``w`` only (the same dot products: bit-identical)."""
+
+    @staticmethod
+    def forward(ctx, x, values, w, b, columns):  # type: ignore[override]
+        out = torch.baddbmm(b, x, w).relu_()
+        ctx.save_for_backward(w, out)
+        ctx.columns = columns
+        return out
+
+    @staticmethod
+    def backward(ctx, grad: torch.Tensor):  # type: ignore[override]
+        w, out = ctx.saved_tensors
+        d = torch.ops.aten.threshold_backward(grad, out, 0)
+        return None, torch.bmm(d, w[:, ctx.columns].mT), None, None, None
 
 
 def _uniform(shape: tuple[int, int], bound: float, g: torch.Generator) -> torch.Tensor:

@@ -145,8 +145,18 @@ class OpponentApproximator:
 def predict_stacked(net: StackedMLP, approximators: Sequence[OpponentApproximator], obs: Sequence[torch.Tensor]):
     """Each approximator's ``predict(obs)``, one after another ``[G * S, B, K * act_dim]``, from ``net``: their
     networks stacked in that order (a SharedApproximators' own, or a copy). One forward for a team when acting."""
-    out = net(torch.cat([a._input(obs) for a in approximators]))
+    out = net(_stacked_input(approximators, obs))
     return approximators[0]._shaped_predictions(out, len(approximators))
+
+
+def _stacked_input(approximators: Sequence[OpponentApproximator], obs: Sequence[torch.Tensor]) -> torch.Tensor:
+    """Their inputs one after another ``[G * K * S, B, in]``; with ``input: own``, one copy for all of them."""
+    first = approximators[0]
+    if any(a.params.input != "own" for a in approximators):
+        return torch.cat([a._input(obs) for a in approximators])
+    own = torch.stack([obs[a.owner] for a in approximators])  # [G, S, B, in]
+    g, s, b, d = own.shape
+    return own.unsqueeze(1).expand(g, len(first.tracked), s, b, d).reshape(-1, b, d)
 
 
 class SharedApproximators:
@@ -187,7 +197,7 @@ class SharedApproximators:
 
     def step(self, obs: Sequence[torch.Tensor], actions: Sequence[torch.Tensor]) -> list[torch.Tensor]:
         """One Adam step of every member on (obs, actions); returns each member's losses ``[S]``."""
-        x = torch.cat([m._input(obs) for m in self.members])  # [G, B, in], G = members * K * S
+        x = _stacked_input(self.members, obs)  # [G, B, in], G = members * K * S
         taken = torch.cat([m._taken(actions).flatten(0, 1) for m in self.members])  # [G, B, act_dim]
         batch = x.shape[1]
         with torch.no_grad():

@@ -11,6 +11,9 @@ The rollout is timed on both backends in the same run, for the mpe2-vs-vector ra
 
     python benchmarks/train_speed.py                      # every configuration in params.yaml
     python benchmarks/train_speed.py --configs normal pred_online --episodes 100
+
+Each online-approximator configuration is also timed beside its twin trained from replay
+(``<name>~replay``, not part of the grid): the online steps' cost is the ratio of the two.
 """
 
 from __future__ import annotations
@@ -49,6 +52,24 @@ def updates(params: Params, result, episodes: int) -> float:
     return time.perf_counter() - t0
 
 
+def with_replay_twins(params: Params, configs: list[str]) -> tuple[Params, dict[str, str]]:
+    """Each online-approximator configuration's twin: the same but trained from replay (not in the grid)."""
+    extra, twins = {}, {}
+    for name in configs:
+        cfg = params.config(name)
+        sides = {}
+        for side in ("predator", "prey"):
+            sp = getattr(cfg, side)
+            if sp.algo == "maddpgx" and sp.approximator.update == "online":
+                approx = sp.approximator.model_copy(update={"update": "replay"})
+                sp = sp.model_copy(update={"approximator": approx})
+            sides[side] = sp
+        if sides != {"predator": cfg.predator, "prey": cfg.prey}:
+            twins[name] = f"{name}~replay"
+            extra[twins[name]] = cfg.model_copy(update=sides)
+    return params.model_copy(update={"configs": {**params.configs, **extra}}), twins
+
+
 def two_job_makespan(hours: list[float]) -> float:
     workers = [0.0, 0.0]
     for h in sorted(hours, reverse=True):
@@ -85,17 +106,20 @@ def main() -> None:
     print(f"\nRollout of `{args.ratio_config}`, s / 100 episodes: mpe2 {mpe2_s * scale:.2f}, "
           f"vector {vec_s * scale:.2f}, ratio {mpe2_s / vec_s:.1f}x\n")  # fmt: skip
 
-    vector = backends["vector"]
+    vector, twins = with_replay_twins(backends["vector"], configs)
     print("| config | rollout s / 100 ep | update s / 100 ep | total s / 100 ep | full run, min |")
     print("|---|---|---|---|---|")
-    hours, update_s = [], {}
-    for config in configs:
+    hours, update_s, totals = [], {}, {}
+    for config in configs + list(twins.values()):
         roll_s, result = rollout(vector, config, args.seeds, args.episodes)
         upd_s = update_s[config] = updates(vector, result, args.episodes)
-        total = (roll_s + upd_s) * scale
+        total = totals[config] = (roll_s + upd_s) * scale
         minutes = total * full_episodes / 100 / 60
-        hours.append(minutes / 60)
+        if config in configs:  # the twins are not part of the grid
+            hours.append(minutes / 60)
         print(f"| {config} | {roll_s * scale:.1f} | {upd_s * scale:.1f} | {total:.1f} | {minutes:.0f} |", flush=True)
+    for config, twin in twins.items():
+        print(f"\n`{config}` against its replay-trained twin: {totals[config] / totals[twin]:.2f}x the wall time")
     if args.ratio_config in update_s:  # the update rounds are the same code on both backends
         upd = update_s[args.ratio_config]
         totals = {"mpe2": (mpe2_s + upd) * scale, "vector": (vec_s + upd) * scale}

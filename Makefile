@@ -7,7 +7,7 @@ DVC := $(abspath $(VENV))/bin/dvc
 JOBS ?= $(shell python3 -c "import os; print(max(1, min(os.cpu_count() or 1, os.sysconf('SC_PAGE_SIZE') * os.sysconf('SC_PHYS_PAGES') // (6 * 2**30))))")
 SMOKE_DIR ?= .smoke
 
-.PHONY: install test test-slow lint repro smoke worker assemble clean
+.PHONY: install test test-slow lint repro keep smoke worker assemble clean
 
 $(VENV)/.installed: pyproject.toml
 	python3 -m venv $(VENV)
@@ -26,14 +26,18 @@ test-slow: install
 lint: install
 	$(VENV)/bin/ruff check src stages tests benchmarks
 
-# The paper's grid. DVC has no `repro --jobs`: with JOBS > 1 the train@ stages run JOBS at a time
-# as separate `dvc --wait-for-lock repro -s train@<config>`, then one `dvc repro` does the rest.
+# The paper's grid. DVC has no `repro --jobs`: the train@ stages run JOBS at a time as separate
+# `dvc --wait-for-lock repro --pull -s train@<config>` (--pull: a stage kept in data/store, see
+# `make keep`, is restored, not trained again), then one `dvc repro` does the rest (and rebuilds
+# any report that is missing: outputs with cache: false cannot be pulled).
 repro: install
-ifneq ($(JOBS),1)
 	$(PY) -c "from maddpgx.config import load_params; print('\n'.join('train@' + c for c in load_params().configs))" \
-	  | xargs -P $(JOBS) -I{} $(DVC) --wait-for-lock repro -s {}
-endif
+	  | xargs -P $(JOBS) -I{} $(DVC) --wait-for-lock repro --pull -s {}
 	$(DVC) repro
+
+# Finished train@ stages into the repository's own DVC remote (data/store), staged for a commit.
+keep: install
+	PATH=$(abspath $(VENV))/bin:$$PATH scripts/keep.sh $(CONFIGS)
 
 # The small profile: the same stages on params.smoke.yaml, in a scratch copy; reports in $(SMOKE_DIR)/reports.
 smoke: install

@@ -58,6 +58,7 @@ def tiny() -> Params:
 
 ROOT = Path(__file__).resolve().parents[1]
 BIN = Path(sys.executable).parent
+GIT = ["git", "-c", "user.email=t@localhost", "-c", "user.name=t"]
 # The pipeline end-to-end tests' profile: all ten configurations, a few episodes each.
 TINY_PIPELINE_TRAIN = {
     "episodes": 6, "seeds": [0, 1], "batch_size": 32, "warmup_steps": 64, "update_every": 10, "hidden": 16,

@@ -44,9 +44,6 @@ def test_make_repro_uses_the_cores_memory_allows():
     dry = subprocess.run(["make", "-n", "repro", f"VENV={venv}"], cwd=ROOT, capture_output=True, text=True, check=True)
     memory_jobs = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES") // (6 * 2**30)
     jobs = max(1, min(os.cpu_count() or 1, memory_jobs))
-    if jobs > 1:
-        assert f"xargs -P {jobs} " in dry.stdout
-    else:
-        assert "xargs" not in dry.stdout
+    assert f"xargs -P {jobs} " in dry.stdout
     one = subprocess.run(["make", "-n", "repro", f"VENV={venv}", "JOBS=1"], cwd=ROOT, capture_output=True, text=True)
-    assert "xargs" not in one.stdout and "dvc repro" in one.stdout
+    assert "xargs -P 1 " in one.stdout and "repro --pull -s" in one.stdout

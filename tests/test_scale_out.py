@@ -17,9 +17,7 @@ from pathlib import Path
 
 import yaml
 
-from .conftest import BIN, pipeline_copy, sh
-
-GIT = ["git", "-c", "user.email=t@localhost", "-c", "user.name=t"]
+from .conftest import BIN, GIT, pipeline_copy, sh
 
 
 def _origin(tmp_path: Path, params_file: Path) -> tuple[Path, Path]:

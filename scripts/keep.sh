@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# Make finished train@ stages last: push their outputs and run-cache entries into the
+# in-repository remote data/store and stage it, with dvc.lock, for a git commit.
+#   scripts/keep.sh CONFIG [CONFIG ...]        (make keep CONFIGS="normal pred")
+# A fresh clone's `make repro` (dvc repro --pull) then restores them instead of training.
+# Outputs go up before the run-cache entries that point at them, as in scripts/worker.sh.
+set -euo pipefail
+if [ $# -eq 0 ]; then
+  echo "usage: scripts/keep.sh CONFIG [CONFIG ...]" >&2
+  exit 2
+fi
+python "$(dirname "$0")/check_configs.py" "$@"
+stages=()
+for c in "$@"; do stages+=("train@$c"); done
+for s in "${stages[@]}"; do
+  # Only a stage whose outputs match params, code and dvc.lock now is worth keeping.
+  if [ "$(dvc status --json "$s")" != "{}" ]; then
+    echo "error: $s is not up to date (train it first: dvc repro -s $s); nothing kept" >&2
+    exit 2
+  fi
+done
+dvc push -q -r results "${stages[@]}"
+dvc push -q -r results --run-cache "${stages[@]}"
+git add dvc.lock data/store
+echo "kept ${stages[*]} in data/store; commit dvc.lock and data/store now"

@@ -1,0 +1,40 @@
+"""scripts/check_run.py: a finished configuration's counts, learning and collapsed runs at a glance."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import yaml
+
+from maddpgx.logs import write_log
+from maddpgx.train import run
+
+from .conftest import ROOT, tiny_params, tiny_raw
+
+
+def _check(cwd, *args):
+    return subprocess.run([sys.executable, str(ROOT / "scripts/check_run.py"), *args], cwd=cwd,
+                          capture_output=True, text=True, timeout=120)  # fmt: skip
+
+
+def test_names_the_collapsed_side_of_each_seed(tmp_path):
+    (tmp_path / "params.yaml").write_text(yaml.safe_dump(tiny_raw()))
+    log = run(tiny_params(), "normal")
+    log.loc[(log.seed == 1) & (log.team == "predator"), "policy_entropy"] = 0.01
+    write_log(log, tmp_path / "data/runs/normal.parquet")
+    proc = _check(tmp_path, "normal")
+    assert proc.returncode == 0, proc.stderr
+    rows = {line.split("|")[1].strip(): line for line in proc.stdout.splitlines() if line.startswith("| ")}
+    assert "collapsed" not in rows["0"] and "(collapsed: predator)" in rows["1"]
+    totals = log.groupby(["seed", "episode", "team"]).reward.sum().unstack()
+    above = int((totals.loc[0, "prey"] > 0).sum())
+    assert rows["0"].split("|")[2].strip() == f"{above:,}"
+
+
+def test_an_unknown_config_or_missing_log_is_one_line(tmp_path):
+    (tmp_path / "params.yaml").write_text(yaml.safe_dump(tiny_raw()))
+    for args, words in ((["nope"], "'nope'"), (["pred"], "not found")):
+        proc = _check(tmp_path, *args)
+        assert proc.returncode == 2 and words in proc.stderr and "Traceback" not in proc.stderr
+        assert len(proc.stderr.strip().splitlines()) == 1

@@ -3,8 +3,8 @@ VENV ?= .venv
 PY := $(VENV)/bin/python
 DVC := $(abspath $(VENV))/bin/dvc
 # train@ stages side by side: one per core, as many as memory holds (one paper-scale configuration
-# holds up to 6 GB). `make repro JOBS=1` trains one at a time.
-JOBS ?= $(shell python3 -c "import os; print(max(1, min(os.cpu_count() or 1, os.sysconf('SC_PAGE_SIZE') * os.sysconf('SC_PHYS_PAGES') // (6 * 2**30))))")
+# peaks at ≈ 3.6 GB: 4 GB a job). `make repro JOBS=1` trains one at a time.
+JOBS ?= $(shell python3 -c "import os; print(max(1, min(os.cpu_count() or 1, os.sysconf('SC_PAGE_SIZE') * os.sysconf('SC_PHYS_PAGES') // (4 * 2**30))))")
 SMOKE_DIR ?= .smoke
 
 .PHONY: install test test-slow lint repro keep smoke worker assemble clean

@@ -36,13 +36,13 @@ def test_train_params_are_all_result_shaping_keys():
 
 
 def test_make_repro_uses_the_cores_memory_allows():
-    """Without JOBS, `make repro` runs one train@ stage per core, capped by memory at 6 GB a job."""
+    """Without JOBS, `make repro` runs one train@ stage per core, capped by memory at 4 GB a job."""
     import os
     import subprocess
 
     venv = Path(sys.executable).parent.parent
     dry = subprocess.run(["make", "-n", "repro", f"VENV={venv}"], cwd=ROOT, capture_output=True, text=True, check=True)
-    memory_jobs = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES") // (6 * 2**30)
+    memory_jobs = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES") // (4 * 2**30)
     jobs = max(1, min(os.cpu_count() or 1, memory_jobs))
     assert f"xargs -P {jobs} " in dry.stdout
     one = subprocess.run(["make", "-n", "repro", f"VENV={venv}", "JOBS=1"], cwd=ROOT, capture_output=True, text=True)

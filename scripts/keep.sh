@@ -5,13 +5,7 @@
 # A fresh clone's `make repro` (dvc repro --pull) then restores them instead of training.
 # Outputs go up before the run-cache entries that point at them, as in scripts/worker.sh.
 set -euo pipefail
-if [ $# -eq 0 ]; then
-  echo "usage: scripts/keep.sh CONFIG [CONFIG ...]" >&2
-  exit 2
-fi
-python "$(dirname "$0")/check_configs.py" "$@"
-stages=()
-for c in "$@"; do stages+=("train@$c"); done
+source "$(dirname "$0")/train_stages.sh"
 for s in "${stages[@]}"; do
   # Only a stage whose outputs match params, code and dvc.lock now is worth keeping.
   if [ "$(dvc status --json "$s")" != "{}" ]; then

@@ -9,13 +9,7 @@
 # Each object is written to a temporary name and renamed (DVC), so none is ever half-written;
 # two workers pushing the same object write the same bytes.
 set -euo pipefail
-if [ $# -eq 0 ]; then
-  echo "usage: scripts/worker.sh CONFIG [CONFIG ...]" >&2
-  exit 2
-fi
-python "$(dirname "$0")/check_configs.py" "$@"
-stages=()
-for c in "$@"; do stages+=("train@$c"); done
+source "$(dirname "$0")/train_stages.sh"
 for s in "${stages[@]}"; do
   dvc repro --pull -s "$s"
 done

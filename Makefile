@@ -35,7 +35,7 @@ repro: install
 	  | xargs -P $(JOBS) -I{} $(DVC) --wait-for-lock repro --pull -s {}
 	$(DVC) repro
 
-# Finished train@ stages into the repository's own DVC remote (data/store), staged for a commit.
+# Finished train@ stages into the local DVC remote data/store (git-ignored); dvc.lock staged for a commit.
 keep: install
 	PATH=$(abspath $(VENV))/bin:$$PATH scripts/keep.sh $(CONFIGS)
 

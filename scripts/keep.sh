@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Make finished train@ stages last: push their outputs and run-cache entries into the
-# in-repository remote data/store and stage it, with dvc.lock, for a git commit.
+# Keep finished train@ stages: push their outputs and run-cache entries into the local DVC
+# remote data/store (git-ignored: its objects are the 4-11 MB logs and models) and stage
+# dvc.lock for a git commit.
 #   scripts/keep.sh CONFIG [CONFIG ...]        (make keep CONFIGS="normal pred")
 # A fresh clone's `make repro` (dvc repro --pull) then restores them instead of training.
 # Outputs go up before the run-cache entries that point at them, as in scripts/worker.sh.
@@ -15,5 +16,5 @@ for s in "${stages[@]}"; do
 done
 dvc push -q -r results "${stages[@]}"
 dvc push -q -r results --run-cache "${stages[@]}"
-git add dvc.lock data/store
-echo "kept ${stages[*]} in data/store; commit dvc.lock and data/store now"
+git add dvc.lock
+echo "kept ${stages[*]} in data/store; commit dvc.lock now"

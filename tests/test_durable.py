@@ -1,12 +1,13 @@
 """Results that outlive a session: finished train@ stages kept in the repository's own DVC remote.
 
-`make keep` pushes a finished stage's outputs and run-cache entry into data/store, which git
-tracks; a fresh clone's `make repro` (dvc repro --pull) restores them and trains nothing.
+`make keep` pushes a finished stage's outputs and run-cache entry into data/store (a local DVC
+remote, git-ignored); a clone that has the store restores them with `make repro` and trains nothing.
 """
 
 from __future__ import annotations
 
 import re
+import shutil
 import sys
 from pathlib import Path
 
@@ -39,6 +40,7 @@ def test_a_fresh_clone_restores_kept_runs_and_retrains_only_what_changed(tmp_pat
 
     clone = tmp_path / "clone"
     sh(["git", "clone", "-q", str(origin), str(clone)], cwd=tmp_path)
+    shutil.copytree(origin / "data/store", clone / "data/store")  # the store is this machine's, not git's
     for path in reports:  # rebuilt from the restored logs and models, not taken from git
         (clone / path).unlink()
     out = _make("repro", clone)
@@ -61,7 +63,7 @@ def test_keep_refuses_a_stage_that_is_not_up_to_date(tmp_path, tiny_params_file)
     assert "rc=2" in proc.stdout and "'nope'" in proc.stderr and "Traceback" not in proc.stderr
 
 
-def test_the_repository_remote_is_the_default_and_inside_the_repository():
+def test_the_store_is_the_default_remote_and_stays_out_of_git():
     config = (ROOT / ".dvc/config").read_text()
     assert "remote = results" in config and "url = ../data/store" in config
-    assert "data/store" not in (ROOT / ".gitignore").read_text()
+    assert "/data/store/" in (ROOT / ".gitignore").read_text().splitlines()

@@ -26,14 +26,16 @@ test-slow: install
 lint: install
 	$(VENV)/bin/ruff check src stages tests benchmarks
 
-# The paper's grid. DVC has no `repro --jobs`: the train@ stages run JOBS at a time as separate
-# `dvc --wait-for-lock repro --pull -s train@<config>` (--pull: a stage kept in data/store, see
-# `make keep`, is restored, not trained again), then one `dvc repro` does the rest (and rebuilds
-# any report that is missing: outputs with cache: false cannot be pulled).
+# The paper's grid. DVC has no `repro --jobs`: the train@ stages run JOBS at a time, each through
+# scripts/repro_train.sh (restored from data/store if kept there, skipped if only its data is missing
+# and git has its summary, trained otherwise). Then the summary@ stages the same way, and last the
+# stages after them, each on its own (-s) and without --allow-missing (which would skip a missing
+# report), on what git keeps.
 repro: install
-	$(PY) -c "from maddpgx.config import load_params; print('\n'.join('train@' + c for c in load_params().configs))" \
-	  | xargs -P $(JOBS) -I{} $(DVC) --wait-for-lock repro --pull -s {}
-	$(DVC) repro
+	$(PY) -c "from maddpgx.config import load_params; print('\n'.join(load_params().configs))" \
+	  | PATH=$(abspath $(VENV))/bin:$$PATH xargs -P $(JOBS) -I{} scripts/repro_train.sh {}
+	$(DVC) repro --allow-missing --glob -s 'summary@*'
+	$(DVC) stage list --name-only | grep -v -e '^train@' -e '^summary@' | xargs $(DVC) repro -s
 
 # Finished train@ stages into the local DVC remote data/store (git-ignored); dvc.lock staged for a commit.
 keep: install

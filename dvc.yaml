@@ -1,4 +1,5 @@
-# params -> train -> Parquet logs -> counts -> tables / claims / plots -> report; models -> crossplay -> report.
+# params -> train -> Parquet logs, models -> summary (git-kept) -> counts -> tables / claims / plots -> report;
+#                                            summary policies -> crossplay -> report.
 # Each stage lists its own script and exactly the library modules it imports
 # (tests/test_pipeline_deps.py checks this), so that editing a plot does not retrain.
 stages:
@@ -46,6 +47,29 @@ stages:
         - data/runs/${key}.parquet
         - data/models/${key}.pt
 
+  # What git keeps of each configuration (README, "Results that outlive a machine"): every stage
+  # below reads these, so a clone without the logs and models rebuilds the reports.
+  summary:
+    foreach: ${configs}
+    do:
+      cmd: python stages/summary.py --config ${key}
+      deps:
+        - stages/summary.py
+        - src/maddpgx/__init__.py
+        - src/maddpgx/atomic.py
+        - src/maddpgx/cli.py
+        - src/maddpgx/config.py
+        - src/maddpgx/errors.py
+        - src/maddpgx/logs.py
+        - src/maddpgx/summary.py
+        - data/runs/${key}.parquet
+        - data/models/${key}.pt
+      outs:
+        - data/summary/episodes/${key}.parquet:
+            cache: false
+        - data/summary/policies/${key}.pt:
+            cache: false
+
   counts:
     cmd: python stages/counts.py
     deps:
@@ -55,9 +79,9 @@ stages:
       - src/maddpgx/cli.py
       - src/maddpgx/config.py
       - src/maddpgx/errors.py
-      - src/maddpgx/logs.py
       - src/maddpgx/metrics.py
-      - data/runs
+      - src/maddpgx/summary.py
+      - data/summary/episodes
     params:
       - configs
     outs:
@@ -125,17 +149,17 @@ stages:
       - src/maddpgx/env.py
       - src/maddpgx/errors.py
       - src/maddpgx/learner.py
-      - src/maddpgx/logs.py
       - src/maddpgx/metrics.py
       - src/maddpgx/networks.py
       - src/maddpgx/plots.py
       - src/maddpgx/replay.py
       - src/maddpgx/rng.py
       - src/maddpgx/rollout.py
+      - src/maddpgx/summary.py
       - src/maddpgx/tables.py
       - src/maddpgx/vector_env.py
-      - data/runs
-      - data/models
+      - data/summary/episodes
+      - data/summary/policies
       - data/paper/tables.csv
       - reports/counts.csv
     params:
@@ -173,9 +197,10 @@ stages:
       - src/maddpgx/replay.py
       - src/maddpgx/rng.py
       - src/maddpgx/rollout.py
+      - src/maddpgx/summary.py
       - src/maddpgx/tables.py
       - src/maddpgx/vector_env.py
-      - data/models
+      - data/summary/policies
     params:
       - crossplay
       - report.bootstrap_resamples

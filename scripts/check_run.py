@@ -1,6 +1,6 @@
 """Check a finished configuration right away: its counts, its learning, and which runs collapsed.
 
-    python scripts/check_run.py CONFIG [CONFIG ...] [--runs-dir data/runs]
+    python scripts/check_run.py CONFIG [CONFIG ...] [--episodes-dir data/summary/episodes]
 
 Per seed: both counts (each within 0 to the run's episodes), the prey's mean reward in the first
 and last 500 episodes, and each side's mean action entropy over the last 500 episodes. A side
@@ -17,7 +17,7 @@ from maddpgx.calibration import binned_summary
 from maddpgx.cli import guarded
 from maddpgx.config import load_params
 from maddpgx.errors import LogError
-from maddpgx.logs import read_log
+from maddpgx.summary import read_episodes
 
 COLLAPSED_BELOW = 0.1  # nats
 
@@ -26,14 +26,13 @@ COLLAPSED_BELOW = 0.1  # nats
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("configs", nargs="+")
-    parser.add_argument("--runs-dir", default="data/runs")
+    parser.add_argument("--episodes-dir", default="data/summary/episodes")
     args = parser.parse_args()
     params = load_params()
     for name in args.configs:
         params.config(name)
     for name in args.configs:
-        log = read_log(f"{args.runs_dir}/{name}.parquet")
-        summary = binned_summary(log)
+        summary = binned_summary(read_episodes(f"{args.episodes_dir}/{name}.parquet"))
         episodes = int(summary.groupby("seed")["episodes"].sum().iloc[0])
         print(f"## {name}: {summary['seed'].nunique()} seeds x {episodes:,} episodes\n")
         print("| seed | prey > 0 | prey > predators | prey reward, first / last 500 "

@@ -25,7 +25,8 @@ from maddpgx.calibration import binned_summary, pilot_params
 from maddpgx.cli import guarded
 from maddpgx.config import read_yaml
 from maddpgx.logs import read_log, write_log
-from maddpgx.rollout import greedy_stats, load_models, play_episode
+from maddpgx.rollout import greedy_stats, play_episode
+from maddpgx.summary import episode_table, load_models
 from maddpgx.train import configure_process, train_config
 
 
@@ -57,7 +58,7 @@ def main() -> None:
         write_log(log, args.out / "normal.parquet")
         with atomic_path(args.out / "models.pt") as tmp:
             torch.save(models, tmp)
-    write_text(report / f"{args.name}.summary.csv", binned_summary(log).to_csv(index=False))
+    write_text(report / f"{args.name}.summary.csv", binned_summary(episode_table(log)).to_csv(index=False))
     greedy = greedy_stats(params, "normal", models)
     write_text(report / f"{args.name}.greedy.csv", greedy.to_csv(index=False))
     # One greedy episode: of the seed whose prey does worst (a low-mode run, if there is one).

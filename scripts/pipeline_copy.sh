@@ -2,7 +2,7 @@
 # Lay out a scratch copy of this repository that runs the pipeline with another params file:
 #   scripts/pipeline_copy.sh DIR PARAMS_FILE
 # The copy holds the working tree's tracked and untracked-but-not-ignored files except the kept
-# results (data/store: another params file's runs), PARAMS_FILE as its params.yaml, no dvc.lock,
+# results (data/store, data/summary: another params file's runs), PARAMS_FILE as its params.yaml, no dvc.lock,
 # and a git repository of its own (DVC needs one). Used by `make smoke` and by the end-to-end
 # tests, so that both run exactly the project's stages.
 set -euo pipefail
@@ -11,7 +11,7 @@ params=$2
 root=$(git rev-parse --show-toplevel)
 rm -rf "$dir"
 mkdir -p "$dir"
-(cd "$root" && git ls-files -co --exclude-standard -z -- . ':!data/store' | tar --null -T - -cf -) | tar -xf - -C "$dir"
+(cd "$root" && git ls-files -co --exclude-standard -z -- . ':!data/store' ':!data/summary' | tar --null -T - -cf -) | tar -xf - -C "$dir"
 cp "$params" "$dir/params.yaml"
 rm -f "$dir/dvc.lock"
 rm -rf "$dir/reports" && mkdir -p "$dir/reports"

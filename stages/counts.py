@@ -1,6 +1,6 @@
 """DVC stage counts: the paper's two counts per configuration and seed.
 
-Reads data/runs/<config>.parquet for every configuration in params.yaml; writes
+Reads data/summary/episodes/<config>.parquet for every configuration in params.yaml; writes
 reports/metrics.json (for dvc metrics), reports/counts.csv (tidy) and reports/outcomes.md
 (the share of runs whose prey escaped, per configuration).
 """
@@ -14,22 +14,22 @@ import sys
 from maddpgx.atomic import write_text
 from maddpgx.cli import guarded
 from maddpgx.config import load_params
-from maddpgx.logs import read_log
 from maddpgx.metrics import metrics_json, outcome_markdown, outcome_shares, tidy_counts
+from maddpgx.summary import read_episodes
 
 
 @guarded
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--params", default="params.yaml")
-    parser.add_argument("--runs-dir", default="data/runs")
+    parser.add_argument("--episodes-dir", default="data/summary/episodes")
     parser.add_argument("--out-dir", default="reports")
     args = parser.parse_args()
 
     params = load_params(args.params)
-    # Every log is read and checked before anything is written.
-    logs = {name: read_log(f"{args.runs_dir}/{name}.parquet") for name in params.configs}
-    tidy = tidy_counts(logs)
+    # Every summary is read and checked before anything is written.
+    episodes = {name: read_episodes(f"{args.episodes_dir}/{name}.parquet") for name in params.configs}
+    tidy = tidy_counts(episodes)
     write_text(f"{args.out_dir}/counts.csv", tidy.to_csv(index=False))
     write_text(f"{args.out_dir}/metrics.json", json.dumps(metrics_json(tidy), indent=2) + "\n")
     write_text(f"{args.out_dir}/outcomes.md", outcome_markdown(outcome_shares(tidy)))

@@ -1,6 +1,6 @@
 """DVC stage crossplay: every configuration's final predators against every configuration's final prey.
 
-Reads data/models/<config>.pt for every configuration; writes reports/crossplay.csv (tidy: one row
+Reads data/summary/policies/<config>.pt for every configuration; writes reports/crossplay.csv (tidy: one row
 per predator config and seed, prey config and seed), reports/crossplay.md (the matrices and the
 rankings with bootstrap intervals) and reports/crossplay.png (the heatmap).
 """
@@ -16,21 +16,21 @@ from maddpgx import crossplay, plots
 from maddpgx.atomic import write_text
 from maddpgx.cli import guarded
 from maddpgx.config import load_params
-from maddpgx.rollout import load_models
+from maddpgx.summary import load_models
 
 
 @guarded
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--params", default="params.yaml")
-    parser.add_argument("--models-dir", default="data/models")
+    parser.add_argument("--policies-dir", default="data/summary/policies")
     parser.add_argument("--out-dir", default="reports")
     args = parser.parse_args()
 
     params = load_params(args.params)
     settings, report = params.require_crossplay(), params.require_report()
     torch.set_num_threads(1)  # small networks: see stages/train.py
-    models = {name: load_models(f"{args.models_dir}/{name}.pt") for name in params.configs}  # all, before writing
+    models = {name: load_models(f"{args.policies_dir}/{name}.pt") for name in params.configs}  # all, before writing
     results = crossplay.play(params, models, settings.episodes, settings.seed)
     write_text(f"{args.out_dir}/crossplay.csv", results.to_csv(index=False))
     page = crossplay.render_markdown(results, report.bootstrap_resamples, report.bootstrap_seed)

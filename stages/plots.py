@@ -14,9 +14,9 @@ from maddpgx import plots
 from maddpgx.atomic import write_text
 from maddpgx.cli import guarded
 from maddpgx.config import load_params
-from maddpgx.logs import read_log
 from maddpgx.metrics import read_counts
-from maddpgx.rollout import load_models, play_episode
+from maddpgx.rollout import play_episode
+from maddpgx.summary import load_models, read_episodes
 from maddpgx.tables import our_table, paper_table, read_paper_tables
 
 
@@ -24,8 +24,8 @@ from maddpgx.tables import our_table, paper_table, read_paper_tables
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--params", default="params.yaml")
-    parser.add_argument("--runs-dir", default="data/runs")
-    parser.add_argument("--models-dir", default="data/models")
+    parser.add_argument("--episodes-dir", default="data/summary/episodes")
+    parser.add_argument("--policies-dir", default="data/summary/policies")
     parser.add_argument("--counts", default="reports/counts.csv")
     parser.add_argument("--figures-dir", default="reports/figures")
     parser.add_argument("--curves-dir", default="reports/curves")
@@ -36,13 +36,13 @@ def main() -> None:
     torch.set_num_threads(1)  # small networks: see stages/train.py
     counts = read_counts(args.counts)
     paper = read_paper_tables(report.paper_tables)
-    logs = {name: read_log(f"{args.runs_dir}/{name}.parquet") for name in params.configs}
-    models = {name: load_models(f"{args.models_dir}/{name}.pt") for name in params.configs}
+    episodes = {name: read_episodes(f"{args.episodes_dir}/{name}.parquet") for name in params.configs}
+    models = {name: load_models(f"{args.policies_dir}/{name}.pt") for name in params.configs}
 
-    for name, log in logs.items():
-        curve = plots.learning_curves(log, report.rolling_window)
+    for name, ep in episodes.items():
+        curve = plots.learning_curves(ep, report.rolling_window)
         write_text(f"{args.curves_dir}/{name}.csv", plots.thin(curve).to_csv(index=False))
-        plots.save(plots.plot_curves(curve, name, log.seed.nunique()), f"{args.figures_dir}/curves_{name}.png")
+        plots.save(plots.plot_curves(curve, name, ep.seed.nunique()), f"{args.figures_dir}/curves_{name}.png")
         traj = play_episode(params, name, models[name])
         plots.save(plots.plot_episode(traj, name), f"{args.figures_dir}/episode_{name}.png")
     for spec in report.tables:

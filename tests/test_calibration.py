@@ -11,6 +11,7 @@ import pytest
 from maddpgx.calibration import binned_summary, counts_from_summary, log_count_distance, mode_shares, pilot_params
 from maddpgx.config import read_yaml
 from maddpgx.errors import ParamsError
+from maddpgx.summary import episode_table
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -56,7 +57,7 @@ def test_binned_summary_and_counts():
             rows += [(seed, episode, f"adversary_{k}", "predator", -1.0, episode, 0.5) for k in range(3)]
             rows.append((seed, episode, "agent_0", "prey", r, episode, 1.5))
     log = pd.DataFrame(rows, columns=["seed", "episode", "agent", "team", "reward", "touches", "policy_entropy"])
-    summary = binned_summary(log, bin_size=2)
+    summary = binned_summary(episode_table(log), bin_size=2)
     assert summary[["seed", "bin_start", "episodes"]].values.tolist() == [[0, 0, 2], [0, 2, 1], [1, 0, 2], [1, 2, 1]]
     first = summary.iloc[0]
     assert (first.prey_above_zero, first.prey_above_predator_sum) == (1, 2)  # above the predators' -3: both

@@ -7,7 +7,7 @@ import sys
 
 import yaml
 
-from maddpgx.logs import write_log
+from maddpgx.summary import episode_table, write_episodes
 from maddpgx.train import run
 
 from .conftest import ROOT, tiny_params, tiny_raw
@@ -22,7 +22,7 @@ def test_names_the_collapsed_side_of_each_seed(tmp_path):
     (tmp_path / "params.yaml").write_text(yaml.safe_dump(tiny_raw()))
     log = run(tiny_params(), "normal")
     log.loc[(log.seed == 1) & (log.team == "predator"), "policy_entropy"] = 0.01
-    write_log(log, tmp_path / "data/runs/normal.parquet")
+    write_episodes(episode_table(log), tmp_path / "data/summary/episodes/normal.parquet")
     proc = _check(tmp_path, "normal")
     assert proc.returncode == 0, proc.stderr
     rows = {line.split("|")[1].strip(): line for line in proc.stdout.splitlines() if line.startswith("| ")}

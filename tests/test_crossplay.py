@@ -3,12 +3,12 @@
 from __future__ import annotations
 
 import pytest
-import torch
 import yaml
 
 from maddpgx import crossplay
 from maddpgx.config import parse_params
 from maddpgx.rollout import greedy_stats
+from maddpgx.summary import policies_only, write_policies
 from maddpgx.train import train_config
 
 from .conftest import run_stage, tiny_raw
@@ -68,11 +68,10 @@ def test_missing_model_is_a_one_line_error(tmp_path):
     (tmp_path / "params.yaml").write_text(yaml.safe_dump(raw))
     params = parse_params(raw)
     for name, model in _models(params, [n for n in raw["configs"] if n != "pred"]).items():
-        (tmp_path / "data/models").mkdir(parents=True, exist_ok=True)
-        torch.save(model, tmp_path / "data/models" / f"{name}.pt")
+        write_policies(policies_only(model, name), tmp_path / "data/summary/policies" / f"{name}.pt")
     proc = run_stage("crossplay", tmp_path)
     assert proc.returncode == 2 and "Traceback" not in proc.stderr
-    assert proc.stderr.strip() == "error: data/models/pred.pt: model file not found"
+    assert proc.stderr.strip() == "error: data/summary/policies/pred.pt: model file not found"
     assert not (tmp_path / "reports").exists()
 
 

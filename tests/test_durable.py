@@ -1,7 +1,9 @@
-"""Results that outlive a session: finished train@ stages kept in the repository's own DVC remote.
+"""Results that outlive a machine (README, "Results that outlive a machine").
 
-`make keep` pushes a finished stage's outputs and run-cache entry into data/store (a local DVC
-remote, git-ignored); a clone that has the store restores them with `make repro` and trains nothing.
+git keeps each configuration's summary (data/summary) and the reports; the logs and models live in
+the DVC cache and data/store, the repository's own DVC remote (git-ignored), which `make keep`
+fills. A clone with the store restores them and trains nothing; a clone without it trains nothing
+either and rebuilds the reports from git alone; editing one configuration retrains that one.
 """
 
 from __future__ import annotations
@@ -11,6 +13,7 @@ import shutil
 import sys
 from pathlib import Path
 
+import pytest
 import yaml
 
 from .conftest import GIT, ROOT, edit_params, pipeline_copy, sh
@@ -27,31 +30,57 @@ def _trained(out: str) -> list[str]:
     return re.findall(r"Running stage 'train@(\w+)'", out)
 
 
-def test_a_fresh_clone_restores_kept_runs_and_retrains_only_what_changed(tmp_path, tiny_params_file):
-    origin = pipeline_copy(tmp_path / "origin", tiny_params_file)
+@pytest.fixture(scope="module")
+def origin(tmp_path_factory, tiny_params_file) -> tuple[Path, dict[Path, bytes]]:
+    """A repository whose whole grid was trained, kept in data/store and committed as the project
+    commits it: dvc.lock, data/summary and reports; with the committed reports' bytes."""
+    origin = pipeline_copy(tmp_path_factory.mktemp("durable") / "origin", tiny_params_file)
     configs = list(yaml.safe_load((origin / "params.yaml").read_text())["configs"])
     assert sorted(_trained(_make("repro", origin))) == sorted(configs)
     out = _make("keep", origin, f"CONFIGS={' '.join(configs)}")
     assert "kept" in out and any((origin / "data/store/runs").rglob("*"))
-    sh(["git", "add", "reports"], cwd=origin)  # the reports, as the repository commits them
+    sh(["git", "add", "data/summary", "reports"], cwd=origin)
     sh([*GIT, "commit", "-qm", "the grid, kept"], cwd=origin)
+    assert not sh(["git", "status", "--porcelain"], cwd=origin).stdout.strip()
     reports = {p.relative_to(origin): p.read_bytes() for p in (origin / "reports").rglob("*") if p.is_file()}
     assert Path("reports/metrics.json") in reports
+    return origin, reports
 
-    clone = tmp_path / "clone"
-    sh(["git", "clone", "-q", str(origin), str(clone)], cwd=tmp_path)
+
+def _clone(origin: Path, dest: Path, reports: dict[Path, bytes]) -> Path:
+    sh(["git", "clone", "-q", str(origin), str(dest)], cwd=dest.parent)
+    shutil.rmtree(dest / "reports")  # rebuilt, not taken from git
+    return dest
+
+
+def test_a_clone_with_the_store_restores_the_runs_and_trains_nothing(origin, tmp_path):
+    origin, reports = origin
+    clone = _clone(origin, tmp_path / "clone", reports)
     shutil.copytree(origin / "data/store", clone / "data/store")  # the store is this machine's, not git's
-    for path in reports:  # rebuilt from the restored logs and models, not taken from git
-        (clone / path).unlink()
-    out = _make("repro", clone)
-    assert _trained(out) == []
+    assert _trained(_make("repro", clone)) == []
     assert {p: (clone / p).read_bytes() for p in reports} == reports
+    assert (clone / "data/runs/normal.parquet").is_file()
     assert "up to date" in sh(["dvc", "status"], cwd=clone).stdout
 
-    # One configuration's params change: that one trains again, the rest is restored.
+
+def test_a_clone_without_the_store_rebuilds_the_reports_from_git_alone(origin, tmp_path):
+    origin, reports = origin
+    clone = _clone(origin, tmp_path / "clone", reports)
+    assert _trained(_make("repro", clone)) == []
+    assert {p: (clone / p).read_bytes() for p in reports} == reports
+    assert not any((clone / "data/runs").glob("*.parquet"))
+    status = sh(["dvc", "status"], cwd=clone).stdout  # what the README says to expect
+    assert "not in cache:       data/runs/normal.parquet" in status and "summary@normal" in status
+
+    # One configuration's params change: that one trains again, its summary and the reports follow.
     edit_params(clone / "params.yaml", lambda d: d["configs"]["pred"]["predator"].update(approximator={"track": "all"}))
-    assert _trained(_make("repro", clone)) == ["pred"]
-    assert "up to date" in sh(["dvc", "status"], cwd=clone).stdout
+    out = _make("repro", clone)
+    assert _trained(out) == ["pred"] and "Running stage 'summary@pred'" in out
+    assert len(re.findall(r"Running stage 'summary@", out)) == 1
+    changed = sh(["git", "status", "--porcelain"], cwd=clone).stdout
+    assert "data/summary/episodes/pred.parquet" in changed and "data/summary/episodes/normal" not in changed
+    assert "reports/counts.csv" in changed and "reports/tables/table1.csv" in changed
+    assert "reports/claims.json" in changed
 
 
 def test_keep_refuses_a_stage_that_is_not_up_to_date(tmp_path, tiny_params_file):

@@ -18,6 +18,7 @@ from maddpgx.metrics import (
     outcome_shares,
     tidy_counts,
 )
+from maddpgx.summary import episode_table
 from maddpgx.tables import our_table, paper_table, read_paper_tables, render_markdown
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -25,12 +26,14 @@ AGENTS = [("adversary_0", "predator"), ("adversary_1", "predator"), ("adversary_
 
 
 def _log(episodes: list[tuple[float, float]], seed: int = 0) -> pd.DataFrame:
-    """A log whose episode k has prey reward episodes[k][0] and every predator episodes[k][1]."""
+    """The episode summary of a log whose episode k has prey reward episodes[k][0] and every
+    predator episodes[k][1]."""
     rows = []
     for k, (prey, pred) in enumerate(episodes):
         for name, team in AGENTS:
             rows.append((seed, k, name, team, prey if team == "prey" else pred, 0, 1.0))
-    return pd.DataFrame(rows, columns=["seed", "episode", "agent", "team", "reward", "touches", "policy_entropy"])
+    columns = ["seed", "episode", "agent", "team", "reward", "touches", "policy_entropy"]
+    return episode_table(pd.DataFrame(rows, columns=columns))
 
 
 def test_counts():

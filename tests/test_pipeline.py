@@ -9,6 +9,7 @@ import pytest
 
 from maddpgx.logs import read_log
 from maddpgx.metrics import counts_per_seed, escaped_per_seed, read_counts
+from maddpgx.summary import episode_table
 
 from .conftest import edit_params, sh
 
@@ -50,8 +51,8 @@ def test_every_output_exists_and_is_well_formed(pipeline):
 def test_metrics_equal_counts_recomputed_from_logs(pipeline):
     metrics = json.loads((pipeline / "reports/metrics.json").read_text())
     for name, entry in metrics.items():
-        log = read_log(pipeline / "data/runs" / f"{name}.parquet")
-        recomputed = counts_per_seed(log).join(escaped_per_seed(log))
+        episodes = episode_table(read_log(pipeline / "data/runs" / f"{name}.parquet"))  # from the raw log
+        recomputed = counts_per_seed(episodes).join(escaped_per_seed(episodes))
         for seed, row in recomputed.iterrows():
             assert entry[f"seed_{seed}"] == {k: int(v) for k, v in row.items()}
         assert entry["mean"]["prey_above_zero"] == pytest.approx(recomputed["prey_above_zero"].mean(), abs=1e-3)

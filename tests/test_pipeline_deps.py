@@ -46,4 +46,4 @@ def test_make_repro_uses_the_cores_memory_allows():
     jobs = max(1, min(os.cpu_count() or 1, memory_jobs))
     assert f"xargs -P {jobs} " in dry.stdout
     one = subprocess.run(["make", "-n", "repro", f"VENV={venv}", "JOBS=1"], cwd=ROOT, capture_output=True, text=True)
-    assert "xargs -P 1 " in one.stdout and "repro --pull -s" in one.stdout
+    assert "xargs -P 1 " in one.stdout and "scripts/repro_train.sh" in one.stdout

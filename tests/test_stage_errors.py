@@ -9,10 +9,12 @@ import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
 import pytest
+import torch
 import yaml
 
 from maddpgx.logs import SCHEMA, write_log
 from maddpgx.metrics import tidy_counts
+from maddpgx.summary import episode_table, write_episodes
 
 from .conftest import run_stage, tiny_raw
 
@@ -39,6 +41,7 @@ def workdir(tmp_path) -> Path:
     (tmp_path / "params.yaml").write_text(yaml.safe_dump(raw))
     for name in raw["configs"]:
         write_log(_fake_log(), tmp_path / "data/runs" / f"{name}.parquet")
+        write_episodes(episode_table(_fake_log()), tmp_path / "data/summary/episodes" / f"{name}.parquet")
     return tmp_path
 
 
@@ -55,40 +58,57 @@ def _assert_user_error(proc: subprocess.CompletedProcess[str], *needles: str) ->
         assert needle in lines[0]
 
 
-def test_counts_succeeds_on_good_logs(workdir):
+def test_counts_succeeds_on_good_summaries(workdir):
     proc = _stage("counts", workdir)
     assert proc.returncode == 0, proc.stderr
     assert (workdir / "reports/metrics.json").is_file()
 
 
-def test_missing_log(workdir):
+def _summary(config: str, cwd: Path) -> subprocess.CompletedProcess[str]:
+    return run_stage("summary", cwd, "--config", config, timeout=120)
+
+
+def test_summary_of_a_missing_log_or_models_file(workdir):
+    _assert_user_error(_summary("normal", workdir), "data/models/normal.pt", "not found")
     (workdir / "data/runs/prey_online.parquet").unlink()
-    _assert_user_error(_stage("counts", workdir), "data/runs/prey_online.parquet", "not found")
+    _assert_user_error(_summary("prey_online", workdir), "data/runs/prey_online.parquet", "not found")
+    _assert_user_error(_summary("nromal", workdir), "'nromal'")
+    assert not (workdir / "data/summary/policies").exists()
+
+
+def test_summary_of_a_foreign_models_file(workdir):
+    (workdir / "data/models").mkdir(parents=True)
+    torch.save({"actor": {}}, workdir / "data/models/pred.pt")
+    _assert_user_error(_summary("pred", workdir), "data/models/pred.pt", "not a train@ models file")
+    assert not (workdir / "data/summary/policies").exists()
+
+
+@pytest.mark.parametrize(
+    ("damage", "words"),
+    [
+        (lambda p: pq.write_table(pa.Table.from_pandas(_fake_log().drop(columns=["touches"])), p), "wrong schema"),
+        (lambda p: write_log(_fake_log().iloc[:0], p), "empty"),
+        (lambda p: p.write_text("hello"), "Parquet"),
+    ],
+)
+def test_summary_of_a_bad_log(workdir, damage, words):
+    damage(workdir / "data/runs/pred.parquet")
+    _assert_user_error(_summary("pred", workdir), "data/runs/pred.parquet", words)
+
+
+def test_counts_with_a_missing_or_foreign_summary(workdir):
+    (workdir / "data/summary/episodes/prey_online.parquet").unlink()
+    _assert_user_error(_stage("counts", workdir), "data/summary/episodes/prey_online.parquet", "not found")
+    write_log(_fake_log(), workdir / "data/summary/episodes/prey_online.parquet")  # a raw log is not a summary
+    _assert_user_error(_stage("counts", workdir), "prey_online.parquet", "not an episode summary")
     assert not (workdir / "reports").exists()
-
-
-def test_wrong_schema(workdir):
-    table = pa.Table.from_pandas(_fake_log().drop(columns=["touches"]), preserve_index=False)
-    pq.write_table(table, workdir / "data/runs/pred.parquet")
-    _assert_user_error(_stage("counts", workdir), "data/runs/pred.parquet", "wrong schema")
-    assert not (workdir / "reports").exists()
-
-
-def test_empty_log(workdir):
-    write_log(_fake_log().iloc[:0], workdir / "data/runs/normal.parquet")
-    _assert_user_error(_stage("counts", workdir), "data/runs/normal.parquet", "empty")
-
-
-def test_not_parquet(workdir):
-    (workdir / "data/runs/prey.parquet").write_text("hello")
-    _assert_user_error(_stage("counts", workdir), "data/runs/prey.parquet", "Parquet")
 
 
 def test_failed_counts_keeps_previous_outputs(workdir):
     assert _stage("counts", workdir).returncode == 0
     before = (workdir / "reports/metrics.json").read_bytes()
-    (workdir / "data/runs/pred.parquet").write_bytes(b"PAR1 truncated")
-    _assert_user_error(_stage("counts", workdir), "data/runs/pred.parquet")
+    (workdir / "data/summary/episodes/pred.parquet").write_bytes(b"PAR1 truncated")
+    _assert_user_error(_stage("counts", workdir), "data/summary/episodes/pred.parquet", "Parquet")
     assert (workdir / "reports/metrics.json").read_bytes() == before
 
 
@@ -106,16 +126,16 @@ def test_tables_with_a_broken_counts_file(workdir):
 
 
 def test_tables_with_counts_lacking_a_config(workdir):
-    logs = {"normal": _fake_log()}
+    episodes = {"normal": episode_table(_fake_log())}
     (workdir / "reports").mkdir()
-    tidy_counts(logs).to_csv(workdir / "reports/counts.csv", index=False)
+    tidy_counts(episodes).to_csv(workdir / "reports/counts.csv", index=False)
     _assert_user_error(_stage("tables", workdir), "table 1", "pred_dropout_actor")
     assert not (workdir / "reports/tables").exists()
 
 
 def test_plots_with_a_missing_model(workdir):
     assert _stage("counts", workdir).returncode == 0
-    _assert_user_error(_stage("plots", workdir), "data/models/", "not found")
+    _assert_user_error(_stage("plots", workdir), "data/summary/policies/", "not found")
     assert not (workdir / "reports/figures").exists()
 
 

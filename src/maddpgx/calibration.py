@@ -16,7 +16,6 @@ import pandas as pd
 
 from maddpgx.config import Params, parse_params
 from maddpgx.errors import ParamsError
-from maddpgx.metrics import episode_totals
 
 # The paper's two modes, in episodes of 25,000 (Table 1's `normal`: 20-70 in four runs, 1,646-20,575 in three,
 # and one run, 436, between them).
@@ -49,33 +48,20 @@ def pilot_params(base: dict[str, Any], spec: dict[str, Any], name: str, episodes
     return parse_params(raw, source=f"{source} (pilot {name})")
 
 
-def binned_summary(log: pd.DataFrame, bin_size: int = 500) -> pd.DataFrame:
-    """Per seed and bin of ``bin_size`` episodes: both counts, the prey's mean reward, touches per
-    episode, and each team's mean action entropy (what a pilot keeps once its raw log is gone)."""
-    totals = episode_totals(log).set_index(["seed", "episode"])
-    per_episode = log.groupby(["seed", "episode"])
-    entropy = log.pivot_table(index=["seed", "episode"], columns="team", values="policy_entropy", aggfunc="mean")
-    ep = pd.DataFrame(
-        {
-            "above_zero": totals["prey"] > 0,
-            "above_predator_sum": totals["prey"] > totals["predator_sum"],
-            "prey_reward": totals["prey"],
-            "touches": per_episode["touches"].first(),
-            "predator_entropy": entropy["predator"],
-            "prey_entropy": entropy["prey"],
-        }
-    ).reset_index()
-    ep["bin_start"] = ep["episode"] // bin_size * bin_size
+def binned_summary(episodes: pd.DataFrame, bin_size: int = 500) -> pd.DataFrame:
+    """Per seed and bin of ``bin_size`` episodes of an episode summary (maddpgx.summary): both
+    counts, the prey's mean reward, touches per episode, and each team's mean action entropy."""
+    ep = episodes.assign(bin_start=episodes["episode"] // bin_size * bin_size)
     grouped = ep.groupby(["seed", "bin_start"])
     return pd.DataFrame(
         {
             "episodes": grouped.size(),
-            "prey_above_zero": grouped["above_zero"].sum().astype(int),
-            "prey_above_predator_sum": grouped["above_predator_sum"].sum().astype(int),
-            "prey_reward": grouped["prey_reward"].mean(),
+            "prey_above_zero": grouped["prey_above_zero"].sum().astype(int),
+            "prey_above_predator_sum": grouped["prey_above_predator_sum"].sum().astype(int),
+            "prey_reward": grouped["prey"].mean().astype("float64"),
             "touches": grouped["touches"].mean(),
-            "predator_entropy": grouped["predator_entropy"].mean(),
-            "prey_entropy": grouped["prey_entropy"].mean(),
+            "predator_entropy": grouped["predator_entropy"].mean().astype("float64"),
+            "prey_entropy": grouped["prey_entropy"].mean().astype("float64"),
         }
     ).reset_index()
 

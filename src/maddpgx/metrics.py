@@ -1,4 +1,4 @@
-"""The paper's two counts per run (section 4), as pure functions of a reward log.
+"""The paper's two counts per run (section 4), as pure functions of an episode summary.
 
 * ``prey_above_zero``: episodes whose prey reward is > 0;
 * ``prey_above_predator_sum``: episodes whose prey reward is > the sum of the
@@ -28,42 +28,26 @@ ESCAPE_TAIL = 0.2  # the last fifth of a run's episodes
 ESCAPE_SHARE = 0.01  # prey reward > 0 in at least 1 % of them
 
 
-def episode_totals(log: pd.DataFrame) -> pd.DataFrame:
-    """One row per (seed, episode): the prey's reward and the predators' sum."""
-    by_team = log.pivot_table(index=["seed", "episode"], columns="team", values="reward", aggfunc="sum")
-    return pd.DataFrame({"prey": by_team["prey"], "predator_sum": by_team["predator"]}).reset_index()
+def counts_per_seed(episodes: pd.DataFrame) -> pd.DataFrame:
+    """Index: seed; columns: the two counts (int). ``episodes``: an episode summary (maddpgx.summary),
+    whose per-episode tests were taken on the raw log's rewards."""
+    return episodes.groupby("seed")[list(METRICS)].sum().astype(int)
 
 
-def counts_per_seed(log: pd.DataFrame) -> pd.DataFrame:
-    """Index: seed; columns: the two counts (int)."""
-    return _counts(episode_totals(log))
-
-
-def escaped_per_seed(log: pd.DataFrame) -> pd.Series:
+def escaped_per_seed(episodes: pd.DataFrame) -> pd.Series:
     """Index: seed; 1 where the run's prey escaped (module docstring), else 0."""
-    return _escaped(episode_totals(log))
-
-
-def _counts(ep: pd.DataFrame) -> pd.DataFrame:
-    above = pd.DataFrame({"seed": ep["seed"], "prey_above_zero": ep["prey"] > 0,
-                          "prey_above_predator_sum": ep["prey"] > ep["predator_sum"]})  # fmt: skip
-    return above.groupby("seed")[list(METRICS)].sum().astype(int)
-
-
-def _escaped(ep: pd.DataFrame) -> pd.Series:
-    n = int(ep["episode"].max()) + 1
-    tail = ep[ep["episode"] >= n - max(1, round(ESCAPE_TAIL * n))]
-    share = (tail["prey"] > 0).groupby(tail["seed"]).mean()
+    n = int(episodes["episode"].max()) + 1
+    tail = episodes[episodes["episode"] >= n - max(1, round(ESCAPE_TAIL * n))]
+    share = tail.groupby("seed")["prey_above_zero"].mean()
     return (share >= ESCAPE_SHARE).astype(int).rename(OUTCOME)
 
 
-def tidy_counts(logs: Mapping[str, pd.DataFrame]) -> pd.DataFrame:
+def tidy_counts(episodes: Mapping[str, pd.DataFrame]) -> pd.DataFrame:
     """Long table: config, seed, metric, value (rows in the order given, then seed, metric);
     the metrics are the two counts and the run's outcome mode."""
     rows = []
-    for config, log in logs.items():
-        ep = episode_totals(log)
-        per_seed = _counts(ep).join(_escaped(ep))
+    for config, ep in episodes.items():
+        per_seed = counts_per_seed(ep).join(escaped_per_seed(ep))
         for seed, row in per_seed.iterrows():
             for metric in (*METRICS, OUTCOME):
                 rows.append({"config": config, "seed": int(seed), "metric": metric, "value": int(row[metric])})

@@ -15,7 +15,6 @@ from matplotlib.figure import Figure
 
 from maddpgx.atomic import atomic_path
 from maddpgx.config import TableSpec
-from maddpgx.metrics import episode_totals
 from maddpgx.rollout import Trajectory
 from maddpgx.tables import CAPTIONS
 
@@ -33,10 +32,10 @@ def effective_window(episodes: int, window: int) -> int:
     return max(1, min(window, episodes // 5))
 
 
-def learning_curves(log: pd.DataFrame, window: int) -> pd.DataFrame:
-    """Per episode: rolling mean (over episodes) of the prey reward and the predators' sum,
-    then mean and standard deviation across seeds."""
-    ep = episode_totals(log)
+def learning_curves(episodes: pd.DataFrame, window: int) -> pd.DataFrame:
+    """Per episode of an episode summary (maddpgx.summary): rolling mean (over episodes) of the prey
+    reward and the predators' sum, then mean and standard deviation across seeds."""
+    ep = episodes.astype({"prey": "float64", "predator_sum": "float64"})
     w = effective_window(int(ep.episode.max()) + 1, window)
     rolled = (
         ep.sort_values(["seed", "episode"])

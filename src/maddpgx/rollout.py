@@ -4,7 +4,6 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -13,7 +12,6 @@ import torch
 from maddpgx.backends import BatchedEnv, make_batched_env
 from maddpgx.config import Params
 from maddpgx.env import env_seeds
-from maddpgx.errors import LogError
 from maddpgx.learner import EnvSpec, Learner
 
 
@@ -28,22 +26,16 @@ class Trajectory:
     touches: int
 
 
-def load_models(path: str | Path) -> dict[str, object]:
-    """A models file as the train stage writes it, read as data only; a bad one is a LogError naming it."""
-    try:
-        return torch.load(path, weights_only=True)
-    except FileNotFoundError:
-        raise LogError(f"{path}: model file not found") from None
-    except Exception as exc:  # a corrupt or foreign file: say which, not a traceback
-        raise LogError(f"{path}: not a loadable model file ({type(exc).__name__})") from None
-
-
 def load_learner(params: Params, config: str, models: dict[str, object], env: BatchedEnv) -> Learner:
-    """The final policies of ``models`` (as saved by the train stage), for the worlds of ``env``."""
+    """The final policies of ``models`` (a train@ models file or a summary@ policies file), for the
+    worlds of ``env``."""
     seeds = list(models["seeds"])  # type: ignore[call-overload]
     spec = EnvSpec(env.agents, env.teams, env.obs_dims, env.act_dim, params.env.continuous_actions)
     learner = Learner(params.config(config), params.train, spec, seeds)
-    learner.load_state_dict(models["agents"])  # type: ignore[arg-type]
+    saved: dict[str, dict[str, object]] = models["agents"]  # type: ignore[assignment]
+    # A policies file (maddpgx.summary) keeps only the nets that act; the fresh learner's own
+    # critics and targets fill the rest, and acting never reads them.
+    learner.load_state_dict({a.name: {**a.state_dict(), **saved[a.name]} for a in learner.agents})
     return learner
 
 

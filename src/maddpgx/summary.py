@@ -1,0 +1,125 @@
+"""A configuration's durable results: what every stage after train@ reads, small enough for git.
+
+A train@ stage writes a 10 MB reward log (one row per agent and episode) and 4-6 MB of models
+(actors, critics, their targets, approximators). Those live in the DVC cache and data/store, not
+in git. The summary@ stage reduces them to what the reports need, and git keeps that:
+
+* ``episodes``: one row per (seed, episode): the prey's reward and the predators' sum (float32,
+  for curves), the paper's two per-episode tests taken on the log's float64 rewards (so the counts
+  are exactly the raw log's), touches, each team's mean action entropy -- 3 MB a configuration;
+* ``policies``: the final actors and approximators (what acts), without critics and target
+  networks -- 1.5-2.4 MB a configuration.
+"""
+
+from __future__ import annotations
+
+import io
+from pathlib import Path
+
+import pandas as pd
+import pyarrow as pa
+import pyarrow.parquet as pq
+import torch
+
+from maddpgx.atomic import atomic_path
+from maddpgx.errors import LogError
+
+EPISODES_SCHEMA = pa.schema(
+    [
+        pa.field("seed", pa.int64(), nullable=False),
+        pa.field("episode", pa.int64(), nullable=False),
+        pa.field("prey", pa.float32(), nullable=False),  # the prey's reward, summed over the episode
+        pa.field("predator_sum", pa.float32(), nullable=False),  # the predators' rewards, summed
+        pa.field("prey_above_zero", pa.bool_(), nullable=False),  # the paper's two tests (metrics.py)
+        pa.field("prey_above_predator_sum", pa.bool_(), nullable=False),
+        pa.field("touches", pa.int64(), nullable=False),  # predator-prey contacts in the episode
+        # Each team's acting entropy (nats), mean over its agents and the episode's steps; NaN for
+        # continuous actions.
+        pa.field("predator_entropy", pa.float32(), nullable=False),
+        pa.field("prey_entropy", pa.float32(), nullable=False),
+    ]
+)
+# Sorted integers compress best as deltas, floats split by byte: 3 MB a configuration, not 6.
+ENCODINGS = {"seed": "DELTA_BINARY_PACKED", "episode": "DELTA_BINARY_PACKED", "touches": "DELTA_BINARY_PACKED"}
+ENCODINGS |= {f.name: "BYTE_STREAM_SPLIT" for f in EPISODES_SCHEMA if pa.types.is_floating(f.type)}
+ACTING_NETS = ("actor", "approximator")  # what a policies file keeps of each agent's state
+
+
+def episode_table(log: pd.DataFrame) -> pd.DataFrame:
+    """A reward log (maddpgx.logs) reduced to one row per (seed, episode), in EPISODES_SCHEMA."""
+    index = ["seed", "episode"]
+    reward = log.pivot_table(index=index, columns="team", values="reward", aggfunc="sum")
+    entropy = log.pivot_table(index=index, columns="team", values="policy_entropy", aggfunc="mean", dropna=False)
+    table = pd.DataFrame(
+        {
+            "prey": reward["prey"].astype("float32"),
+            "predator_sum": reward["predator"].astype("float32"),
+            "prey_above_zero": reward["prey"] > 0,
+            "prey_above_predator_sum": reward["prey"] > reward["predator"],
+            "touches": log.groupby(index)["touches"].first(),  # every agent's row holds the episode's
+            "predator_entropy": entropy["predator"].astype("float32"),
+            "prey_entropy": entropy["prey"].astype("float32"),
+        }
+    )
+    return table.sort_index().reset_index()
+
+
+def write_episodes(episodes: pd.DataFrame, path: str | Path) -> None:
+    columns = [pa.array(episodes[f.name].to_numpy(), type=f.type, from_pandas=False) for f in EPISODES_SCHEMA]
+    with atomic_path(path) as tmp:
+        pq.write_table(
+            pa.Table.from_arrays(columns, schema=EPISODES_SCHEMA),
+            tmp,
+            compression="zstd",
+            use_dictionary=False,
+            column_encoding=ENCODINGS,
+        )
+
+
+def read_episodes(path: str | Path) -> pd.DataFrame:
+    """An episodes file, checked; any problem is a LogError naming it."""
+    path = Path(path)
+    if not path.is_file():
+        raise LogError(f"{path}: episode summary not found (dvc repro summary@{path.stem} makes it)")
+    try:
+        table = pq.read_table(path)
+    except (pa.ArrowException, OSError) as exc:
+        raise LogError(f"{path}: not a readable Parquet file ({exc})") from None
+    if not table.schema.remove_metadata().equals(EPISODES_SCHEMA) or table.num_rows == 0:
+        want = ", ".join(f.name for f in EPISODES_SCHEMA)
+        raise LogError(
+            f"{path}: not an episode summary; expected non-empty columns ({want}), found {table.schema.names}"
+        )
+    episodes = table.to_pandas()
+    per_seed = episodes.groupby("seed")["episode"].agg(["size", "nunique"])
+    if (per_seed["size"] != per_seed["nunique"]).any() or per_seed["size"].nunique() != 1:
+        raise LogError(f"{path}: seeds with repeated or differing numbers of episodes")
+    return episodes
+
+
+def load_models(path: str | Path) -> dict[str, object]:
+    """A train@ models file or a summary@ policies file, read as data only; a bad one is a LogError naming it."""
+    try:
+        return torch.load(path, weights_only=True)
+    except FileNotFoundError:
+        raise LogError(f"{path}: model file not found") from None
+    except Exception as exc:  # a corrupt or foreign file: say which, not a traceback
+        raise LogError(f"{path}: not a loadable model file ({type(exc).__name__})") from None
+
+
+def policies_only(models: dict[str, object], source: str) -> dict[str, object]:
+    """A train@ models file (``{"seeds", "agents"}``) without what acting never reads."""
+    agents = models.get("agents") if isinstance(models, dict) else None
+    if not isinstance(agents, dict) or "seeds" not in models or not all(isinstance(a, dict) for a in agents.values()):
+        raise LogError(f"{source}: not a train@ models file; expected keys 'seeds' and 'agents'")
+    kept = {name: {k: v for k, v in state.items() if k in ACTING_NETS} for name, state in agents.items()}
+    return {"seeds": models["seeds"], "agents": kept}
+
+
+def write_policies(policies: dict[str, object], path: str | Path) -> None:
+    # Through a buffer: torch.save names the zip's folder after the file it writes, which here would
+    # be atomic_path's random temporary name, and the bytes would differ from run to run.
+    buffer = io.BytesIO()
+    torch.save(policies, buffer)
+    with atomic_path(path) as tmp:
+        tmp.write_bytes(buffer.getvalue())

@@ -1,0 +1,71 @@
+"""The summary@ stage's outputs: small enough for git, and exactly what the later stages need."""
+
+from __future__ import annotations
+
+import pandas as pd
+import pytest
+import torch
+
+from maddpgx import crossplay
+from maddpgx.config import parse_params
+from maddpgx.errors import LogError
+from maddpgx.metrics import counts_per_seed
+from maddpgx.summary import episode_table, policies_only, read_episodes, write_episodes, write_policies
+from maddpgx.train import run, train_config
+
+from .conftest import tiny_params, tiny_raw
+
+
+def test_episode_table_keeps_the_raw_logs_counts_exactly(tmp_path):
+    log = run(tiny_params(), "normal")
+    # A near tie that float32 would blur: prey 0.1 + 1e-12 against predators summing to 0.1.
+    first = (log.seed == 0) & (log.episode == 0)
+    log.loc[first & (log.team == "prey"), "reward"] = 0.1 + 1e-12
+    log.loc[first & (log.team == "predator"), "reward"] = 0.1 / 3
+    episodes = episode_table(log)
+    write_episodes(episodes, tmp_path / "a.parquet")
+    back = read_episodes(tmp_path / "a.parquet")
+    assert back.iloc[0].prey_above_predator_sum and back.iloc[0].prey == back.iloc[0].predator_sum  # float32 tie
+    totals = log.groupby(["seed", "episode", "team"]).reward.sum().unstack()
+    expected = pd.DataFrame({"prey_above_zero": totals.prey > 0,
+                             "prey_above_predator_sum": totals.prey > totals.predator})  # fmt: skip
+    assert counts_per_seed(back).to_dict() == expected.groupby("seed").sum().astype(int).to_dict()
+    assert len(back) == log.groupby(["seed", "episode"]).ngroups
+    assert back.touches.tolist() == log.groupby(["seed", "episode"]).touches.first().tolist()
+    mean_entropy = log[log.team == "predator"].groupby(["seed", "episode"]).policy_entropy.mean()
+    assert back.predator_entropy.to_numpy() == pytest.approx(mean_entropy.to_numpy(), rel=1e-6)
+    write_episodes(episodes, tmp_path / "b.parquet")  # the bytes depend on the data only
+    assert (tmp_path / "a.parquet").read_bytes() == (tmp_path / "b.parquet").read_bytes()
+
+
+def test_read_episodes_refuses_repeated_episodes(tmp_path):
+    episodes = episode_table(run(tiny_params(), "normal"))
+    write_episodes(pd.concat([episodes, episodes.iloc[:1]]), tmp_path / "x.parquet")
+    with pytest.raises(LogError, match=r"x\.parquet: seeds with repeated"):
+        read_episodes(tmp_path / "x.parquet")
+
+
+def test_policies_play_exactly_as_the_full_models(tmp_path):
+    params = parse_params(tiny_raw(episodes=12))
+    names = ["normal", "pred_online_all"]
+    full = {n: {"seeds": params.train.seeds, "agents": train_config(params, n, progress=False).models} for n in names}
+    kept = {}
+    for name, models in full.items():
+        write_policies(policies_only(models, name), tmp_path / f"{name}.pt")
+        kept[name] = torch.load(tmp_path / f"{name}.pt", weights_only=True)
+        assert set(kept[name]["agents"]["adversary_0"]) == {"actor"} | ({"approximator"} if name != "normal" else set())
+        assert (tmp_path / f"{name}.pt").stat().st_size < 0.6 * len(_bytes(models))
+    pd.testing.assert_frame_equal(crossplay.play(params, kept, 3, 1000), crossplay.play(params, full, 3, 1000))
+
+
+def test_policies_only_refuses_a_foreign_file():
+    with pytest.raises(LogError, match=r"m\.pt: not a train@ models file"):
+        policies_only({"actor": {}}, "m.pt")
+
+
+def _bytes(obj: object) -> bytes:
+    import io
+
+    buf = io.BytesIO()
+    torch.save(obj, buf)
+    return buf.getvalue()

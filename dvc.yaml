@@ -240,5 +240,35 @@ stages:
       - reports/README.md:
           cache: false
 
+  reproduction:
+    cmd: python stages/reproduction.py
+    deps:
+      - stages/reproduction.py
+      - src/maddpgx/__init__.py
+      - src/maddpgx/atomic.py
+      - src/maddpgx/calibration.py
+      - src/maddpgx/cli.py
+      - src/maddpgx/config.py
+      - src/maddpgx/errors.py
+      - src/maddpgx/metrics.py
+      - src/maddpgx/report.py
+      - src/maddpgx/reproduction.py
+      - src/maddpgx/summary.py
+      - src/maddpgx/tables.py
+      - data/paper/tables.csv
+      - data/summary/episodes
+      - data/grid/findings.md
+      - reports/counts.csv
+      - reports/claims.json
+      - reports/claims.md
+      - reports/tables
+    params:
+      - report
+      - train
+      - configs
+    outs:
+      - reports/REPRODUCTION.md:
+          cache: false
+
 plots:
   - reports/figures

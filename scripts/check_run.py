@@ -17,9 +17,8 @@ from maddpgx.calibration import binned_summary
 from maddpgx.cli import guarded
 from maddpgx.config import load_params
 from maddpgx.errors import LogError
+from maddpgx.reproduction import COLLAPSED_BELOW
 from maddpgx.summary import read_episodes
-
-COLLAPSED_BELOW = 0.1  # nats
 
 
 @guarded

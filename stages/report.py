@@ -9,14 +9,7 @@ from pathlib import Path
 from maddpgx.atomic import write_text
 from maddpgx.cli import guarded
 from maddpgx.config import load_params
-from maddpgx.errors import LogError
-from maddpgx.report import build_report
-
-
-def _read(path: Path) -> str:
-    if not path.is_file():
-        raise LogError(f"{path}: missing (run the upstream stage first)")
-    return path.read_text()
+from maddpgx.report import build_report, read_upstream
 
 
 @guarded
@@ -29,10 +22,10 @@ def main() -> None:
     params = load_params(args.params)
     report = params.require_report()
     root = Path(args.reports_dir)
-    tables = {t.number: _read(root / "tables" / f"table{t.number}.md") for t in report.tables}
-    claims = _read(root / "claims.md")
+    tables = {t.number: read_upstream(root / "tables" / f"table{t.number}.md") for t in report.tables}
+    claims = read_upstream(root / "claims.md")
     figures = sorted(p.name for p in (root / "figures").glob("*.png"))
-    outcomes, crossplay = _read(root / "outcomes.md"), _read(root / "crossplay.md")
+    outcomes, crossplay = read_upstream(root / "outcomes.md"), read_upstream(root / "crossplay.md")
     write_text(root / "README.md", build_report(params, tables, claims, figures, outcomes, crossplay))
 
 

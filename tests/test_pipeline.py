@@ -84,7 +84,8 @@ def test_editing_one_config_reruns_only_it_and_downstream(pipeline):
         d["configs"]["pred_dropout_actor"]["predator"]["algo"] = "random"
 
     edit_params(pipeline / "params.yaml", edit)
-    downstream = {"counts", "tables", "claims", "plots", "crossplay", "report"}
+    downstream = {"summary@pred_dropout_actor", "counts", "tables", "claims", "plots", "crossplay", "report",
+                  "reproduction"}  # fmt: skip
     dry = _stages_run(sh(["dvc", "repro", "--dry"], cwd=pipeline).stdout)
     # --dry cannot know that counts.csv will change, so it may leave out tables and claims.
     assert {s for s in dry if s.startswith("train@")} == {"train@pred_dropout_actor"}

@@ -42,7 +42,8 @@ def main() -> None:
     for name, ep in episodes.items():
         curve = plots.learning_curves(ep, report.rolling_window)
         write_text(f"{args.curves_dir}/{name}.csv", plots.thin(curve).to_csv(index=False))
-        plots.save(plots.plot_curves(curve, name, ep.seed.nunique()), f"{args.figures_dir}/curves_{name}.png")
+        per_seed = plots.seed_curves(ep, report.rolling_window)
+        plots.save(plots.plot_curves(curve, name, per_seed), f"{args.figures_dir}/curves_{name}.png")
         traj = play_episode(params, name, models[name])
         plots.save(plots.plot_episode(traj, name), f"{args.figures_dir}/episode_{name}.png")
     for spec in report.tables:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import numpy as np
 import pandas as pd
 import pytest
 import torch
@@ -69,3 +70,18 @@ def _bytes(obj: object) -> bytes:
     buf = io.BytesIO()
     torch.save(obj, buf)
     return buf.getvalue()
+
+
+def test_learning_curves_are_the_mean_of_the_seeds_rolling_curves():
+    from maddpgx.plots import learning_curves, seed_curves
+
+    rng = np.random.default_rng(0)
+    episodes = pd.DataFrame({"seed": np.repeat([0, 1], 50), "episode": np.tile(np.arange(50), 2),
+                             "prey": rng.normal(size=100).astype("float32"),
+                             "predator_sum": rng.normal(size=100).astype("float32")})  # fmt: skip
+    per_seed = seed_curves(episodes, window=10)
+    one = episodes[episodes.seed == 1].prey.astype(float).rolling(10).mean().dropna().to_numpy()
+    assert np.allclose(per_seed[per_seed.seed == 1].prey.to_numpy(), one)
+    assert per_seed.episode.min() == 9 and per_seed.attrs["window"] == 10
+    curve = learning_curves(episodes, window=10)
+    assert np.allclose(curve.prey_reward, per_seed.groupby("episode").prey.mean().to_numpy())

@@ -32,20 +32,22 @@ def effective_window(episodes: int, window: int) -> int:
     return max(1, min(window, episodes // 5))
 
 
-def learning_curves(episodes: pd.DataFrame, window: int) -> pd.DataFrame:
-    """Per episode of an episode summary (maddpgx.summary): rolling mean (over episodes) of the prey
-    reward and the predators' sum, then mean and standard deviation across seeds."""
-    ep = episodes.astype({"prey": "float64", "predator_sum": "float64"})
+def seed_curves(episodes: pd.DataFrame, window: int) -> pd.DataFrame:
+    """Per seed and episode of an episode summary (maddpgx.summary): the rolling mean (over
+    episodes) of the prey reward and of the predators' sum; the window's first episodes are dropped."""
+    ep = episodes.astype({"prey": "float64", "predator_sum": "float64"}).sort_values(["seed", "episode"])
     w = effective_window(int(ep.episode.max()) + 1, window)
-    rolled = (
-        ep.sort_values(["seed", "episode"])
-        .groupby("seed")[["prey", "predator_sum"]]
-        .rolling(w, min_periods=w)
-        .mean()
-        .reset_index(level=0)
-    )
-    rolled["episode"] = ep.sort_values(["seed", "episode"]).episode.to_numpy()
-    rolled = rolled.dropna()
+    rolled = ep.groupby("seed")[["prey", "predator_sum"]].rolling(w, min_periods=w).mean().reset_index(level=0)
+    rolled["episode"] = ep.episode.to_numpy()
+    rolled = rolled.dropna().reset_index(drop=True)
+    rolled.attrs["window"] = w
+    return rolled
+
+
+def learning_curves(episodes: pd.DataFrame, window: int) -> pd.DataFrame:
+    """Per episode: the seeds' rolling means (seed_curves), then their mean and standard deviation
+    across seeds."""
+    rolled = seed_curves(episodes, window)
     agg = rolled.groupby("episode")[["prey", "predator_sum"]].agg(["mean", "std"])
     out = pd.DataFrame(
         {
@@ -56,7 +58,7 @@ def learning_curves(episodes: pd.DataFrame, window: int) -> pd.DataFrame:
             "predator_sum_std": agg[("predator_sum", "std")].fillna(0.0).to_numpy(),
         }
     )
-    out.attrs["window"] = w
+    out.attrs["window"] = rolled.attrs["window"]
     return out
 
 
@@ -66,20 +68,23 @@ def thin(curve: pd.DataFrame, points: int = 500) -> pd.DataFrame:
     return curve.iloc[::step].reset_index(drop=True)
 
 
-def plot_curves(curve: pd.DataFrame, config: str, seeds: int) -> Figure:
+def plot_curves(curve: pd.DataFrame, config: str, seeds: pd.DataFrame) -> Figure:
+    """The mean over seeds (bold) and, because runs split into modes that a mean and a band hide,
+    each seed's prey curve (thin)."""
     fig, ax = plt.subplots(figsize=(7, 3.6))
+    for _, one in seeds.groupby("seed"):
+        step = max(1, len(one) // 500)
+        ax.plot(one.episode.iloc[::step], one.prey.iloc[::step], color=PREY_COLOUR, lw=0.6, alpha=0.45)
     for col, colour, label in (
-        ("prey_reward", PREY_COLOUR, "prey"),
-        ("predator_sum", PRED_COLOUR, "predators' sum"),
+        ("prey_reward", PREY_COLOUR, "prey, mean over seeds (thin: each seed)"),
+        ("predator_sum", PRED_COLOUR, "predators' sum, mean over seeds"),
     ):
-        mean, std = curve[col], curve[f"{col}_std"]
-        ax.plot(curve.episode, mean, color=colour, lw=1.2, label=label)
-        ax.fill_between(curve.episode, mean - std, mean + std, color=colour, alpha=0.2, lw=0)
+        ax.plot(curve.episode, curve[col], color=colour, lw=1.6, label=label)
     ax.axhline(0, color="grey", lw=0.6)
     ax.set_xlabel("episode")
     ax.set_ylabel(f"episode reward, rolling mean of {curve.attrs.get('window', '?')}")
-    ax.set_title(f"{config}: mean over {seeds} seeds, band ±1 s.d. across seeds")
-    ax.legend(loc="best", frameon=False)
+    ax.set_title(f"{config}: {seeds.seed.nunique()} seeds")
+    ax.legend(loc="best", frameon=False, fontsize=8)
     return fig
 
 

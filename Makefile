@@ -6,6 +6,8 @@ DVC := $(abspath $(VENV))/bin/dvc
 # peaks at ≈ 3.6 GB: 4 GB a job). `make repro JOBS=1` trains one at a time.
 JOBS ?= $(shell python3 -c "import os; print(max(1, min(os.cpu_count() or 1, os.sysconf('SC_PAGE_SIZE') * os.sysconf('SC_PHYS_PAGES') // (4 * 2**30))))")
 SMOKE_DIR ?= .smoke
+# The stages run `python stages/...`: the venv's python, whether or not the shell activated it.
+export PATH := $(abspath $(VENV))/bin:$(PATH)
 
 .PHONY: install test test-slow lint repro keep smoke worker assemble clean
 
@@ -33,7 +35,7 @@ lint: install
 # report), on what git keeps.
 repro: install
 	$(PY) -c "from maddpgx.config import load_params; print('\n'.join(load_params().configs))" \
-	  | PATH=$(abspath $(VENV))/bin:$$PATH xargs -P $(JOBS) -I{} scripts/repro_train.sh {}
+	  | xargs -P $(JOBS) -I{} scripts/repro_train.sh {}
 	$(DVC) repro --allow-missing --glob -s 'summary@*'
 	$(DVC) stage list --name-only | grep -v -e '^train@' -e '^summary@' | xargs $(DVC) repro -s
 

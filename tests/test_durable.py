@@ -8,8 +8,10 @@ either and rebuilds the reports from git alone; editing one configuration retrai
 
 from __future__ import annotations
 
+import os
 import re
 import shutil
+import subprocess
 import sys
 from pathlib import Path
 
@@ -22,8 +24,13 @@ VENV = Path(sys.executable).parent.parent
 
 
 def _make(target: str, cwd: Path, *args: str) -> str:
-    # The test's own environment: -o keeps make from reinstalling it into the clone.
-    return sh(["make", target, f"VENV={VENV}", "-o", f"{VENV}/.installed", *args], cwd=cwd, timeout=900).stdout
+    """``make`` as a user runs it in a new shell: the venv not activated (the stages' ``python`` must
+    still be the venv's), the test's own venv (-o keeps make from reinstalling it into the clone)."""
+    cmd = ["make", target, f"VENV={VENV}", "-o", f"{VENV}/.installed", *args]
+    env = {"HOME": os.environ.get("HOME", "/root"), "PATH": "/usr/local/bin:/usr/bin:/bin", "DVC_NO_ANALYTICS": "1"}
+    proc = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, timeout=900, env=env)
+    assert proc.returncode == 0, f"make {target} failed:\n{proc.stdout}\n{proc.stderr}"
+    return proc.stdout
 
 
 def _trained(out: str) -> list[str]:

@@ -3,7 +3,7 @@
 # remote data/store (git-ignored: its objects are the 4-11 MB logs and models) and stage
 # dvc.lock for a git commit.
 #   scripts/keep.sh CONFIG [CONFIG ...]        (make keep CONFIGS="normal pred")
-# A fresh clone's `make repro` (dvc repro --pull) then restores them instead of training.
+# A clone on this machine then restores them with `make repro` (scripts/repro_train.sh) instead of training.
 # Outputs go up before the run-cache entries that point at them, as in scripts/worker.sh.
 set -euo pipefail
 source "$(dirname "$0")/train_stages.sh"

@@ -41,17 +41,17 @@ repro: install
 
 # Finished train@ stages into the local DVC remote data/store (git-ignored); dvc.lock staged for a commit.
 keep: install
-	PATH=$(abspath $(VENV))/bin:$$PATH scripts/keep.sh $(CONFIGS)
+	scripts/keep.sh $(CONFIGS)
 
 # The small profile: the same stages on params.smoke.yaml, in a scratch copy; reports in $(SMOKE_DIR)/reports.
 smoke: install
 	scripts/pipeline_copy.sh $(SMOKE_DIR) params.smoke.yaml
-	cd $(SMOKE_DIR) && PATH=$(abspath $(VENV))/bin:$$PATH $(MAKE) -f $(CURDIR)/Makefile repro VENV=$(abspath $(VENV)) JOBS=$(JOBS)
+	cd $(SMOKE_DIR) && $(MAKE) -f $(CURDIR)/Makefile repro VENV=$(abspath $(VENV)) JOBS=$(JOBS)
 
 # Several machines (README, "Running on several machines"): a worker trains CONFIGS and pushes them
 # with the run cache; the assembler restores every trained stage from the remote and runs the rest.
 worker: install
-	PATH=$(abspath $(VENV))/bin:$$PATH scripts/worker.sh $(CONFIGS)
+	scripts/worker.sh $(CONFIGS)
 
 assemble: install
 	$(DVC) repro --pull

@@ -40,9 +40,9 @@ def main() -> None:
     models = {name: load_models(f"{args.policies_dir}/{name}.pt") for name in params.configs}
 
     for name, ep in episodes.items():
-        curve = plots.learning_curves(ep, report.rolling_window)
-        write_text(f"{args.curves_dir}/{name}.csv", plots.thin(curve).to_csv(index=False))
         per_seed = plots.seed_curves(ep, report.rolling_window)
+        curve = plots.learning_curves(per_seed)
+        write_text(f"{args.curves_dir}/{name}.csv", plots.thin(curve).to_csv(index=False))
         plots.save(plots.plot_curves(curve, name, per_seed), f"{args.figures_dir}/curves_{name}.png")
         traj = play_episode(params, name, models[name])
         plots.save(plots.plot_episode(traj, name), f"{args.figures_dir}/episode_{name}.png")

@@ -54,7 +54,7 @@ def origin(tmp_path_factory, tiny_params_file) -> tuple[Path, dict[Path, bytes]]
     return origin, reports
 
 
-def _clone(origin: Path, dest: Path, reports: dict[Path, bytes]) -> Path:
+def _clone(origin: Path, dest: Path) -> Path:
     sh(["git", "clone", "-q", str(origin), str(dest)], cwd=dest.parent)
     shutil.rmtree(dest / "reports")  # rebuilt, not taken from git
     return dest
@@ -62,7 +62,7 @@ def _clone(origin: Path, dest: Path, reports: dict[Path, bytes]) -> Path:
 
 def test_a_clone_with_the_store_restores_the_runs_and_trains_nothing(origin, tmp_path):
     origin, reports = origin
-    clone = _clone(origin, tmp_path / "clone", reports)
+    clone = _clone(origin, tmp_path / "clone")
     shutil.copytree(origin / "data/store", clone / "data/store")  # the store is this machine's, not git's
     assert _trained(_make("repro", clone)) == []
     assert {p: (clone / p).read_bytes() for p in reports} == reports
@@ -72,7 +72,7 @@ def test_a_clone_with_the_store_restores_the_runs_and_trains_nothing(origin, tmp
 
 def test_a_clone_without_the_store_rebuilds_the_reports_from_git_alone(origin, tmp_path):
     origin, reports = origin
-    clone = _clone(origin, tmp_path / "clone", reports)
+    clone = _clone(origin, tmp_path / "clone")
     assert _trained(_make("repro", clone)) == []
     assert {p: (clone / p).read_bytes() for p in reports} == reports
     assert not any((clone / "data/runs").glob("*.parquet"))

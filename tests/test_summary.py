@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import io
+
 import numpy as np
 import pandas as pd
 import pytest
@@ -65,8 +67,6 @@ def test_policies_only_refuses_a_foreign_file():
 
 
 def _bytes(obj: object) -> bytes:
-    import io
-
     buf = io.BytesIO()
     torch.save(obj, buf)
     return buf.getvalue()
@@ -83,5 +83,5 @@ def test_learning_curves_are_the_mean_of_the_seeds_rolling_curves():
     one = episodes[episodes.seed == 1].prey.astype(float).rolling(10).mean().dropna().to_numpy()
     assert np.allclose(per_seed[per_seed.seed == 1].prey.to_numpy(), one)
     assert per_seed.episode.min() == 9 and per_seed.attrs["window"] == 10
-    curve = learning_curves(episodes, window=10)
+    curve = learning_curves(per_seed)
     assert np.allclose(curve.prey_reward, per_seed.groupby("episode").prey.mean().to_numpy())

@@ -9,6 +9,7 @@ between the sorted per-seed log-counts.
 from __future__ import annotations
 
 import copy
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
@@ -73,10 +74,17 @@ def counts_from_summary(summary: pd.DataFrame, first_episodes: int | None = None
     return summary.groupby("seed")[["prey_above_zero", "prey_above_predator_sum", "episodes"]].sum()
 
 
+def mode_counts(counts: Sequence[int] | np.ndarray) -> tuple[int, int, int]:
+    """The runs in the low mode (< 100 episodes), between the modes, and in the high mode (> 1,000)."""
+    counts = np.asarray(counts)
+    low, high = int((counts < LOW_MODE_BELOW).sum()), int((counts > HIGH_MODE_ABOVE).sum())
+    return low, len(counts) - low - high, high
+
+
 def mode_shares(counts: np.ndarray) -> tuple[float, float]:
     """The share of runs in the low mode (< 100 episodes) and in the high mode (> 1,000)."""
-    counts = np.asarray(counts)
-    return float((counts < LOW_MODE_BELOW).mean()), float((counts > HIGH_MODE_ABOVE).mean())
+    low, _, high = mode_counts(counts)
+    return low / len(counts), high / len(counts)
 
 
 def log_count_distance(ours: np.ndarray, paper: np.ndarray) -> float:

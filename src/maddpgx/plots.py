@@ -44,10 +44,9 @@ def seed_curves(episodes: pd.DataFrame, window: int) -> pd.DataFrame:
     return rolled
 
 
-def learning_curves(episodes: pd.DataFrame, window: int) -> pd.DataFrame:
-    """Per episode: the seeds' rolling means (seed_curves), then their mean and standard deviation
-    across seeds."""
-    rolled = seed_curves(episodes, window)
+def learning_curves(rolled: pd.DataFrame) -> pd.DataFrame:
+    """Per episode: the mean and standard deviation across seeds of their rolling means
+    (``rolled``, from seed_curves)."""
     agg = rolled.groupby("episode")[["prey", "predator_sum"]].agg(["mean", "std"])
     out = pd.DataFrame(
         {

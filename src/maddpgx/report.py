@@ -23,7 +23,7 @@ def read_upstream(path: str | Path) -> str:
     return path.read_text()
 
 
-def _nested(markdown: str) -> str:
+def nested(markdown: str) -> str:
     """A page with its own title, one heading level down (it becomes a section here)."""
     return "\n".join(("#" + ln) if ln.startswith("#") else ln for ln in markdown.splitlines())
 
@@ -53,11 +53,11 @@ def build_report(
     ]
     for number in sorted(tables_md):
         lines += [tables_md[number], f"![Table {number}](figures/table{number}.png)", ""]
-    lines += [_nested(claims_md), ""]
+    lines += [nested(claims_md), ""]
     if outcomes_md:
         lines += [outcomes_md, ""]
     if crossplay_md:
-        lines += [_nested(crossplay_md), "", "![cross-play heatmap](crossplay.png)", ""]
+        lines += [nested(crossplay_md), "", "![cross-play heatmap](crossplay.png)", ""]
     lines += ["## Learning curves", ""]
     for name in params.configs:
         if f"curves_{name}.png" in figures:

@@ -13,9 +13,10 @@ from collections.abc import Mapping, Sequence
 
 import pandas as pd
 
-from maddpgx.calibration import HIGH_MODE_ABOVE, LOW_MODE_BELOW
+from maddpgx.calibration import HIGH_MODE_ABOVE, LOW_MODE_BELOW, mode_counts
 from maddpgx.config import Params
 from maddpgx.metrics import METRICS
+from maddpgx.report import nested
 
 COLLAPSED_BELOW = 0.1  # nats of mean action entropy (uniform over 5 actions: 1.61)
 FINAL_EPISODES = 500  # "final": a run's last 500 episodes
@@ -59,12 +60,6 @@ def paper_runs(paper: pd.DataFrame, config: str, metric: str) -> list[int]:
     return sorted(int(v) for v in first["value"])
 
 
-def _modes(values: Sequence[int]) -> tuple[int, int, int]:
-    low = sum(v < LOW_MODE_BELOW for v in values)
-    high = sum(v > HIGH_MODE_ABOVE for v in values)
-    return low, len(values) - low - high, high
-
-
 def mode_table(counts: pd.DataFrame, paper: pd.DataFrame, configs: Sequence[str]) -> pd.DataFrame:
     """Per configuration and metric: ours and the paper's runs in the low mode (< LOW_MODE_BELOW),
     between, and the high mode (> HIGH_MODE_ABOVE), with the sorted per-run counts."""
@@ -75,7 +70,7 @@ def mode_table(counts: pd.DataFrame, paper: pd.DataFrame, configs: Sequence[str]
             theirs = paper_runs(paper, config, metric)
             row: dict[str, object] = {"config": config, "metric": metric}
             for who, values in (("ours", ours), ("paper", theirs)):
-                low, mid, high = _modes(values)
+                low, mid, high = mode_counts(values)
                 row |= {f"{who}_runs": len(values), f"{who}_low": low, f"{who}_mid": mid, f"{who}_high": high,
                         f"{who}_counts": values}  # fmt: skip
             rows.append(row)
@@ -176,7 +171,7 @@ def render_markdown(
         lines += [tables_md[number].strip(), f"![Table {number}](figures/table{number}.png)", ""]
     lines += ["## The claims with intervals", ""]
     body = [ln for ln in claims_md.splitlines() if not ln.startswith("# ")]  # its title: ours is above
-    lines += ["#" + ln if ln.startswith("#") else ln for ln in body]
+    lines.append(nested("\n".join(body)))
     lines += ["", "## Learning curves", ""]
     lines += [f"![{name}](figures/curves_{name}.png)" for name in params.configs]
     lines.append("")

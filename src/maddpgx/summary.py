@@ -8,7 +8,7 @@ in git. The summary@ stage reduces them to what the reports need, and git keeps 
   for curves), the paper's two per-episode tests taken on the log's float64 rewards (so the counts
   are exactly the raw log's), touches, each team's mean action entropy -- 3 MB a configuration;
 * ``policies``: the final actors and approximators (what acts), without critics and target
-  networks -- 1.5-2.4 MB a configuration.
+  networks -- 0.7-2.4 MB a configuration.
 """
 
 from __future__ import annotations

@@ -9,6 +9,7 @@ env:
   reward: mpe2
   prey_boundary_penalty: true
   continuous_actions: false
+  action_input: mpe2
   backend: vector
 
 train:
@@ -29,6 +30,8 @@ train:
   logits_l2: 0.0
   explore: softmax_noise
   noise_std: 0.1
+  noise: gaussian
+  ou_theta: 0.15
   device: cpu
 
 # A "pred_X" configuration: the predators run MADDPGX with subtype X, the prey MADDPG;

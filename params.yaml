@@ -8,6 +8,9 @@ env:
   reward: mpe2
   prey_boundary_penalty: true
   continuous_actions: false
+  # mpe2: the env reads an action index (mpe2's own input). force: the agent's 5-vector, unclipped,
+  # is the force, as the original MPE takes it (reports/calibration.md, round 2).
+  action_input: mpe2
   backend: vector
 
 train:
@@ -30,6 +33,9 @@ train:
   logits_l2: 0.0
   grad_clip: null
   noise_std: 0.1
+  # Continuous actors' noise: gaussian, or ou (Ornstein-Uhlenbeck, theta ou_theta, sigma noise_std).
+  noise: gaussian
+  ou_theta: 0.15
   device: cpu
 
 # A "pred_X" configuration: the predators run MADDPGX with subtype X, the prey MADDPG;

@@ -30,7 +30,7 @@ def main() -> None:
     params = load_params(args.params)
     seeds = params.train.seeds
     env = make_batched_env(params.env, 1)
-    spec = EnvSpec(env.agents, env.teams, env.obs_dims, env.act_dim, params.env.continuous_actions)
+    spec = EnvSpec.of(env, params.env)
     models = {
         name: {"seeds": seeds, "agents": Learner(params.config(name), params.train, spec, seeds).state_dict()}
         for name in params.configs

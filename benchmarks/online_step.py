@@ -43,7 +43,7 @@ def main() -> None:
     configure_process()
     params = load_params()
     env = make_batched_env(params.env, args.seeds)
-    spec = EnvSpec(env.agents, env.teams, env.obs_dims, env.act_dim, params.env.continuous_actions)
+    spec = EnvSpec.of(env, params.env)
     gen = torch.Generator().manual_seed(0)
     obs = [torch.randn(args.seeds, d, generator=gen) for d in spec.obs_dims]
     actions = [F.one_hot(torch.randint(spec.act_dim, (args.seeds,), generator=gen), spec.act_dim).float()

@@ -50,7 +50,7 @@ def main() -> None:
         for n in args.seeds:
             tp = params.train.model_copy(update={"seeds": list(range(n))})
             env = make_batched_env(params.env, n)
-            spec = EnvSpec(env.agents, env.teams, env.obs_dims, env.act_dim, params.env.continuous_actions)
+            spec = EnvSpec.of(env, params.env)
             learner = Learner(params.config(config), tp, spec, tp.seeds)
             buffer = ReplayBuffer(n, 4096, spec.obs_dims, spec.act_dim, "cpu")
             g = torch.Generator().manual_seed(0)

@@ -6,6 +6,13 @@ agent j's action. It is trained with cross-entropy against the action j took
 (MSE for continuous actions). Its output, detached, is appended to i's actor input:
 for discrete actions the predicted action probabilities, for continuous the
 predicted action.
+
+Vector actions (``env.action_input: force``): with ``explore: gumbel_soft`` the action taken is a
+soft sample, a point of the simplex; the loss stays the cross-entropy against it, whose minimiser
+is the expected soft sample, so the prediction softmax(output) estimates the mean vector j sends
+(a soft label needs no other loss). A continuous tanh actor's action is in [-1, 1] plus unclipped
+noise; the prediction is then tanh(output), trained by MSE, whose minimiser is j's mean action
+(the noise averages out), where (tanh + 1) / 2 could not reach the negative half.
 """
 
 from __future__ import annotations
@@ -16,7 +23,7 @@ import torch
 import torch.nn.functional as F
 
 from maddpgx.config import ApproximatorParams
-from maddpgx.networks import StackedMLP, adam, log_softmax, softmax
+from maddpgx.networks import StackedMLP, adam, log_softmax, softmax, squash
 
 
 def tracked_agents(owner: int, teams: Sequence[str], track: str) -> list[int]:
@@ -48,11 +55,13 @@ class OpponentApproximator:
         continuous: bool,
         generators: Sequence[torch.Generator],
         device: str = "cpu",
+        signed: bool = False,
     ) -> None:
         self.owner = owner
         self.tracked = tracked
         self.params = params
         self.continuous = continuous
+        self.signed = signed  # continuous actions in [-1, 1] (tanh), not [0, 1]
         self.act_dim = act_dim
         self.num_seeds = len(generators)
         self.in_dims = [obs_dims[owner] if params.input == "own" else obs_dims[j] for j in tracked]
@@ -75,12 +84,12 @@ class OpponentApproximator:
         return torch.cat([F.pad(obs[j], (0, width - obs[j].shape[-1])) for j in self.tracked])
 
     def raw(self, obs: Sequence[torch.Tensor]) -> torch.Tensor:
-        """``[K, S, B, act_dim]``: logits (discrete) or the predicted action in [0, 1] (continuous)."""
+        """``[K, S, B, act_dim]``: logits (discrete) or the predicted action (continuous)."""
         return self._shaped(self.net(self._input(obs), rows=self.rows))
 
     def _shaped(self, out: torch.Tensor) -> torch.Tensor:
         out = out.view(len(self.tracked), self.num_seeds, *out.shape[1:])
-        return (torch.tanh(out) + 1.0) * 0.5 if self.continuous else out
+        return squash(out, self.signed) if self.continuous else out
 
     @torch.no_grad()
     def predict(self, obs: Sequence[torch.Tensor]) -> torch.Tensor:
@@ -91,7 +100,7 @@ class OpponentApproximator:
         """``[G * K * S, B, act_dim]`` outputs of G such approximators -> their m_i ``[G * S, B, K * act_dim]``."""
         k, s = len(self.tracked), self.num_seeds
         out = out.view(members, k, s, *out.shape[1:])
-        out = (torch.tanh(out) + 1.0) * 0.5 if self.continuous else softmax(out)
+        out = squash(out, self.signed) if self.continuous else softmax(out)
         return out.permute(0, 2, 3, 1, 4).reshape(members * s, out.shape[3], k * self.act_dim)
 
     def _taken(self, actions: Sequence[torch.Tensor]) -> torch.Tensor:
@@ -142,7 +151,9 @@ class OpponentApproximator:
 
 
 @torch.no_grad()
-def predict_stacked(net: StackedMLP, approximators: Sequence[OpponentApproximator], obs: Sequence[torch.Tensor]):
+def predict_stacked(
+    net: StackedMLP, approximators: Sequence[OpponentApproximator], obs: Sequence[torch.Tensor]
+) -> torch.Tensor:
     """Each approximator's ``predict(obs)``, one after another ``[G * S, B, K * act_dim]``, from ``net``: their
     networks stacked in that order (a SharedApproximators' own, or a copy). One forward for a team when acting."""
     out = net(_stacked_input(approximators, obs))
@@ -173,12 +184,13 @@ class SharedApproximators:
 
     def __init__(self, members: Sequence[OpponentApproximator]) -> None:
         first = members[0]
-        if any(m.in_dims != first.in_dims or m.continuous != first.continuous for m in members):
+        if any((m.in_dims, m.continuous, m.signed) != (first.in_dims, first.continuous, first.signed) for m in members):
             raise ValueError("shared approximators need the same tracked-agent shapes")
         assert first.optimizer is not None
         lr = first.optimizer.param_groups[0]["lr"]
         self.members = list(members)
         self.continuous = first.continuous
+        self.signed = first.signed
         self.net = StackedMLP.concat([m.net for m in members], max(first.in_dims))
         params = list(self.net.parameters())
         self.flat = torch.cat([p.detach().flatten() for p in params])
@@ -206,7 +218,12 @@ class SharedApproximators:
             h1 = torch.baddbmm(b1, x, w1).relu_()
             h2 = torch.baddbmm(b2, h1, w2).relu_()
             z = torch.baddbmm(b3, h2, w3)
-            if self.continuous:  # MSE on (tanh(z) + 1) / 2, mean over batch and action
+            if self.continuous and self.signed:  # MSE on tanh(z), mean over batch and action
+                t = torch.tanh(z)
+                diff = t - taken
+                loss = diff.pow(2).mean(dim=(1, 2))
+                dz = diff * (2.0 / (batch * z.shape[-1])) * (1.0 - t * t)
+            elif self.continuous:  # MSE on (tanh(z) + 1) / 2, mean over batch and action
                 t = torch.tanh(z)
                 diff = (t + 1.0) * 0.5 - taken
                 loss = diff.pow(2).mean(dim=(1, 2))

@@ -47,9 +47,21 @@ class EnvParams(_Strict):
     # mpe2's penalty for a prey near or past the arena's edge (|x| > 0.9); eq. 15 does not write it.
     prey_boundary_penalty: bool = True
     continuous_actions: bool = False
+    # How the env reads an agent's action. mpe2: as mpe2 1.1.1 does, an action index (discrete)
+    # or a 5-vector clipped to its Box(0, 1) (continuous_actions). force: as the original MPE
+    # (openai/multiagent-particle-envs, environment.py) does by default for simple_tag: the
+    # agent's 5-vector a, unclipped, is the force u = (a[1] - a[2], a[3] - a[4]) * accel. Discrete
+    # actors then send a vector (a one-hot, or the soft sample of train.explore: gumbel_soft);
+    # continuous actors a tanh output in [-1, 1] plus noise.
+    action_input: Literal["mpe2", "force"] = "mpe2"
     # mpe2: step B mpe2 envs in a loop (the reference); vector: the same worlds as numpy arrays,
     # bit-identical and much faster. The PettingZoo env from make_env is always mpe2's.
     backend: Literal["mpe2", "vector"] = "mpe2"
+
+    @property
+    def vector_actions(self) -> bool:
+        """Whether the env receives each agent's 5-vector rather than an action index."""
+        return self.continuous_actions or self.action_input == "force"
 
 
 class TrainParams(_Strict):
@@ -79,12 +91,22 @@ class TrainParams(_Strict):
     # Original MADDPG's actor regulariser: 1e-3 * mean(logits^2). Without it policies
     # collapse to one action at lr 0.01.
     logits_l2: Annotated[float, Field(ge=0.0)] = 1e-3
-    # How discrete agents explore. gumbel: sample the Gumbel-softmax of the actor's logits
-    # (original MADDPG). softmax_noise: take the argmax of softmax(logits) + N(0, noise_std),
-    # as many public ports do. Either way the buffer stores the one-hot of the action taken.
-    explore: Literal["gumbel", "softmax_noise"] = "gumbel"
-    # Std of the Gaussian exploration noise: continuous actions, and explore: softmax_noise.
+    # How discrete agents explore. gumbel: the argmax of the Gumbel-perturbed logits (a sample of
+    # the policy). softmax_noise: the argmax of softmax(logits) + N(0, noise_std), as many public
+    # ports do. Either way the buffer stores the one-hot of the action taken, the actor loss uses
+    # the straight-through Gumbel-softmax and target actions are one-hot argmaxes.
+    # gumbel_soft: original MADDPG's pathway: the soft sample softmax(logits + Gumbel) is the
+    # action -- sent to the env as a vector (needs env.action_input: force), stored in the buffer,
+    # differentiated in the actor loss (no straight-through) and drawn from the target actors.
+    explore: Literal["gumbel", "softmax_noise", "gumbel_soft"] = "gumbel"
+    # Std of the exploration noise: continuous actions' (Gaussian, or the OU process's sigma), and
+    # explore: softmax_noise.
     noise_std: Annotated[float, Field(ge=0.0)] = 0.1
+    # Continuous actors' exploration noise (Algorithm 1's "random process N"). gaussian: N(0,
+    # noise_std) at every step. ou: DDPG's Ornstein-Uhlenbeck process, per seed, agent and action
+    # component, x <- x - ou_theta * x + noise_std * N(0, 1), started at 0 every episode.
+    noise: Literal["gaussian", "ou"] = "gaussian"
+    ou_theta: Annotated[float, Field(gt=0.0, le=1.0)] = 0.15
     device: Literal["cpu", "cuda"] = "cpu"
     # Save a resumable checkpoint every this many episodes (0: never). Does not change results,
     # so dvc.yaml leaves it out of the train stage's params.
@@ -187,6 +209,19 @@ class Params(_Strict):
                         raise ValueError(
                             f"report.tables[{k}] (table {table.number}) names {name!r}, which is not a key of configs"
                         )
+        return self
+
+    @model_validator(mode="after")
+    def _action_pathway_is_consistent(self) -> Params:
+        env, train = self.env, self.train
+        if train.explore == "gumbel_soft" and env.action_input != "force":
+            raise ValueError(
+                "train.explore gumbel_soft sends the soft sample as a vector: it needs env.action_input: force"
+            )
+        if train.explore == "gumbel_soft" and env.continuous_actions:
+            raise ValueError("train.explore gumbel_soft is for discrete actors: set env.continuous_actions: false")
+        if train.noise == "ou" and not env.continuous_actions:
+            raise ValueError("train.noise ou is continuous actors' noise: it needs env.continuous_actions: true")
         return self
 
     def require_crossplay(self) -> CrossplayParams:

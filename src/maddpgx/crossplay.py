@@ -74,7 +74,7 @@ def play(params: Params, models: Mapping[str, dict], episodes: int, seed: int) -
             obs = env.reset()
         episode_reward = np.zeros((env.batch, len(env.agents)))
         for _ in range(params.env.max_cycles):
-            actions = _actions(obs, learners, names, s, pred_idx, prey_idx, env.act_dim, params.env.continuous_actions)
+            actions = _actions(obs, learners, names, s, pred_idx, prey_idx, env.act_dim, params.env.vector_actions)
             obs, rewards, step_touches = env.step(actions)
             episode_reward += rewards
             touches += step_touches
@@ -104,7 +104,7 @@ def _actions(
     pred_idx: list[int],
     prey_idx: list[int],
     act_dim: int,
-    continuous: bool,
+    vectors: bool,
 ) -> np.ndarray:
     """Every agent's greedy action in every world, each team from its own configuration's networks."""
     c = len(names)
@@ -121,7 +121,7 @@ def _actions(
         for k in prey_idx:
             out[:, :, q, :, k] = learners[name].agents[k].greedy(view).view(s, c, s, -1).permute(1, 2, 0, 3).numpy()
     actions = out.reshape(c * s * c * s, len(obs), act_dim)
-    return actions if continuous else actions.argmax(-1)
+    return actions if vectors else actions.argmax(-1)
 
 
 def ranking(results: pd.DataFrame, side: str, metric: str, resamples: int, rng_seed: int) -> pd.DataFrame:

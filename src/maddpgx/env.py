@@ -17,12 +17,14 @@ from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
+from gymnasium import spaces
 from gymnasium.utils import EzPickle
 from mpe2._mpe_utils.simple_env import SimpleEnv
 from mpe2._mpe_utils.simple_env import make_env as _wrap_aec
 from mpe2.simple_tag.simple_tag import Scenario
 from pettingzoo import ParallelEnv
 from pettingzoo.utils.conversions import aec_to_parallel
+from pettingzoo.utils.wrappers import OrderEnforcingWrapper
 
 from maddpgx.config import EnvParams
 from maddpgx.rng import derive_seed
@@ -104,6 +106,7 @@ class TagRawEnv(SimpleEnv, EzPickle):
         reward: str = "mpe2",
         prey_boundary_penalty: bool = True,
         continuous_actions: bool = False,
+        action_input: str = "mpe2",
         render_mode: str | None = None,
     ) -> None:
         EzPickle.__init__(
@@ -116,25 +119,46 @@ class TagRawEnv(SimpleEnv, EzPickle):
             reward,
             prey_boundary_penalty,
             continuous_actions,
+            action_input,
             render_mode,
         )
         scenario = TagScenario(shaped_reward, reward, prey_boundary_penalty)
         world = scenario.make_world(num_prey, num_predators, num_obstacles)
+        self.force_input = action_input == "force"
         SimpleEnv.__init__(
             self,
             scenario=scenario,
             world=world,
             render_mode=render_mode,
             max_cycles=max_cycles,
-            continuous_actions=continuous_actions,
+            # The force input reads a 5-vector, which only mpe2's continuous branch passes through.
+            continuous_actions=continuous_actions or self.force_input,
         )
+        if self.force_input:  # any real 5-vector: the original MPE neither bounds nor clips it
+            for agent in self.action_spaces:
+                self.action_spaces[agent] = spaces.Box(low=-np.inf, high=np.inf, shape=(5,), dtype=np.float32)
         self.metadata["name"] = "maddpgx_simple_tag"
+
+    def _set_action(self, action: Any, agent: Any, action_space: Any, time: Any = None) -> None:
+        if not self.force_input:
+            return super()._set_action(action, agent, action_space, time)
+        # The original MPE's _set_action for a discrete action space with vector input (its default):
+        # u = (a[1] - a[2], a[3] - a[4]) * accel, unclipped; simple_tag's agents are silent.
+        agent.action.u = np.zeros(self.world.dim_p)
+        agent.action.c = np.zeros(self.world.dim_c)
+        agent.action.u[0] += action[0][1] - action[0][2]
+        agent.action.u[1] += action[0][3] - action[0][4]
+        agent.action.u *= agent.accel
 
 
 def make_env(render_mode: str | None = None, **env_params: Any) -> ParallelEnv:
     """A PettingZoo ParallelEnv from exactly the keys of params.yaml's ``env:`` section."""
     params = EnvParams.model_validate(env_params)
-    aec = _wrap_aec(TagRawEnv)(render_mode=render_mode, **params.model_dump(exclude={"backend"}))
+    kwargs = params.model_dump(exclude={"backend"})
+    if params.action_input == "force":  # mpe2's wrappers would clip the vector to Box(0, 1)
+        aec = OrderEnforcingWrapper(TagRawEnv(render_mode=render_mode, **kwargs))
+    else:
+        aec = _wrap_aec(TagRawEnv)(render_mode=render_mode, **kwargs)
     return aec_to_parallel(aec)
 
 
@@ -153,8 +177,9 @@ class BatchedTagEnv:
 
     ``reset`` returns observations per agent as float32 arrays ``[B, obs_dim]``;
     ``step`` takes actions ``[B, N]`` (discrete indices) or ``[B, N, 5]`` (continuous
-    in [0, 1]) in the fixed agent order, and returns observations, rewards ``[B, N]``
-    (float64) and touches ``[B]`` (int64, predator-prey contacts after the step).
+    in [0, 1], or any vector with ``action_input: force``) in the fixed agent order, and
+    returns observations, rewards ``[B, N]`` (float64) and touches ``[B]`` (int64,
+    predator-prey contacts after the step).
     """
 
     def __init__(self, params: EnvParams, batch: int) -> None:
@@ -165,7 +190,7 @@ class BatchedTagEnv:
         self.teams: list[str] = [team_of(a) for a in self.agents]
         self.obs_dims: list[int] = [first.observation_space(a).shape[0] for a in self.agents]
         space = first.action_space(self.agents[0])
-        self.act_dim: int = int(space.shape[0]) if params.continuous_actions else int(space.n)
+        self.act_dim: int = int(space.shape[0]) if params.vector_actions else int(space.n)
         self.batch = batch
 
     def reset(self, seeds: Sequence[int] | None = None) -> list[np.ndarray]:

@@ -9,6 +9,12 @@ Choices the paper leaves open (also in the README):
 * discrete actions use straight-through Gumbel-softmax (tau = 1) in the actor loss, and
   explore by sampling it (``train.explore: gumbel``) or by the argmax of the softmax plus
   Gaussian noise (``softmax_noise``); target actions are the one-hot argmax of the target actors;
+  or, with ``gumbel_soft`` (original MADDPG's pathway, on an env that takes the vector), the soft
+  sample softmax(logits + Gumbel) is the action everywhere: acting, the buffer, the actor loss
+  (no straight-through) and the target actors' actions;
+* continuous actions are (tanh + 1) / 2 for mpe2's Box(0, 1), clipped after the noise; with
+  ``env.action_input: force``, section 3's tanh, and a = mu(o, m) + N_t unclipped (Algorithm 1),
+  N Gaussian or Ornstein-Uhlenbeck (``train.noise``);
 * there is no done-masking: the 25-step limit is a truncation;
 * all target networks are updated after every agent's update, as in Algorithm 1;
 * target actors of MADDPGX agents read approximations of o' from the current
@@ -27,7 +33,7 @@ import torch
 import torch.nn.functional as F
 
 from maddpgx.approximator import OpponentApproximator, SharedApproximators, predict_stacked, tracked_agents
-from maddpgx.config import RunConfig, SideParams, TrainParams
+from maddpgx.config import EnvParams, RunConfig, SideParams, TrainParams
 from maddpgx.networks import (
     StackedMLP,
     adam,
@@ -36,6 +42,7 @@ from maddpgx.networks import (
     one_hot_argmax,
     soft_update,
     softmax,
+    squash,
 )
 from maddpgx.replay import Batch, ReplayBuffer
 from maddpgx.rng import CounterRNG
@@ -45,7 +52,7 @@ from maddpgx.rng import CounterRNG
 class Acting:
     """One env step's exploring actions, for every seed and agent."""
 
-    actions: np.ndarray  # [S, N, act_dim] float32: one-hot, or in [0, 1]; what the buffer stores
+    actions: np.ndarray  # [S, N, act_dim] float32 (one-hot, soft sample, continuous): what the buffer stores
     env_actions: np.ndarray  # what the env receives: [S, N] indices, or the actions themselves
     entropy: np.ndarray  # [S, N] policy entropy in nats (NaN for continuous actions)
 
@@ -66,6 +73,19 @@ class EnvSpec:
     obs_dims: list[int]
     act_dim: int
     continuous: bool
+    force: bool = False  # env.action_input: force (the env takes the 5-vector as the force)
+
+    @classmethod
+    def of(cls, env: object, params: EnvParams) -> EnvSpec:
+        """The spec of a batched env (``maddpgx.backends``) built from ``params``."""
+        return cls(
+            env.agents,  # type: ignore[attr-defined]
+            env.teams,  # type: ignore[attr-defined]
+            env.obs_dims,  # type: ignore[attr-defined]
+            env.act_dim,  # type: ignore[attr-defined]
+            params.continuous_actions,
+            params.action_input == "force",
+        )
 
 
 class Agent:
@@ -79,6 +99,8 @@ class Agent:
         self.side = side
         self.spec = spec
         self.continuous = spec.continuous
+        self.signed = spec.continuous and spec.force  # tanh actions in [-1, 1]
+        self.soft = not spec.continuous and train.explore == "gumbel_soft"
         n = len(spec.agents)
         dev = train.device
 
@@ -86,6 +108,7 @@ class Agent:
             return init_generators(run_seeds, index * 16 + net_id)
 
         self.policy_noise_rng = CounterRNG(run_seeds, "policy_noise", index, device=dev)
+        self.target_noise_rng = CounterRNG(run_seeds, "target_noise", index, device=dev)
         self.random_rng = CounterRNG(run_seeds, "random_agent", index, device=dev)
         self.replay_rng = CounterRNG(run_seeds, "replay", index, device=dev)
         self.actor_dropout_rng = CounterRNG(run_seeds, "dropout", index, 0, device=dev)
@@ -108,6 +131,7 @@ class Agent:
                 spec.continuous,
                 gens(2),
                 dev,
+                signed=self.signed,
             )
         m_dim = self.approximator.out_dim if self.approximator else 0
         p_actor = side.dropout_p if side.dropout in ("actor", "both") else 0.0
@@ -130,7 +154,8 @@ class Agent:
     def random_action(self, shape: Sequence[int]) -> torch.Tensor:
         """Uniform random actions ``[S, *shape, act_dim]``; ``shape`` excludes the seed dimension."""
         if self.continuous:
-            return self.random_rng.uniform(*shape, self.spec.act_dim)
+            uniform = self.random_rng.uniform(*shape, self.spec.act_dim)
+            return uniform * 2.0 - 1.0 if self.signed else uniform
         index = self.random_rng.integers(self.spec.act_dim, *shape)
         return F.one_hot(index, self.spec.act_dim).float()
 
@@ -141,7 +166,7 @@ class Agent:
             return self.random_action(obs[0].shape[1:2])
         out = actor(self.actor_input(obs))
         if self.continuous:
-            return (torch.tanh(out) + 1.0) * 0.5
+            return squash(out, self.signed)
         return one_hot_argmax(out)
 
     def greedy(self, obs: Sequence[torch.Tensor]) -> torch.Tensor:
@@ -149,7 +174,11 @@ class Agent:
         return self._deterministic(getattr(self, "actor", None), obs)
 
     def target_action(self, next_obs: Sequence[torch.Tensor]) -> torch.Tensor:
-        """mu'_i(o'_i, m'_i), the target actor's action."""
+        """mu'_i(o'_i, m'_i), the target actor's action (with gumbel_soft, its soft sample)."""
+        if self.soft and self.learns:
+            with torch.no_grad():
+                out = self.target_actor(self.actor_input(next_obs))
+                return softmax(out + self.target_noise_rng.gumbel(*out.shape[1:]))
         return self._deterministic(getattr(self, "target_actor", None), next_obs)
 
     def load_state_dict(self, state: dict[str, object]) -> None:
@@ -165,9 +194,11 @@ class Agent:
         rng = self.actor_dropout_rng if self.actor.dropout_p > 0 else None
         out = self.actor(self.actor_input(obs), rng)
         if self.continuous:
-            return (torch.tanh(out) + 1.0) * 0.5, out
+            return squash(out, self.signed), out
         noisy = out + self.policy_noise_rng.gumbel(*out.shape[1:])
         soft = softmax(noisy)
+        if self.soft:  # the soft sample is the action the env and the critic see
+            return soft, out
         hard = one_hot_argmax(noisy)  # the argmax of soft, on a contiguous tensor (5x cheaper)
         return hard + soft - soft.detach(), out  # straight-through
 
@@ -195,6 +226,7 @@ class Agent:
     def _rngs(self) -> dict[str, CounterRNG]:
         return {
             "policy_noise": self.policy_noise_rng,
+            "target_noise": self.target_noise_rng,
             "random": self.random_rng,
             "replay": self.replay_rng,
             "actor_dropout": self.actor_dropout_rng,
@@ -213,7 +245,8 @@ class Agent:
     def load_training_state(self, state: dict[str, object]) -> None:
         self.load_state_dict(state)
         for name, rng in self._rngs().items():
-            rng.counter = int(state["rng_counters"][name])  # type: ignore[index]
+            # .get: a checkpoint from before target_noise existed never drew from it
+            rng.counter = int(state["rng_counters"].get(name, 0))  # type: ignore[attr-defined]
         if self.learns:
             self.actor_opt.load_state_dict(state["actor_opt"])  # type: ignore[arg-type]
             self.critic_opt.load_state_dict(state["critic_opt"])  # type: ignore[arg-type]
@@ -239,6 +272,8 @@ class Learner:
         self._one_hot = np.eye(spec.act_dim, dtype=np.float32)
         self._obs_total = sum(spec.obs_dims)
         self._acting: list[ActingTeam] | None = None  # see _acting_teams
+        # train.noise: ou's state x per [seed, agent, action], restarted by start_episode.
+        self._ou_state = np.zeros((len(run_seeds), n, spec.act_dim), dtype=np.float32)
 
     @torch.no_grad()
     def act(self, obs: Sequence[torch.Tensor]) -> Acting:
@@ -263,19 +298,42 @@ class Learner:
             out_t[:, [m.index for m in team.members]] = y.view(len(team.members), s, -1).transpose(0, 1)
         out = out_t.cpu().numpy()  # [S, N, act_dim]
         if self.spec.continuous:
-            noise = self.explore_rng.normal_np(self.spec.act_dim) * np.float32(self.train.noise_std)
-            action = np.clip((np.tanh(out) + np.float32(1.0)) * np.float32(0.5) + noise, 0.0, 1.0)
-            action = np.where(self._learns[:, None], action, self.explore_rng.uniform_np(self.spec.act_dim))
+            action = self._continuous_action(out)
             return Acting(action, action, np.full(action.shape[:2], np.nan))
         log_p = out - out.max(-1, keepdims=True)
         log_p -= np.log(np.exp(log_p).sum(-1, keepdims=True))
         p = np.exp(log_p)
         entropy = -(p * log_p).sum(-1)
+        if self.train.explore == "gumbel_soft":  # the soft sample itself is the action (a vector)
+            noisy = out + self.explore_rng.gumbel_np(self.spec.act_dim)
+            soft = np.exp(noisy - noisy.max(-1, keepdims=True))
+            soft /= soft.sum(-1, keepdims=True)
+            return Acting(soft, soft, entropy)
         if self.train.explore == "gumbel":
             index = (out + self.explore_rng.gumbel_np(self.spec.act_dim)).argmax(-1)  # [S, N]
         else:  # softmax_noise; a random agent's uniform p plus noise still gives a uniform argmax
             index = (p + self.explore_rng.normal_np(self.spec.act_dim) * np.float32(self.train.noise_std)).argmax(-1)
-        return Acting(self._one_hot[index], index, entropy)
+        one_hot = self._one_hot[index]
+        return Acting(one_hot, one_hot if self.spec.force else index, entropy)
+
+    def _continuous_action(self, out: np.ndarray) -> np.ndarray:
+        """a = mu(o, m) + N_t for every seed and agent; random agents draw uniformly in the action range."""
+        tp = self.train
+        noise = self.explore_rng.normal_np(self.spec.act_dim) * np.float32(tp.noise_std)
+        if tp.noise == "ou":  # x <- x - theta * x + sigma * eps, per seed, agent and component
+            self._ou_state = self._ou_state * np.float32(1.0 - tp.ou_theta) + noise
+            noise = self._ou_state
+        if not self.spec.force:  # mpe2's Box(0, 1): (tanh + 1) / 2 plus the noise, clipped
+            action = np.clip((np.tanh(out) + np.float32(1.0)) * np.float32(0.5) + noise, 0.0, 1.0)
+            return np.where(self._learns[:, None], action, self.explore_rng.uniform_np(self.spec.act_dim))
+        # The force input: section 3's tanh plus Algorithm 1's random process, unclipped.
+        action = (np.tanh(out) + noise).astype(np.float32)
+        uniform = self.explore_rng.uniform_np(self.spec.act_dim) * np.float32(2.0) - np.float32(1.0)
+        return np.where(self._learns[:, None], action, uniform)
+
+    def start_episode(self) -> None:
+        """Restart the exploration process (the OU noise starts at 0 in every episode)."""
+        self._ou_state = np.zeros_like(self._ou_state)
 
     def _acting_teams(self) -> list[ActingTeam]:
         """The learning agents' actors (and approximators) stacked by shape (a team's, in practice).

@@ -161,6 +161,12 @@ def log_softmax(x: torch.Tensor) -> torch.Tensor:
     return torch.log_softmax(x.mT.contiguous(), dim=-2).mT
 
 
+def squash(x: torch.Tensor, signed: bool) -> torch.Tensor:
+    """A continuous actor's (or approximator's) output as an action: (tanh + 1) / 2 in mpe2's
+    [0, 1]; tanh in [-1, 1] (section 3's actor) when the env takes the vector as the force."""
+    return torch.tanh(x) if signed else (torch.tanh(x) + 1.0) * 0.5
+
+
 def one_hot_argmax(x: torch.Tensor) -> torch.Tensor:
     """The one-hot of the argmax over the last dimension, as float (cheaper than ``F.one_hot``)."""
     return torch.zeros_like(x).scatter_(-1, x.argmax(-1, keepdim=True), 1.0)

@@ -27,6 +27,7 @@ STREAMS = {
     "replay": 5,
     "random_agent": 6,
     "policy_noise": 7,
+    "target_noise": 8,
 }
 
 

@@ -30,7 +30,7 @@ def load_learner(params: Params, config: str, models: dict[str, object], env: Ba
     """The final policies of ``models`` (a train@ models file or a summary@ policies file), for the
     worlds of ``env``."""
     seeds = list(models["seeds"])  # type: ignore[call-overload]
-    spec = EnvSpec(env.agents, env.teams, env.obs_dims, env.act_dim, params.env.continuous_actions)
+    spec = EnvSpec.of(env, params.env)
     learner = Learner(params.config(config), params.train, spec, seeds)
     saved: dict[str, dict[str, object]] = models["agents"]  # type: ignore[assignment]
     # A policies file (maddpgx.summary) keeps only the nets that act; the fresh learner's own
@@ -40,11 +40,12 @@ def load_learner(params: Params, config: str, models: dict[str, object], env: Ba
 
 
 @torch.no_grad()
-def greedy_actions(learner: Learner, obs: list[np.ndarray], continuous: bool) -> np.ndarray:
-    """Every agent's greedy action for the env: ``[S, N]`` indices, or ``[S, N, act_dim]``."""
+def greedy_actions(learner: Learner, obs: list[np.ndarray], vectors: bool) -> np.ndarray:
+    """Every agent's greedy action for the env: ``[S, N]`` indices, or ``[S, N, act_dim]`` vectors
+    (continuous actions, or a one-hot for an env that takes the vector: ``EnvParams.vector_actions``)."""
     tensors = [torch.from_numpy(o).unsqueeze(1) for o in obs]
     actions = torch.stack([a.greedy(tensors).squeeze(1) for a in learner.agents], dim=1)
-    return actions.numpy() if continuous else actions.argmax(-1).numpy()
+    return actions.numpy() if vectors else actions.argmax(-1).numpy()
 
 
 @torch.no_grad()
@@ -58,7 +59,7 @@ def play_episode(params: Params, config: str, models: dict[str, object], seed_in
     positions = [env.positions()[0][seed_index]]
     touches = 0
     for _ in range(params.env.max_cycles):
-        obs, _, step_touches = env.step(greedy_actions(learner, obs, params.env.continuous_actions))
+        obs, _, step_touches = env.step(greedy_actions(learner, obs, params.env.vector_actions))
         touches += int(step_touches[seed_index])
         positions.append(env.positions()[0][seed_index])
     agent_sizes, obstacle_size = env.sizes()
@@ -93,7 +94,7 @@ def greedy_stats(
         if episode:
             obs = env.reset()
         for _ in range(params.env.max_cycles):
-            obs, rewards, step_touches = env.step(greedy_actions(learner, obs, params.env.continuous_actions))
+            obs, rewards, step_touches = env.step(greedy_actions(learner, obs, params.env.vector_actions))
             reward += rewards[:, prey].sum(1)
             touches += step_touches
             outside += (np.abs(env.positions()[0][:, prey]).max(-1) > 1.0).any(-1)

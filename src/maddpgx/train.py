@@ -79,7 +79,7 @@ def train_config(
     if dev == "cuda" and not torch.cuda.is_available():
         raise ParamsError("params.yaml: train.device is cuda, but torch finds no CUDA device on this machine")
     env = make_batched_env(ep, len(seeds))
-    spec = EnvSpec(env.agents, env.teams, env.obs_dims, env.act_dim, ep.continuous_actions)
+    spec = EnvSpec.of(env, ep)
     learner = Learner(config, tp, spec, seeds)
     capacity = min(tp.buffer_size, tp.episodes * ep.max_cycles)
     buffer = ReplayBuffer(len(seeds), capacity, spec.obs_dims, spec.act_dim, dev)
@@ -131,6 +131,7 @@ def train_config(
     for episode in bar:
         obs_np = np.concatenate(env.reset(env_seeds(seeds)) if episode == 0 else env.reset(), axis=1)
         ep_entropy = np.zeros((len(seeds), n_agents))
+        learner.start_episode()
         for _ in range(ep.max_cycles):
             # One packed row per seed, (o, a, r, o'), is built in numpy and moved to the device once.
             acting = learner.act(torch.from_numpy(obs_np).to(dev).split(spec.obs_dims, dim=-1))

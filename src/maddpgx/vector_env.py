@@ -5,7 +5,8 @@ resets equal mpe2's to the last bit. What that takes, in mpe2's order:
 
 * reset: one numpy Generator per world, seeded as gymnasium seeds mpe2's; agents'
   positions ``uniform(-1, 1)`` then obstacles' ``uniform(-0.9, 0.9)``, in world order;
-* step: action force ``u * accel`` (+ 0.0, mpe2's zero noise), then a softplus contact
+* step: action force ``u * accel`` (+ 0.0, mpe2's zero noise; ``action_input: force`` takes u
+  from the unclipped 5-vector as the original MPE does), then a softplus contact
   force for *every* entity pair a < b, overlapping or not, summed into each body in
   mpe2's pair-loop order (another order changes the last bits); then integration:
   position with the *old* velocity, ``v *= 0.75``, ``v += f * dt``, rescale to max speed;
@@ -110,7 +111,12 @@ class VectorTagEnv:
     # -- mpe2's World.step ------------------------------------------------------------------
     def _action_force(self, actions: np.ndarray) -> np.ndarray:
         u = np.zeros((self.batch, self.n_agents, 2))
-        if self.params.continuous_actions:
+        if self.params.action_input == "force":
+            # The original MPE: the 5-vector, unclipped, u = (a[1] - a[2], a[3] - a[4]), in float32.
+            a = actions.astype(np.float32)
+            u[..., 0] += a[..., 1] - a[..., 2]
+            u[..., 1] += a[..., 3] - a[..., 4]
+        elif self.params.continuous_actions:
             # mpe2 clips to the float32 Box(0, 1) and subtracts in float32.
             a = np.clip(actions.astype(np.float32), np.float32(0.0), np.float32(1.0))
             u[..., 0] += a[..., 2] - a[..., 1]

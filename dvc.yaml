@@ -41,6 +41,8 @@ stages:
         - train.logits_l2
         - train.explore
         - train.noise_std
+        - train.noise
+        - train.ou_theta
         - train.device
         - env
       outs:
@@ -79,6 +81,7 @@ stages:
       - src/maddpgx/cli.py
       - src/maddpgx/config.py
       - src/maddpgx/errors.py
+      - src/maddpgx/logs.py
       - src/maddpgx/metrics.py
       - src/maddpgx/summary.py
       - data/summary/episodes
@@ -149,6 +152,7 @@ stages:
       - src/maddpgx/env.py
       - src/maddpgx/errors.py
       - src/maddpgx/learner.py
+      - src/maddpgx/logs.py
       - src/maddpgx/metrics.py
       - src/maddpgx/networks.py
       - src/maddpgx/plots.py
@@ -191,6 +195,7 @@ stages:
       - src/maddpgx/env.py
       - src/maddpgx/errors.py
       - src/maddpgx/learner.py
+      - src/maddpgx/logs.py
       - src/maddpgx/metrics.py
       - src/maddpgx/networks.py
       - src/maddpgx/plots.py
@@ -250,6 +255,7 @@ stages:
       - src/maddpgx/cli.py
       - src/maddpgx/config.py
       - src/maddpgx/errors.py
+      - src/maddpgx/logs.py
       - src/maddpgx/metrics.py
       - src/maddpgx/report.py
       - src/maddpgx/reproduction.py

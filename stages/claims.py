@@ -5,13 +5,12 @@ Writes reports/claims.md and reports/claims.json.
 
 from __future__ import annotations
 
-import argparse
 import json
 import sys
 
 from maddpgx.atomic import write_text
 from maddpgx.claims import render_markdown, score_all
-from maddpgx.cli import guarded
+from maddpgx.cli import guarded, stage_args
 from maddpgx.config import load_params
 from maddpgx.metrics import read_counts
 from maddpgx.tables import our_table, paper_table, read_paper_tables
@@ -19,11 +18,7 @@ from maddpgx.tables import our_table, paper_table, read_paper_tables
 
 @guarded
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--params", default="params.yaml")
-    parser.add_argument("--counts", default="reports/counts.csv")
-    parser.add_argument("--out-dir", default="reports")
-    args = parser.parse_args()
+    args = stage_args(__doc__, counts="reports/counts.csv", out_dir="reports")
 
     params = load_params(args.params)
     report = params.require_report()

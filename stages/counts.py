@@ -7,12 +7,11 @@ reports/metrics.json (for dvc metrics), reports/counts.csv (tidy) and reports/ou
 
 from __future__ import annotations
 
-import argparse
 import json
 import sys
 
 from maddpgx.atomic import write_text
-from maddpgx.cli import guarded
+from maddpgx.cli import guarded, stage_args
 from maddpgx.config import load_params
 from maddpgx.metrics import metrics_json, outcome_markdown, outcome_shares, tidy_counts
 from maddpgx.summary import read_episodes
@@ -20,11 +19,7 @@ from maddpgx.summary import read_episodes
 
 @guarded
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--params", default="params.yaml")
-    parser.add_argument("--episodes-dir", default="data/summary/episodes")
-    parser.add_argument("--out-dir", default="reports")
-    args = parser.parse_args()
+    args = stage_args(__doc__, episodes_dir="data/summary/episodes", out_dir="reports")
 
     params = load_params(args.params)
     # Every summary is read and checked before anything is written.

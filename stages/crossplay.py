@@ -7,25 +7,20 @@ rankings with bootstrap intervals) and reports/crossplay.png (the heatmap).
 
 from __future__ import annotations
 
-import argparse
 import sys
 
 import torch
 
 from maddpgx import crossplay, plots
 from maddpgx.atomic import write_text
-from maddpgx.cli import guarded
+from maddpgx.cli import guarded, stage_args
 from maddpgx.config import load_params
 from maddpgx.summary import load_models
 
 
 @guarded
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--params", default="params.yaml")
-    parser.add_argument("--policies-dir", default="data/summary/policies")
-    parser.add_argument("--out-dir", default="reports")
-    args = parser.parse_args()
+    args = stage_args(__doc__, policies_dir="data/summary/policies", out_dir="reports")
 
     params = load_params(args.params)
     settings, report = params.require_crossplay(), params.require_report()

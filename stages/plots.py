@@ -5,14 +5,13 @@ Writes PNGs to reports/figures/ and learning-curve CSVs (for `dvc plots show`) t
 
 from __future__ import annotations
 
-import argparse
 import sys
 
 import torch
 
 from maddpgx import plots
 from maddpgx.atomic import write_text
-from maddpgx.cli import guarded
+from maddpgx.cli import guarded, stage_args
 from maddpgx.config import load_params
 from maddpgx.metrics import read_counts
 from maddpgx.rollout import play_episode
@@ -22,14 +21,14 @@ from maddpgx.tables import our_table, paper_table, read_paper_tables
 
 @guarded
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--params", default="params.yaml")
-    parser.add_argument("--episodes-dir", default="data/summary/episodes")
-    parser.add_argument("--policies-dir", default="data/summary/policies")
-    parser.add_argument("--counts", default="reports/counts.csv")
-    parser.add_argument("--figures-dir", default="reports/figures")
-    parser.add_argument("--curves-dir", default="reports/curves")
-    args = parser.parse_args()
+    args = stage_args(
+        __doc__,
+        episodes_dir="data/summary/episodes",
+        policies_dir="data/summary/policies",
+        counts="reports/counts.csv",
+        figures_dir="reports/figures",
+        curves_dir="reports/curves",
+    )
 
     params = load_params(args.params)
     report = params.require_report()

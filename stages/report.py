@@ -2,22 +2,18 @@
 
 from __future__ import annotations
 
-import argparse
 import sys
 from pathlib import Path
 
 from maddpgx.atomic import write_text
-from maddpgx.cli import guarded
+from maddpgx.cli import guarded, stage_args
 from maddpgx.config import load_params
 from maddpgx.report import build_report, read_upstream
 
 
 @guarded
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--params", default="params.yaml")
-    parser.add_argument("--reports-dir", default="reports")
-    args = parser.parse_args()
+    args = stage_args(__doc__, reports_dir="reports")
 
     params = load_params(args.params)
     report = params.require_report()

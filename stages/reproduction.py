@@ -7,14 +7,13 @@ data/summary/episodes/ (for which side's policy collapsed) and the hand-written 
 
 from __future__ import annotations
 
-import argparse
 import json
 import sys
 from pathlib import Path
 
 from maddpgx import reproduction
 from maddpgx.atomic import write_text
-from maddpgx.cli import guarded
+from maddpgx.cli import guarded, stage_args
 from maddpgx.config import load_params
 from maddpgx.errors import LogError
 from maddpgx.metrics import read_counts
@@ -25,12 +24,12 @@ from maddpgx.tables import read_paper_tables
 
 @guarded
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--params", default="params.yaml")
-    parser.add_argument("--reports-dir", default="reports")
-    parser.add_argument("--episodes-dir", default="data/summary/episodes")
-    parser.add_argument("--findings", default="data/grid/findings.md")
-    args = parser.parse_args()
+    args = stage_args(
+        __doc__,
+        reports_dir="reports",
+        episodes_dir="data/summary/episodes",
+        findings="data/grid/findings.md",
+    )
 
     params = load_params(args.params)
     report = params.require_report()

@@ -7,24 +7,17 @@ data/summary/policies/<config>.pt (maddpgx.summary), which every later stage rea
 
 from __future__ import annotations
 
-import argparse
 import sys
 
 from maddpgx import summary
-from maddpgx.cli import guarded
+from maddpgx.cli import guarded, stage_args
 from maddpgx.config import load_params
 from maddpgx.logs import read_log
 
 
 @guarded
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--config", required=True, help="a key of params.yaml's configs")
-    parser.add_argument("--params", default="params.yaml")
-    parser.add_argument("--runs-dir", default="data/runs")
-    parser.add_argument("--models-dir", default="data/models")
-    parser.add_argument("--out-dir", default="data/summary")
-    args = parser.parse_args()
+    args = stage_args(__doc__, config=True, runs_dir="data/runs", models_dir="data/models", out_dir="data/summary")
 
     load_params(args.params).config(args.config)  # an unknown name fails here
     # Both inputs are read and checked before anything is written.

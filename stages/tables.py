@@ -5,11 +5,10 @@ Writes reports/tables/table<N>.md and .csv, laid out as params.yaml's report.tab
 
 from __future__ import annotations
 
-import argparse
 import sys
 
 from maddpgx.atomic import write_text
-from maddpgx.cli import guarded
+from maddpgx.cli import guarded, stage_args
 from maddpgx.config import load_params
 from maddpgx.metrics import read_counts
 from maddpgx.tables import our_table, paper_table, read_paper_tables, render_markdown, side_by_side
@@ -17,11 +16,7 @@ from maddpgx.tables import our_table, paper_table, read_paper_tables, render_mar
 
 @guarded
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--params", default="params.yaml")
-    parser.add_argument("--counts", default="reports/counts.csv")
-    parser.add_argument("--out-dir", default="reports/tables")
-    args = parser.parse_args()
+    args = stage_args(__doc__, counts="reports/counts.csv", out_dir="reports/tables")
 
     params = load_params(args.params)
     report = params.require_report()

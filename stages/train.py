@@ -6,7 +6,6 @@ Writes data/runs/<config>.parquet (the reward log) and data/models/<config>.pt
 
 from __future__ import annotations
 
-import argparse
 import shutil
 import sys
 from pathlib import Path
@@ -14,7 +13,7 @@ from pathlib import Path
 import torch
 
 from maddpgx.atomic import atomic_path, check_writable
-from maddpgx.cli import guarded
+from maddpgx.cli import guarded, stage_args
 from maddpgx.config import load_params
 from maddpgx.logs import write_log
 from maddpgx.train import configure_process, train_config
@@ -22,13 +21,13 @@ from maddpgx.train import configure_process, train_config
 
 @guarded
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--config", required=True, help="a key of params.yaml's configs")
-    parser.add_argument("--params", default="params.yaml")
-    parser.add_argument("--runs-dir", default="data/runs")
-    parser.add_argument("--models-dir", default="data/models")
-    parser.add_argument("--checkpoints-dir", default="data/checkpoints")
-    args = parser.parse_args()
+    args = stage_args(
+        __doc__,
+        config=True,
+        runs_dir="data/runs",
+        models_dir="data/models",
+        checkpoints_dir="data/checkpoints",
+    )
 
     params = load_params(args.params)
     params.config(args.config)  # an unknown name fails here, before anything runs

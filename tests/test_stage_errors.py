@@ -100,7 +100,7 @@ def test_counts_with_a_missing_or_foreign_summary(workdir):
     (workdir / "data/summary/episodes/prey_online.parquet").unlink()
     _assert_user_error(_stage("counts", workdir), "data/summary/episodes/prey_online.parquet", "not found")
     write_log(_fake_log(), workdir / "data/summary/episodes/prey_online.parquet")  # a raw log is not a summary
-    _assert_user_error(_stage("counts", workdir), "prey_online.parquet", "not an episode summary")
+    _assert_user_error(_stage("counts", workdir), "prey_online.parquet", "wrong schema for the episode summary")
     assert not (workdir / "reports").exists()
 
 

@@ -45,23 +45,29 @@ def write_log(df: pd.DataFrame, path: str | Path) -> None:
         pq.write_table(table, tmp, compression="zstd")
 
 
-def read_log(path: str | Path) -> pd.DataFrame:
-    """Read and check a log; any problem raises :class:`LogError` naming the file."""
+def read_table(path: str | Path, schema: pa.Schema, what: str, missing_hint: str = "") -> pa.Table:
+    """A non-empty Parquet file of exactly ``schema`` (a reward log, an episode summary); any problem
+    raises :class:`LogError` naming the file and ``what`` it should hold."""
     path = Path(path)
     if not path.is_file():
-        raise LogError(f"{path}: reward log not found")
+        raise LogError(f"{path}: {what} not found{missing_hint}")
     try:
         table = pq.read_table(path)
     except (pa.ArrowException, OSError) as exc:
         raise LogError(f"{path}: not a readable Parquet file ({exc})") from None
     got = table.schema.remove_metadata()
-    if not got.equals(SCHEMA):
-        want = ", ".join(f"{f.name}: {f.type}" for f in SCHEMA)
+    if not got.equals(schema):
+        want = ", ".join(f"{f.name}: {f.type}" for f in schema)
         have = ", ".join(f"{f.name}: {f.type}" for f in got)
-        raise LogError(f"{path}: wrong schema; expected ({want}), found ({have})")
+        raise LogError(f"{path}: wrong schema for the {what}; expected ({want}), found ({have})")
     if table.num_rows == 0:
-        raise LogError(f"{path}: the log is empty")
-    df = table.to_pandas()
+        raise LogError(f"{path}: the {what} is empty")
+    return table
+
+
+def read_log(path: str | Path) -> pd.DataFrame:
+    """Read and check a log; any problem raises :class:`LogError` naming the file."""
+    df = read_table(path, SCHEMA, "reward log").to_pandas()
     bad = set(df["team"]) - set(TEAMS)
     if bad:
         raise LogError(f"{path}: unknown team names {sorted(bad)}")

@@ -23,6 +23,7 @@ import torch
 
 from maddpgx.atomic import atomic_path
 from maddpgx.errors import LogError
+from maddpgx.logs import read_table
 
 EPISODES_SCHEMA = pa.schema(
     [
@@ -78,19 +79,8 @@ def write_episodes(episodes: pd.DataFrame, path: str | Path) -> None:
 
 def read_episodes(path: str | Path) -> pd.DataFrame:
     """An episodes file, checked; any problem is a LogError naming it."""
-    path = Path(path)
-    if not path.is_file():
-        raise LogError(f"{path}: episode summary not found (dvc repro summary@{path.stem} makes it)")
-    try:
-        table = pq.read_table(path)
-    except (pa.ArrowException, OSError) as exc:
-        raise LogError(f"{path}: not a readable Parquet file ({exc})") from None
-    if not table.schema.remove_metadata().equals(EPISODES_SCHEMA) or table.num_rows == 0:
-        want = ", ".join(f.name for f in EPISODES_SCHEMA)
-        raise LogError(
-            f"{path}: not an episode summary; expected non-empty columns ({want}), found {table.schema.names}"
-        )
-    episodes = table.to_pandas()
+    hint = f" (dvc repro summary@{Path(path).stem} makes it)"
+    episodes = read_table(path, EPISODES_SCHEMA, "episode summary", hint).to_pandas()
     per_seed = episodes.groupby("seed")["episode"].agg(["size", "nunique"])
     if (per_seed["size"] != per_seed["nunique"]).any() or per_seed["size"].nunique() != 1:
         raise LogError(f"{path}: seeds with repeated or differing numbers of episodes")

@@ -15,6 +15,7 @@ import sys
 from pathlib import Path
 
 import pandas as pd
+from scipy import stats
 
 from maddpgx import plots
 from maddpgx.atomic import write_text
@@ -23,13 +24,16 @@ from maddpgx.calibration import (
     LOW_MODE_BELOW,
     compare_with_paper,
     counts_from_summary,
+    mode_counts,
     mode_shares,
     paper_normal,
+    projected_counts,
 )
 from maddpgx.cli import guarded
-from maddpgx.config import read_yaml
+from maddpgx.config import load_params, read_yaml
 from maddpgx.errors import LogError
 from maddpgx.metrics import read_checked_csv
+from maddpgx.reproduction import paper_runs
 from maddpgx.tables import read_paper_tables
 
 SUMMARY_COLUMNS = ["seed", "bin_start", "episodes", "prey_above_zero", "prey_above_predator_sum", "prey_reward",
@@ -72,8 +76,7 @@ def _full_table(rows: dict[str, dict], paper: pd.DataFrame) -> str:
             f"| {1 - r['low_share'] - r['high_share']:.0%} | {r['high_share']:.0%} "
             f"| {r.get('distance_above_zero', float('nan')):.2f} "
             f"| {r.get('distance_above_sum', float('nan')):.2f} | {r['early_above_zero_share']:.0%} "
-            f"| {r['final_touches']:.2f} | {r['final_predator_entropy']:.2f} / {r['final_prey_entropy']:.2f} "
-            f"| {r['greedy_outside']} |"
+            f"| {r['final_touches']:.2f} | {_entropy(r)} | {r['greedy_outside']} |"
         )
     return "\n".join(lines)
 
@@ -93,9 +96,70 @@ def _screen_table(rows: dict[str, dict]) -> str:
     for name, r in rows.items():
         lines.append(
             f"| {_code(name)} | {r['episodes']:,} | {_ints(r['above_zero'])} | {r['low_share']:.0%} "
-            f"| {r['early_above_zero_share']:.0%} | {r['final_predator_entropy']:.2f} / {r['final_prey_entropy']:.2f} "
-            f"| {r['greedy_outside']} |"
+            f"| {r['early_above_zero_share']:.0%} | {_entropy(r)} | {r['greedy_outside']} |"
         )
+    return "\n".join(lines)
+
+
+def _entropy(r: dict) -> str:
+    """Final entropy per team; continuous actions have none (their log holds NaN)."""
+    pred, prey = r["final_predator_entropy"], r["final_prey_entropy"]
+    return "— (continuous)" if pd.isna(pred) and pd.isna(prey) else f"{pred:.2f} / {prey:.2f}"
+
+
+def _every_step_table(found: dict[str, tuple[pd.DataFrame, pd.DataFrame | None]], paper: pd.DataFrame) -> str:
+    """Screens on Algorithm 1's schedule: per seed (in seed order) the count so far, the rate over the
+    last 500 episodes, and the count that rate projects at 25,000; runs projected low beside the paper's."""
+    paper_low, _, _ = mode_counts(paper["prey_above_zero"].to_numpy())
+    lines = [
+        "| screen | episodes | prey > 0 so far, per seed 0–7 | rate over the last 500 (%) | projected at 25,000"
+        f" | runs projected < {LOW_MODE_BELOW} (paper: {paper_low} of {len(paper)}) | entropy at the end (pred/prey) |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for name, (summary, _) in found.items():
+        p = projected_counts(summary)
+        low, _, _ = mode_counts(p["projected"].to_numpy())
+        rates = ", ".join(f"{100 * r:.1f}" for r in p["last_rate"])
+        lines.append(
+            f"| `{name}` | {int(p['episodes'].iloc[0]):,} | {_ints(p['count'].tolist())} | {rates} "
+            f"| {_ints(p['projected'].tolist())} | {low} of {len(p)} | {_entropy(compare_with_paper(summary, paper))} |"
+        )
+    return "\n".join(lines)
+
+
+def _share(k: int, n: int) -> str:
+    """k of n with its Wilson 95 % interval, in per cent."""
+    if n == 0:
+        return "—"
+    ci = stats.binomtest(k, n).proportion_ci(confidence_level=0.95, method="wilson")
+    return f"{k} of {n} ({100 * ci.low:.0f}–{100 * ci.high:.0f} %)"
+
+
+def _pattern_table(folder: Path, pilots: list[str], configs: list[str], paper_tables: pd.DataFrame) -> str:
+    """Issue #19's test of the pattern: per configuration, the paper's share of low runs (prey > 0 in
+    < 100 of 25,000) beside each every-step screen's share of runs projected low, Wilson intervals on both."""
+
+    def path(pilot: str, config: str) -> Path:  # as scripts/pilot.py names them
+        return folder / (f"{pilot}.summary.csv" if config == "normal" else f"{pilot}.{config}.summary.csv")
+
+    screened = {p: {c: path(p, c) for c in configs if path(p, c).exists()} for p in pilots}
+    if not any(len(files) > 1 for files in screened.values()):
+        return "None yet: `python scripts/pilot.py port_every_step --config CONFIG --episodes 500 --out pilots/x`."
+    head = "| configuration | paper: runs < 100 |" + "".join(f" `{p}`: runs projected < 100 |" for p in screened)
+    lines = [head, "|---|---|" + "---|" * len(screened)]
+    for config in configs:
+        theirs = paper_runs(paper_tables, config, "prey_above_zero")
+        cells = []
+        for files in screened.values():
+            if config not in files:
+                cells.append("—")
+                continue
+            summary = read_checked_csv(files[config], SUMMARY_COLUMNS, "pilot summary")
+            projected = projected_counts(summary)["projected"].to_numpy()
+            episodes = int(counts_from_summary(summary)["episodes"].iloc[0])
+            cells.append(f"{_share(mode_counts(projected)[0], len(projected))}, {episodes:,} ep.")
+        low = mode_counts(theirs)[0] if theirs else 0
+        lines.append(f"| `{config}` | {_share(low, len(theirs))} | " + " | ".join(cells) + " |")
     return "\n".join(lines)
 
 
@@ -128,13 +192,21 @@ def main() -> None:
     parser.add_argument("--spec", default="data/calibration/pilots.yaml")
     parser.add_argument("--findings", type=Path, default=Path("data/calibration/findings.md"))
     parser.add_argument("--paper-tables", default="data/paper/tables.csv")
+    parser.add_argument("--params", default="params.yaml", help="its configurations: the pattern's rows")
     parser.add_argument("--out", type=Path, default=Path("reports/calibration.md"))
     args = parser.parse_args()
 
     spec = read_yaml(args.spec)
     order = list(spec["pilots"])
-    paper = paper_normal(read_paper_tables(args.paper_tables))
+    paper_tables = read_paper_tables(args.paper_tables)
+    paper = paper_normal(paper_tables)
+    configs = list(load_params(args.params).configs)
     full, screens = _read(args.dir / "full", order), _read(args.dir / "screens", order)
+    # Screens on Algorithm 1's schedule (an update round at every env step) get a table of their own.
+    every_step = {
+        n: v for n, v in screens.items() if (spec["pilots"][n].get("set") or {}).get("train.update_every") == 1
+    }
+    screens = {n: v for n, v in screens.items() if n not in every_step}
     if not full:
         raise LogError(f"{args.dir}/full: no pilot summaries (run scripts/pilot.py first)")
 
@@ -176,7 +248,7 @@ def main() -> None:
     about = "\n".join(
         f"| `{name}` | {p.get('about', '')} | {changes(p)} |"
         for name, p in spec["pilots"].items()
-        if name in full or name in screens
+        if name in full or name in screens or name in every_step
     )
     findings = args.findings.read_text() if args.findings.exists() else ""
     page = f"""# Calibration: which of the paper's open choices reproduce its regime (`normal`)
@@ -222,6 +294,24 @@ the prey stay inside the arena?):
 {_screen_table(screen_rows) if screens else "None."}
 
 {"![screens: share of episodes with prey reward > 0, and action entropy](calibration/screens.png)" if screens else ""}
+
+## Screens on Algorithm 1's schedule: an update round at every env step
+
+Algorithm 1 updates every agent inside the step loop, 100 times original MADDPG's schedule; a full run
+is ≈ 19 h per configuration here, so these are screens. A run that stays as it is ends near its count so
+far plus its rate over the screen's last 500 episodes times the episodes left: that projection is what
+the low-run column counts.
+
+{_every_step_table(every_step, paper) if every_step else "None yet."}
+
+### The pattern across configurations
+
+The paper's share of low runs differs by configuration, from 0 of 2 (`pred_online_all`) to 8 of 8
+(`prey_dropout_critic`): the same game on the same schedule should show the same order. Per
+configuration, the paper's runs < 100 (its first printed table with the configuration) beside each
+every-step screen's runs whose projection at 25,000 is < 100 (Wilson 95 % intervals):
+
+{_pattern_table(args.dir / "screens", list(every_step), configs, paper_tables)}
 
 Per-seed counts and greedy statistics of every full-scale pilot: `reports/calibration/per_seed_counts.csv`;
 per seed and 500 episodes: `reports/calibration/{{full,screens}}/NAME.summary.csv`; one greedy episode of

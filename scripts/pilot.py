@@ -2,10 +2,12 @@
 
     python scripts/pilot.py port --out pilots/port                # full scale (params.yaml's episodes)
     python scripts/pilot.py port --episodes 5000 --out pilots/s   # a screen
+    python scripts/pilot.py port_every_step --config pred --episodes 500 --out pilots/p   # another configuration
 
-The raw outputs go to OUT (params.yaml as run, normal.parquet, models.pt); what the calibration
+The raw outputs go to OUT (params.yaml as run, CONFIG.parquet, models.pt); what the calibration
 report keeps goes to reports/calibration/{full,screens}/: NAME.summary.csv (per seed and 500
-episodes), NAME.greedy.csv (greedy episodes of the final policies), NAME.episode.png.
+episodes), NAME.greedy.csv (greedy episodes of the final policies), NAME.episode.png; with
+--config other than normal, NAME.CONFIG.* (issue #19's pattern across configurations).
 Resumes from OUT/checkpoints after a crash, as the train stage does.
 """
 
@@ -36,6 +38,7 @@ def main() -> None:
     parser.add_argument("name", help="a pilot of data/calibration/pilots.yaml")
     parser.add_argument("--out", required=True, type=Path)
     parser.add_argument("--episodes", type=int, help="a screen: train this many episodes only")
+    parser.add_argument("--config", default="normal", help="which configuration of params.yaml (default: normal)")
     parser.add_argument("--params", default="params.yaml")
     parser.add_argument("--spec", default="data/calibration/pilots.yaml")
     parser.add_argument("--report-dir", type=Path, help="default: reports/calibration/full or .../screens")
@@ -43,6 +46,9 @@ def main() -> None:
     args = parser.parse_args()
 
     params = pilot_params(read_yaml(args.params), read_yaml(args.spec), args.name, args.episodes)
+    config = args.config
+    params.config(config)  # an unknown name fails here
+    stem = args.name if config == "normal" else f"{args.name}.{config}"
     report = args.report_dir or Path("reports/calibration") / ("screens" if args.episodes else "full")
     for folder in (args.out, report):
         check_writable(folder)
@@ -50,22 +56,22 @@ def main() -> None:
         YAML().dump(params.model_dump(mode="json"), tmp)
     configure_process()
     if args.summarise_only:
-        log = read_log(args.out / "normal.parquet")
+        log = read_log(args.out / f"{config}.parquet")
         models = load_models(args.out / "models.pt")
     else:
-        result = train_config(params, "normal", checkpoint_dir=args.out / "checkpoints")
+        result = train_config(params, config, checkpoint_dir=args.out / "checkpoints")
         log, models = result.log, {"seeds": params.train.seeds, "agents": result.models}
-        write_log(log, args.out / "normal.parquet")
+        write_log(log, args.out / f"{config}.parquet")
         with atomic_path(args.out / "models.pt") as tmp:
             torch.save(models, tmp)
-    write_text(report / f"{args.name}.summary.csv", binned_summary(episode_table(log)).to_csv(index=False))
-    greedy = greedy_stats(params, "normal", models)
-    write_text(report / f"{args.name}.greedy.csv", greedy.to_csv(index=False))
+    write_text(report / f"{stem}.summary.csv", binned_summary(episode_table(log)).to_csv(index=False))
+    greedy = greedy_stats(params, config, models)
+    write_text(report / f"{stem}.greedy.csv", greedy.to_csv(index=False))
     # One greedy episode: of the seed whose prey does worst (a low-mode run, if there is one).
     worst = int(greedy["greedy_prey_reward"].to_numpy().argmin())
-    label = f"{args.name}, seed {params.train.seeds[worst]}"
-    episode = plots.plot_episode(play_episode(params, "normal", models, seed_index=worst), label)
-    plots.save(episode, report / f"{args.name}.episode.png")
+    label = f"{stem}, seed {params.train.seeds[worst]}"
+    episode = plots.plot_episode(play_episode(params, config, models, seed_index=worst), label)
+    plots.save(episode, report / f"{stem}.episode.png")
     shutil.rmtree(args.out / "checkpoints", ignore_errors=True)  # up to GBs; the outputs are written
 
 

@@ -8,7 +8,14 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from maddpgx.calibration import binned_summary, counts_from_summary, log_count_distance, mode_shares, pilot_params
+from maddpgx.calibration import (
+    binned_summary,
+    counts_from_summary,
+    log_count_distance,
+    mode_shares,
+    pilot_params,
+    projected_counts,
+)
 from maddpgx.config import read_yaml
 from maddpgx.errors import ParamsError
 from maddpgx.summary import episode_table
@@ -129,3 +136,45 @@ def test_params_yaml_carries_the_chosen_pilot(spec, base):
     for key in spec["defaults"]:
         section, name = key.split(".")
         assert getattr(getattr(ours, section), name) == getattr(getattr(chosen, section), name), key
+
+
+def _screen(per_bin: list[list[int]]) -> pd.DataFrame:
+    """A pilot summary: per seed, its prey > 0 count in each 500-episode bin."""
+    rows = [(seed, 500 * b, 500, k) for seed, bins in enumerate(per_bin) for b, k in enumerate(bins)]
+    summary = pd.DataFrame(rows, columns=["seed", "bin_start", "episodes", "prey_above_zero"])
+    summary["prey_above_predator_sum"], summary["prey_reward"], summary["touches"] = 0, -1.0, 0.5
+    summary["predator_entropy"], summary["prey_entropy"] = 0.1, 0.2
+    return summary
+
+
+def test_projection_carries_the_last_rate_to_25000():
+    """Seed 0 had 20 early and none late: it stays at 20. Seed 1 runs at 10 % at the end: 30 + 0.1 x 23,500."""
+    p = projected_counts(_screen([[20, 0, 0], [10, 10, 50]]))
+    assert p["count"].tolist() == [20, 70] and p["episodes"].tolist() == [1500, 1500]
+    assert p["last_rate"].tolist() == [0.0, 0.1]
+    assert p["projected"].tolist() == [20, 70 + 2350]
+
+
+def test_report_has_the_every_step_screens_and_the_pattern(tmp_path):
+    import subprocess
+    import sys
+
+    (tmp_path / "full").mkdir()
+    (tmp_path / "screens").mkdir()
+    _screen([[30] * 50] * 8).to_csv(tmp_path / "full/port.summary.csv", index=False)
+    _screen([[20, 0, 0]] * 5 + [[100, 100, 100]] * 3).to_csv(
+        tmp_path / "screens/port_every_step.summary.csv", index=False
+    )
+    _screen([[100]] * 8).to_csv(tmp_path / "screens/port_every_step.pred.summary.csv", index=False)
+    out = tmp_path / "calibration.md"
+    proc = subprocess.run(
+        [sys.executable, str(ROOT / "scripts/calibration_report.py"), "--dir", str(tmp_path), "--out", str(out),
+         "--findings", str(tmp_path / "none.md")],
+        capture_output=True, text=True, timeout=120, cwd=ROOT,
+    )  # fmt: skip
+    assert proc.returncode == 0, proc.stderr
+    page = out.read_text()
+    assert "| `port_every_step` | 1,500 | 20, 20, 20, 20, 20, 300, 300, 300 |" in page
+    assert "| 20, 20, 20, 20, 20, 5,000, 5,000, 5,000 | 5 of 8 |" in page  # 300 + 0.2 x 23,500
+    assert "| `normal` | 4 of 8 (22–78 %) | 5 of 8 (31–86 %), 1,500 ep. |" in page  # the paper: 20, 21, 49, 70 < 100
+    assert "| `pred` | " in page and "| 0 of 8 (0–32 %), 500 ep. |" in page

@@ -74,6 +74,27 @@ def counts_from_summary(summary: pd.DataFrame, first_episodes: int | None = None
     return summary.groupby("seed")[["prey_above_zero", "prey_above_predator_sum", "episodes"]].sum()
 
 
+def projected_counts(summary: pd.DataFrame, total_episodes: int = 25_000, window: int = 500) -> pd.DataFrame:
+    """Per seed, a short screen's count of episodes with prey reward > 0 carried to ``total_episodes``
+    at the rate of its last ``window`` episodes (a multiple of the bin size): a low run that stays as it
+    is ends near ``count + rate * (total - episodes)``. Columns: count, episodes, last_rate, projected."""
+    counts = counts_from_summary(summary)
+    end = int(summary["bin_start"].max()) + int(
+        summary[summary["bin_start"] == summary["bin_start"].max()]["episodes"].iloc[0]
+    )
+    tail = summary[summary["bin_start"] >= end - window].groupby("seed")[["prey_above_zero", "episodes"]].sum()
+    rate = tail["prey_above_zero"] / tail["episodes"]
+    remaining = (total_episodes - counts["episodes"]).clip(lower=0)
+    return pd.DataFrame(
+        {
+            "count": counts["prey_above_zero"],
+            "episodes": counts["episodes"],
+            "last_rate": rate,
+            "projected": (counts["prey_above_zero"] + rate * remaining).round().astype(int),
+        }
+    )
+
+
 def mode_counts(counts: Sequence[int] | np.ndarray) -> tuple[int, int, int]:
     """The runs in the low mode (< 100 episodes), between the modes, and in the high mode (> 1,000)."""
     counts = np.asarray(counts)

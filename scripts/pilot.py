@@ -3,6 +3,8 @@
     python scripts/pilot.py port --out pilots/port                # full scale (params.yaml's episodes)
     python scripts/pilot.py port --episodes 5000 --out pilots/s   # a screen
     python scripts/pilot.py port_every_step --config pred --episodes 500 --out pilots/p   # another configuration
+    python scripts/pilot.py port_every_step --episodes 1500 --out pilots/e --from-checkpoint
+                                    # an unfinished screen: the episodes of its last checkpoint
 
 The raw outputs go to OUT (params.yaml as run, CONFIG.parquet, models.pt); what the calibration
 report keeps goes to reports/calibration/{full,screens}/: NAME.summary.csv (per seed and 500
@@ -18,18 +20,22 @@ import shutil
 import sys
 from pathlib import Path
 
+import pandas as pd
 import torch
 from ruamel.yaml import YAML
 
 from maddpgx import plots
 from maddpgx.atomic import atomic_path, check_writable, write_text
+from maddpgx.backends import make_batched_env
 from maddpgx.calibration import binned_summary, pilot_params
 from maddpgx.cli import guarded
-from maddpgx.config import read_yaml
+from maddpgx.config import Params, read_yaml
+from maddpgx.errors import LogError
+from maddpgx.learner import EnvSpec
 from maddpgx.logs import read_log, write_log
 from maddpgx.rollout import greedy_stats, play_episode
 from maddpgx.summary import episode_table, load_models
-from maddpgx.train import configure_process, train_config
+from maddpgx.train import CHECKPOINT_FILE, _as_frame, configure_process, train_config
 
 
 @guarded
@@ -43,6 +49,8 @@ def main() -> None:
     parser.add_argument("--spec", default="data/calibration/pilots.yaml")
     parser.add_argument("--report-dir", type=Path, help="default: reports/calibration/full or .../screens")
     parser.add_argument("--summarise-only", action="store_true", help="no training: summarise OUT's log and models")
+    unfinished = "no training: summarise the episodes of OUT's last checkpoint (an unfinished screen)"
+    parser.add_argument("--from-checkpoint", action="store_true", help=unfinished)
     args = parser.parse_args()
 
     params = pilot_params(read_yaml(args.params), read_yaml(args.spec), args.name, args.episodes)
@@ -58,6 +66,8 @@ def main() -> None:
     if args.summarise_only:
         log = read_log(args.out / f"{config}.parquet")
         models = load_models(args.out / "models.pt")
+    elif args.from_checkpoint:
+        log, models = checkpoint_episodes(params, config, args.out / "checkpoints" / CHECKPOINT_FILE)
     else:
         result = train_config(params, config, checkpoint_dir=args.out / "checkpoints")
         log, models = result.log, {"seeds": params.train.seeds, "agents": result.models}
@@ -72,7 +82,23 @@ def main() -> None:
     label = f"{stem}, seed {params.train.seeds[worst]}"
     episode = plots.plot_episode(play_episode(params, config, models, seed_index=worst), label)
     plots.save(episode, report / f"{stem}.episode.png")
-    shutil.rmtree(args.out / "checkpoints", ignore_errors=True)  # up to GBs; the outputs are written
+    if not args.from_checkpoint:  # an unfinished run may still resume from it
+        shutil.rmtree(args.out / "checkpoints", ignore_errors=True)  # up to GBs; the outputs are written
+
+
+def checkpoint_episodes(params: Params, config: str, path: Path) -> tuple[pd.DataFrame, dict[str, object]]:
+    """The reward log of the episodes an unfinished run's checkpoint holds, and its policies then."""
+    if not path.is_file():
+        raise LogError(f"{path}: no checkpoint to summarise")
+    state = torch.load(path, weights_only=True)
+    done = int(state["episode"])
+    env = make_batched_env(params.env, len(params.train.seeds))
+    spec = EnvSpec.of(env, params.env)
+    log = _as_frame(*(state[k][:done].numpy() for k in ("rewards", "touches", "entropy")), params.train.seeds, spec)
+    nets = ("actor", "critic", "target_actor", "target_critic", "approximator")
+    agents = {name: {k: v for k, v in agent.items() if k in nets} for name, agent in state["learner"]["agents"].items()}
+    print(f"{path}: {done:,} of {params.train.episodes:,} episodes", file=sys.stderr)
+    return log, {"seeds": params.train.seeds, "agents": agents}
 
 
 if __name__ == "__main__":

@@ -178,3 +178,21 @@ def test_report_has_the_every_step_screens_and_the_pattern(tmp_path):
     assert "| 20, 20, 20, 20, 20, 5,000, 5,000, 5,000 | 5 of 8 |" in page  # 300 + 0.2 x 23,500
     assert "| `normal` | 4 of 8 (22–78 %) | 5 of 8 (31–86 %), 1,500 ep. |" in page  # the paper: 20, 21, 49, 70 < 100
     assert "| `pred` | " in page and "| 0 of 8 (0–32 %), 500 ep. |" in page
+
+
+def test_an_unfinished_pilot_is_summarised_from_its_last_checkpoint(tmp_path):
+    """scripts/pilot.py --from-checkpoint: the checkpoint's episodes are the run's first episodes, exactly."""
+    import importlib.util
+
+    from maddpgx.train import CHECKPOINT_FILE, train_config
+
+    from .conftest import tiny_params
+
+    spec = importlib.util.spec_from_file_location("pilot", ROOT / "scripts/pilot.py")
+    pilot = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(pilot)
+    params = tiny_params(episodes=8, checkpoint_every=4)
+    full = train_config(params, "pred", progress=False, checkpoint_dir=tmp_path)  # leaves its episode-4 checkpoint
+    log, models = pilot.checkpoint_episodes(params, "pred", tmp_path / CHECKPOINT_FILE)
+    pd.testing.assert_frame_equal(log, full.log[full.log["episode"] < 4].reset_index(drop=True))
+    assert set(models["agents"]["adversary_0"]) >= {"actor", "approximator"} and models["seeds"] == [0, 1]

@@ -108,16 +108,26 @@ def test_report_script_writes_the_page_and_figures(tmp_path):
             "touches", "predator_entropy", "prey_entropy"]  # fmt: skip
     (tmp_path / "full").mkdir()
     summary[cols].to_csv(tmp_path / "full/port.summary.csv", index=False)
+    # Every-step screens: five seeds that stay low, three at 20 % a bin; another configuration's screen.
+    (tmp_path / "screens").mkdir()
+    _screen([[20, 0, 0]] * 5 + [[100, 100, 100]] * 3).to_csv(
+        tmp_path / "screens/port_every_step.summary.csv", index=False
+    )
+    _screen([[100]] * 8).to_csv(tmp_path / "screens/port_every_step.pred.summary.csv", index=False)
     out = tmp_path / "calibration.md"
     proc = subprocess.run(
         [sys.executable, str(ROOT / "scripts/calibration_report.py"), "--dir", str(tmp_path), "--out", str(out),
          "--spec", str(ROOT / "data/calibration/pilots.yaml"), "--paper-tables", str(ROOT / "data/paper/tables.csv"),
          "--findings", str(tmp_path / "none.md")],
-        capture_output=True, text=True, timeout=120,
+        capture_output=True, text=True, timeout=120, cwd=ROOT,
     )  # fmt: skip
     assert proc.returncode == 0, proc.stderr
     page = out.read_text()
     assert "| **paper** `normal` | 20, 21, 49, 70, 436, 1,646, 2,314, 20,575 |" in page
+    assert "| `port_every_step` | 1,500 | 20, 20, 20, 20, 20, 300, 300, 300 |" in page
+    assert "| 20, 20, 20, 20, 20, 5,000, 5,000, 5,000 | 5 of 8 |" in page  # 300 + 0.2 x 23,500
+    assert "| `normal` | 4 of 8 (22–78 %) | 5 of 8 (31–86 %), 1,500 ep. |" in page  # the paper: 20, 21, 49, 70
+    assert "| `pred` | " in page and "| 0 of 8 (0–32 %), 500 ep. |" in page
     assert "| `port` | 30, 30, 30, 30, 2,500, 2,500, 2,500, 2,500 |" in page
     assert "| 50% | 0% | 50% |" in page  # four runs low, none between, four high
     assert "in 8 of the 8 full-scale runs." in page
@@ -153,31 +163,6 @@ def test_projection_carries_the_last_rate_to_25000():
     assert p["count"].tolist() == [20, 70] and p["episodes"].tolist() == [1500, 1500]
     assert p["last_rate"].tolist() == [0.0, 0.1]
     assert p["projected"].tolist() == [20, 70 + 2350]
-
-
-def test_report_has_the_every_step_screens_and_the_pattern(tmp_path):
-    import subprocess
-    import sys
-
-    (tmp_path / "full").mkdir()
-    (tmp_path / "screens").mkdir()
-    _screen([[30] * 50] * 8).to_csv(tmp_path / "full/port.summary.csv", index=False)
-    _screen([[20, 0, 0]] * 5 + [[100, 100, 100]] * 3).to_csv(
-        tmp_path / "screens/port_every_step.summary.csv", index=False
-    )
-    _screen([[100]] * 8).to_csv(tmp_path / "screens/port_every_step.pred.summary.csv", index=False)
-    out = tmp_path / "calibration.md"
-    proc = subprocess.run(
-        [sys.executable, str(ROOT / "scripts/calibration_report.py"), "--dir", str(tmp_path), "--out", str(out),
-         "--findings", str(tmp_path / "none.md")],
-        capture_output=True, text=True, timeout=120, cwd=ROOT,
-    )  # fmt: skip
-    assert proc.returncode == 0, proc.stderr
-    page = out.read_text()
-    assert "| `port_every_step` | 1,500 | 20, 20, 20, 20, 20, 300, 300, 300 |" in page
-    assert "| 20, 20, 20, 20, 20, 5,000, 5,000, 5,000 | 5 of 8 |" in page  # 300 + 0.2 x 23,500
-    assert "| `normal` | 4 of 8 (22–78 %) | 5 of 8 (31–86 %), 1,500 ep. |" in page  # the paper: 20, 21, 49, 70 < 100
-    assert "| `pred` | " in page and "| 0 of 8 (0–32 %), 500 ep. |" in page
 
 
 def test_an_unfinished_pilot_is_summarised_from_its_last_checkpoint(tmp_path):

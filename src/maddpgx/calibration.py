@@ -79,9 +79,7 @@ def projected_counts(summary: pd.DataFrame, total_episodes: int = 25_000, window
     at the rate of its last ``window`` episodes (a multiple of the bin size): a low run that stays as it
     is ends near ``count + rate * (total - episodes)``. Columns: count, episodes, last_rate, projected."""
     counts = counts_from_summary(summary)
-    end = int(summary["bin_start"].max()) + int(
-        summary[summary["bin_start"] == summary["bin_start"].max()]["episodes"].iloc[0]
-    )
+    end = int(counts["episodes"].max())  # the bins start at episode 0: the last one ends here
     tail = summary[summary["bin_start"] >= end - window].groupby("seed")[["prey_above_zero", "episodes"]].sum()
     rate = tail["prey_above_zero"] / tail["episodes"]
     remaining = (total_episodes - counts["episodes"]).clip(lower=0)

@@ -251,7 +251,6 @@ stages:
       - stages/reproduction.py
       - src/maddpgx/__init__.py
       - src/maddpgx/atomic.py
-      - src/maddpgx/calibration.py
       - src/maddpgx/cli.py
       - src/maddpgx/config.py
       - src/maddpgx/errors.py

@@ -19,20 +19,11 @@ from scipy import stats
 
 from maddpgx import plots
 from maddpgx.atomic import write_text
-from maddpgx.calibration import (
-    HIGH_MODE_ABOVE,
-    LOW_MODE_BELOW,
-    compare_with_paper,
-    counts_from_summary,
-    mode_counts,
-    mode_shares,
-    paper_normal,
-    projected_counts,
-)
+from maddpgx.calibration import compare_with_paper, counts_from_summary, mode_shares, paper_normal, projected_counts
 from maddpgx.cli import guarded
 from maddpgx.config import load_params, read_yaml
 from maddpgx.errors import LogError
-from maddpgx.metrics import read_checked_csv
+from maddpgx.metrics import HIGH_MODE_ABOVE, LOW_MODE_BELOW, mode_counts, read_checked_csv
 from maddpgx.reproduction import paper_runs
 from maddpgx.tables import read_paper_tables
 

@@ -14,11 +14,13 @@ from maddpgx.metrics import (
     counts_per_seed,
     escaped_per_seed,
     metrics_json,
+    mode_counts,
     outcome_markdown,
     outcome_shares,
+    run_modes,
     tidy_counts,
 )
-from maddpgx.summary import episode_table
+from maddpgx.summary import episode_table, read_episodes
 from maddpgx.tables import our_table, paper_table, read_paper_tables, render_markdown
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -58,19 +60,48 @@ def test_metrics_json_layout():
     }
 
 
-def test_outcome_mode_reads_the_last_fifth_of_a_run():
-    # 100 episodes: prey reward > 0 in the first 80 only (early luck), or once in the last 20 (1/20 >= 1 %).
-    early = _log([(1.0, 0.0)] * 80 + [(-1.0, 0.0)] * 20, seed=0)
-    late = _log([(-1.0, 0.0)] * 99 + [(1.0, 0.0)], seed=1)
+def test_modes_are_the_papers_count_cuts_at_any_run_length():
+    # At 25,000 episodes: low below 100, high above 1,000; at 250, the same rates (below 1, above 10).
+    assert run_modes([0, 99, 100, 436, 1000, 1001, 20_575]).tolist() == [
+        "low",
+        "low",
+        "mid",
+        "mid",
+        "mid",
+        "high",
+        "high",
+    ]
+    assert run_modes([0, 1, 10, 11], episodes=250).tolist() == ["low", "mid", "mid", "high"]
+    assert mode_counts([20, 21, 49, 70, 436, 1646, 2314, 20575]) == (4, 1, 3)  # the paper's `normal`
+
+
+def test_outcome_mode_is_the_high_mode_of_the_run():
+    # 100 episodes: high above 4 (4 %), whenever they came.
+    early = _log([(1.0, 0.0)] * 80 + [(-1.0, 0.0)] * 20, seed=0)  # 80: high, early luck or not
+    mid = _log([(-1.0, 0.0)] * 96 + [(1.0, 0.0)] * 4, seed=1)  # 4: between the modes
     never = _log([(-1.0, 0.0)] * 100, seed=2)
-    escaped = escaped_per_seed(pd.concat([early, late, never]))
-    assert escaped.to_dict() == {0: 0, 1: 1, 2: 0}
-    tidy = tidy_counts({"a": pd.concat([early, late, never]), "b": late})
+    escaped = escaped_per_seed(pd.concat([early, mid, never]))
+    assert escaped.to_dict() == {0: 1, 1: 0, 2: 0}
+    tidy = tidy_counts({"a": pd.concat([early, mid, never]), "b": early})
     shares = outcome_shares(tidy)
     assert shares[["config", "runs", "escaped"]].values.tolist() == [["a", 3, 1], ["b", 1, 1]]
     a = shares.iloc[0]
     assert a.low == pytest.approx(0.0615, abs=1e-3) and a.high == pytest.approx(0.7923, abs=1e-3)  # Wilson, 1 of 3
     assert "| `a` | 1 / 3 | 33% | 6%–79% |" in outcome_markdown(shares)
+
+
+def test_outcome_rule_agrees_with_the_count_modes_on_every_committed_run():
+    # Issue #20: the seven committed runs at 221-340 (prey collapsed beyond the edge) did not escape.
+    params = load_params(ROOT / "params.yaml")
+    escaped, mids = 0, []
+    for name in params.configs:
+        episodes = read_episodes(ROOT / "data/summary/episodes" / f"{name}.parquet")
+        counts = counts_per_seed(episodes)["prey_above_zero"]
+        modes = run_modes(counts.to_numpy())
+        assert escaped_per_seed(episodes).tolist() == (modes == "high").astype(int).tolist()
+        escaped += int((modes == "high").sum())
+        mids += counts[modes == "mid"].tolist()
+    assert escaped == 73 and len(mids) == 7 and 221 <= min(mids) and max(mids) <= 340
 
 
 @pytest.fixture(scope="module")

@@ -9,7 +9,6 @@ between the sorted per-seed log-counts.
 from __future__ import annotations
 
 import copy
-from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
@@ -17,11 +16,7 @@ import pandas as pd
 
 from maddpgx.config import Params, parse_params
 from maddpgx.errors import ParamsError
-
-# The paper's two modes, in episodes of 25,000 (Table 1's `normal`: 20-70 in four runs, 1,646-20,575 in three,
-# and one run, 436, between them).
-LOW_MODE_BELOW = 100
-HIGH_MODE_ABOVE = 1000
+from maddpgx.metrics import mode_counts
 
 
 def _set_dotted(raw: dict[str, Any], key: str, value: Any, source: str) -> None:
@@ -91,13 +86,6 @@ def projected_counts(summary: pd.DataFrame, total_episodes: int = 25_000, window
             "projected": (counts["prey_above_zero"] + rate * remaining).round().astype(int),
         }
     )
-
-
-def mode_counts(counts: Sequence[int] | np.ndarray) -> tuple[int, int, int]:
-    """The runs in the low mode (< 100 episodes), between the modes, and in the high mode (> 1,000)."""
-    counts = np.asarray(counts)
-    low, high = int((counts < LOW_MODE_BELOW).sum()), int((counts > HIGH_MODE_ABOVE).sum())
-    return low, len(counts) - low - high, high
 
 
 def mode_shares(counts: np.ndarray) -> tuple[float, float]:

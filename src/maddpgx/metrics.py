@@ -7,16 +7,19 @@
 The paper speaks of "mean" rewards; for a fixed 25-step episode, sums and per-step
 means order the same way, so the counts are equal.
 
-Beside them, each run's outcome mode (the paper's per-seed counts are bimodal: a run's prey
-either stays near zero or escapes in thousands of episodes): ``prey_escaped`` is 1 when the
-prey's reward is > 0 in at least 1 % of the run's last 20 % of episodes, else 0.
+Beside them, each run's outcome mode. The paper's per-seed counts are bimodal (Table 1's
+`normal`: 20-70 in four runs, 1,646-20,575 in three, one run at 436 between): a run is *low* with
+fewer than 100 of its 25,000 episodes counted, *high* with more than 1,000, *mid* between; a run of
+another length is judged at the same rates (0.4 % and 4 % of its episodes). ``prey_escaped`` is 1
+for a run in the high mode of ``prey_above_zero``, else 0: the one rule every table and page uses.
 """
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 from scipy import stats
 
@@ -24,8 +27,25 @@ from maddpgx.errors import LogError
 
 METRICS = ("prey_above_zero", "prey_above_predator_sum")
 OUTCOME = "prey_escaped"
-ESCAPE_TAIL = 0.2  # the last fifth of a run's episodes
-ESCAPE_SHARE = 0.01  # prey reward > 0 in at least 1 % of them
+# The paper's two modes, in episodes counted of its 25,000-episode runs (module docstring).
+PAPER_EPISODES = 25_000
+LOW_MODE_BELOW = 100
+HIGH_MODE_ABOVE = 1000
+MODES = ("low", "mid", "high")
+
+
+def run_modes(counts: Sequence[int] | np.ndarray, episodes: int = PAPER_EPISODES) -> np.ndarray:
+    """Each run's mode ("low", "mid" or "high") from its count over a run of ``episodes`` episodes."""
+    counts = np.asarray(counts, dtype=float)
+    scale = episodes / PAPER_EPISODES
+    return np.where(counts < LOW_MODE_BELOW * scale, "low", np.where(counts > HIGH_MODE_ABOVE * scale, "high", "mid"))
+
+
+def mode_counts(counts: Sequence[int] | np.ndarray, episodes: int = PAPER_EPISODES) -> tuple[int, int, int]:
+    """The runs in the low mode, between the modes, and in the high mode."""
+    modes = run_modes(counts, episodes)
+    low, mid, high = (int((modes == m).sum()) for m in MODES)
+    return low, mid, high
 
 
 def counts_per_seed(episodes: pd.DataFrame) -> pd.DataFrame:
@@ -35,11 +55,10 @@ def counts_per_seed(episodes: pd.DataFrame) -> pd.DataFrame:
 
 
 def escaped_per_seed(episodes: pd.DataFrame) -> pd.Series:
-    """Index: seed; 1 where the run's prey escaped (module docstring), else 0."""
-    n = int(episodes["episode"].max()) + 1
-    tail = episodes[episodes["episode"] >= n - max(1, round(ESCAPE_TAIL * n))]
-    share = tail.groupby("seed")["prey_above_zero"].mean()
-    return (share >= ESCAPE_SHARE).astype(int).rename(OUTCOME)
+    """Index: seed; 1 where the run is in the high mode of ``prey_above_zero`` (module docstring), else 0."""
+    counts = episodes.groupby("seed")["prey_above_zero"].sum()
+    high = run_modes(counts.to_numpy(), int(episodes["episode"].max()) + 1) == "high"
+    return pd.Series(high.astype(int), index=counts.index, name=OUTCOME)
 
 
 def tidy_counts(episodes: Mapping[str, pd.DataFrame]) -> pd.DataFrame:
@@ -68,8 +87,9 @@ def outcome_markdown(shares: pd.DataFrame) -> str:
     lines = [
         "## Outcome modes: runs whose prey escaped",
         "",
-        f"A run's prey escaped when its reward is > 0 in at least {ESCAPE_SHARE:.0%} of the run's last "
-        f"{ESCAPE_TAIL:.0%} of episodes. Interval: Wilson 95 %.",
+        f"A run's prey escaped when the run is in the paper's high mode: prey reward > 0 in more than "
+        f"{HIGH_MODE_ABOVE:,} of {PAPER_EPISODES:,} episodes ({HIGH_MODE_ABOVE / PAPER_EPISODES:.0%} of a run's "
+        "episodes; the rule of every table here). Interval: Wilson 95 %.",
         "",
         "| configuration | escaped / runs | share | 95 % interval |",
         "|---|---|---|---|",

@@ -13,9 +13,8 @@ from collections.abc import Mapping, Sequence
 
 import pandas as pd
 
-from maddpgx.calibration import HIGH_MODE_ABOVE, LOW_MODE_BELOW, mode_counts
 from maddpgx.config import Params
-from maddpgx.metrics import METRICS
+from maddpgx.metrics import HIGH_MODE_ABOVE, LOW_MODE_BELOW, METRICS, mode_counts
 from maddpgx.report import nested
 
 COLLAPSED_BELOW = 0.1  # nats of mean action entropy (uniform over 5 actions: 1.61)

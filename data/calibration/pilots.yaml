@@ -71,3 +71,13 @@ pilots:
   port_tanh_ou:
     about: "the port with section 3's tanh actors and Ornstein-Uhlenbeck noise (theta 0.15, sigma 0.1) as the force vector"
     set: {train.warmup_steps: 1024, train.explore: softmax_noise, train.logits_l2: 0.0, train.grad_clip: null, env.action_input: force, env.continuous_actions: true, train.noise: ou, train.ou_theta: 0.15}
+  # Round 2 (issue #19): each pathway option with the port on Algorithm 1's schedule.
+  port_force_soft_every_step:
+    about: "port_force_soft on Algorithm 1's schedule (an update round at every env step)"
+    set: {train.warmup_steps: 1024, train.explore: gumbel_soft, train.logits_l2: 0.0, train.grad_clip: null, env.action_input: force, train.update_every: 1}
+  port_tanh_gauss_every_step:
+    about: "port_tanh_gauss on Algorithm 1's schedule (an update round at every env step)"
+    set: {train.warmup_steps: 1024, train.explore: softmax_noise, train.logits_l2: 0.0, train.grad_clip: null, env.action_input: force, env.continuous_actions: true, train.noise: gaussian, train.update_every: 1}
+  port_tanh_ou_every_step:
+    about: "port_tanh_ou on Algorithm 1's schedule (an update round at every env step)"
+    set: {train.warmup_steps: 1024, train.explore: softmax_noise, train.logits_l2: 0.0, train.grad_clip: null, env.action_input: force, env.continuous_actions: true, train.noise: ou, train.ou_theta: 0.15, train.update_every: 1}

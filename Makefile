@@ -28,18 +28,21 @@ test-slow: install
 lint: install
 	$(VENV)/bin/ruff check src stages tests benchmarks
 
-# The paper's grid. DVC has no `repro --jobs`: the train@ stages run JOBS at a time, each through
+# Both grids (src/maddpgx/grids.py): first params.maddpg.yaml from params.yaml (grid_params). DVC has
+# no `repro --jobs`: the train stages (train@ and train_maddpg@) run JOBS at a time, each through
 # scripts/repro_train.sh (restored from data/store if kept there, skipped if only its data is missing
-# and git has its summary, trained otherwise). Then the summary@ stages the same way, and last the
+# and git has its summary, trained otherwise). Then the summary stages the same way, and last the
 # stages after them, each on its own (-s) and without --allow-missing (which would skip a missing
 # report), on what git keeps.
 repro: install
-	$(PY) -c "from maddpgx.config import load_params; print('\n'.join(load_params().configs))" \
+	$(DVC) repro -s grid_params
+	$(PY) scripts/check_configs.py $$($(PY) -c "from maddpgx.config import load_params; print(*load_params().configs)") \
 	  | xargs -P $(JOBS) -I{} scripts/repro_train.sh {}
-	$(DVC) repro --allow-missing --glob -s 'summary@*'
-	$(DVC) stage list --name-only | grep -v -e '^train@' -e '^summary@' | xargs $(DVC) repro -s
+	$(DVC) repro --allow-missing --glob -s 'summary@*' 'summary_maddpg@*'
+	$(DVC) stage list --name-only | grep -v -E '^(train|summary)(_[a-z]+)?@|^grid_params$$' | xargs $(DVC) repro -s
 
-# Finished train@ stages into the local DVC remote data/store (git-ignored); dvc.lock staged for a commit.
+# Finished train stages into the local DVC remote data/store (git-ignored); dvc.lock staged for a commit.
+# CONFIGS of both grids, or of one with GRID=port or GRID=maddpg.
 keep: install
 	scripts/keep.sh $(CONFIGS)
 

@@ -72,6 +72,91 @@ stages:
         - data/summary/policies/${key}.pt:
             cache: false
 
+  # The maddpg grid's params: params.yaml with original MADDPG's recipe (src/maddpgx/grids.py).
+  grid_params:
+    cmd: python stages/grid_params.py
+    deps:
+      - stages/grid_params.py
+      - src/maddpgx/__init__.py
+      - src/maddpgx/atomic.py
+      - src/maddpgx/cli.py
+      - src/maddpgx/config.py
+      - src/maddpgx/errors.py
+      - src/maddpgx/grids.py
+      - params.yaml
+    outs:
+      - params.maddpg.yaml:
+          cache: false
+
+  # The maddpg grid (issue #20): the same stages and scripts on params.maddpg.yaml, in data/maddpg.
+  train_maddpg:
+    foreach: ${configs}
+    do:
+      cmd: python stages/train.py --params params.maddpg.yaml --config ${key} --runs-dir data/maddpg/runs --models-dir data/maddpg/models --checkpoints-dir data/maddpg/checkpoints
+      deps:
+        - stages/train.py
+        - src/maddpgx/__init__.py
+        - src/maddpgx/approximator.py
+        - src/maddpgx/atomic.py
+        - src/maddpgx/backends.py
+        - src/maddpgx/checkpoint.py
+        - src/maddpgx/cli.py
+        - src/maddpgx/config.py
+        - src/maddpgx/env.py
+        - src/maddpgx/errors.py
+        - src/maddpgx/learner.py
+        - src/maddpgx/logs.py
+        - src/maddpgx/networks.py
+        - src/maddpgx/replay.py
+        - src/maddpgx/rng.py
+        - src/maddpgx/train.py
+        - src/maddpgx/vector_env.py
+      params:
+        - params.maddpg.yaml:
+            - configs.${key}
+            - train.episodes
+            - train.seeds
+            - train.lr
+            - train.gamma
+            - train.tau
+            - train.batch_size
+            - train.hidden
+            - train.buffer_size
+            - train.update_every
+            - train.warmup_steps
+            - train.grad_clip
+            - train.logits_l2
+            - train.explore
+            - train.noise_std
+            - train.noise
+            - train.ou_theta
+            - train.device
+            - env
+      outs:
+        - data/maddpg/runs/${key}.parquet
+        - data/maddpg/models/${key}.pt
+
+  summary_maddpg:
+    foreach: ${configs}
+    do:
+      cmd: python stages/summary.py --params params.maddpg.yaml --config ${key} --runs-dir data/maddpg/runs --models-dir data/maddpg/models --out-dir data/maddpg/summary
+      deps:
+        - stages/summary.py
+        - src/maddpgx/__init__.py
+        - src/maddpgx/atomic.py
+        - src/maddpgx/cli.py
+        - src/maddpgx/config.py
+        - src/maddpgx/errors.py
+        - src/maddpgx/logs.py
+        - src/maddpgx/summary.py
+        - data/maddpg/runs/${key}.parquet
+        - data/maddpg/models/${key}.pt
+      outs:
+        - data/maddpg/summary/episodes/${key}.parquet:
+            cache: false
+        - data/maddpg/summary/policies/${key}.pt:
+            cache: false
+
   counts:
     cmd: python stages/counts.py
     deps:

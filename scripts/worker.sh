@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # A worker machine: train some configurations and share them through the DVC remote and run cache.
-#   scripts/worker.sh CONFIG [CONFIG ...]        (make worker CONFIGS="normal pred")
+#   scripts/worker.sh CONFIG [CONFIG ...]        (make worker CONFIGS="normal pred"; GRID=port|maddpg for one grid)
 # Then any machine assembles the report with `dvc repro --pull` (make assemble), which restores
 # these train@ stages from the run cache instead of retraining them.
 #
@@ -10,6 +10,7 @@
 # two workers pushing the same object write the same bytes.
 set -euo pipefail
 source "$(dirname "$0")/train_stages.sh"
+dvc repro -s grid_params  # the maddpg grid's params from params.yaml (the same bytes on every worker)
 for s in "${stages[@]}"; do
   dvc repro --pull -s "$s"
 done

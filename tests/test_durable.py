@@ -34,7 +34,8 @@ def _make(target: str, cwd: Path, *args: str) -> str:
 
 
 def _trained(out: str) -> list[str]:
-    return re.findall(r"Running stage 'train@(\w+)'", out)
+    """The train stages that ran, of both grids (train@<config>, train_maddpg@<config>), sorted."""
+    return sorted(re.findall(r"Running stage '(train(?:_\w+)?@\w+)'", out))
 
 
 @pytest.fixture(scope="module")
@@ -43,10 +44,10 @@ def origin(tmp_path_factory, tiny_params_file) -> tuple[Path, dict[Path, bytes]]
     commits it: dvc.lock, data/summary and reports; with the committed reports' bytes."""
     origin = pipeline_copy(tmp_path_factory.mktemp("durable") / "origin", tiny_params_file)
     configs = list(yaml.safe_load((origin / "params.yaml").read_text())["configs"])
-    assert sorted(_trained(_make("repro", origin))) == sorted(configs)
+    assert _trained(_make("repro", origin)) == sorted(f"train{g}@{c}" for g in ("", "_maddpg") for c in configs)
     out = _make("keep", origin, f"CONFIGS={' '.join(configs)}")
     assert "kept" in out and any((origin / "data/store/runs").rglob("*"))
-    sh(["git", "add", "data/summary", "reports"], cwd=origin)
+    sh(["git", "add", "data/summary", "data/maddpg/summary", "reports"], cwd=origin)
     sh([*GIT, "commit", "-qm", "the grid, kept"], cwd=origin)
     assert not sh(["git", "status", "--porcelain"], cwd=origin).stdout.strip()
     reports = {p.relative_to(origin): p.read_bytes() for p in (origin / "reports").rglob("*") if p.is_file()}
@@ -82,7 +83,7 @@ def test_a_clone_without_the_store_rebuilds_the_reports_from_git_alone(origin, t
     # One configuration's params change: that one trains again, its summary and the reports follow.
     edit_params(clone / "params.yaml", lambda d: d["configs"]["pred"]["predator"].update(approximator={"track": "all"}))
     out = _make("repro", clone)
-    assert _trained(out) == ["pred"] and "Running stage 'summary@pred'" in out
+    assert _trained(out) == ["train@pred", "train_maddpg@pred"] and "Running stage 'summary@pred'" in out
     assert len(re.findall(r"Running stage 'summary@", out)) == 1
     changed = sh(["git", "status", "--porcelain"], cwd=clone).stdout
     assert "data/summary/episodes/pred.parquet" in changed and "data/summary/episodes/normal" not in changed

@@ -86,10 +86,12 @@ def test_editing_one_config_reruns_only_it_and_downstream(pipeline):
     edit_params(pipeline / "params.yaml", edit)
     downstream = {"summary@pred_dropout_actor", "counts", "tables", "claims", "plots", "crossplay", "report",
                   "reproduction"}  # fmt: skip
+    # params.yaml's edit reaches the maddpg grid through grid_params: its stage of that config retrains too.
+    downstream |= {"grid_params", "train_maddpg@pred_dropout_actor", "summary_maddpg@pred_dropout_actor"}
     dry = _stages_run(sh(["dvc", "repro", "--dry"], cwd=pipeline).stdout)
     # --dry cannot know that counts.csv will change, so it may leave out tables and claims.
     assert {s for s in dry if s.startswith("train@")} == {"train@pred_dropout_actor"}
-    assert dry - {"train@pred_dropout_actor"} <= downstream and "counts" in dry
+    assert dry - {"train@pred_dropout_actor"} <= downstream and {"counts", "train_maddpg@pred_dropout_actor"} <= dry
     counts_before = (pipeline / "reports/counts.csv").read_bytes()
     ran = _stages_run(sh(["dvc", "repro"], cwd=pipeline).stdout)
     counts_changed = (pipeline / "reports/counts.csv").read_bytes() != counts_before

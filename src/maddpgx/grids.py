@@ -1,0 +1,64 @@
+"""The project's two grids of the paper's ten configurations (issue #20), side by side.
+
+* ``port``: params.yaml, the recipe #12 chose as the closest to the paper's regime (its policies
+  collapse). Stages train@ and summary@; data/runs, data/models, data/summary; reports/.
+* ``maddpg``: the same params on original MADDPG's recipe (warm-up 25,600, Gumbel sampling, logit
+  penalty 1e-3, gradient clipping 0.5), a MADDPG that learns without collapsing. Its params file,
+  params.maddpg.yaml, is written from params.yaml by the grid_params stage, so that the two
+  grids differ in the recipe and nothing else. Stages
+  train_maddpg@ and summary_maddpg@; data/maddpg/...; reports/maddpg/.
+
+Both run the same stage scripts with other paths: no train@ or summary@ dependency changes.
+"""
+
+from __future__ import annotations
+
+import copy
+from dataclasses import dataclass
+from typing import Any
+
+from maddpgx.config import Params, parse_params
+
+
+@dataclass(frozen=True)
+class Grid:
+    name: str
+    params_file: str
+    stage_suffix: str  # train{suffix}@<config>, summary{suffix}@<config>
+    data_dir: str  # {data_dir}/runs, /models, /checkpoints; summaries in {data_dir}/summary
+    reports_dir: str
+
+    @property
+    def episodes_dir(self) -> str:
+        return f"{self.data_dir}/summary/episodes"
+
+    @property
+    def policies_dir(self) -> str:
+        return f"{self.data_dir}/summary/policies"
+
+
+GRIDS = (
+    Grid("port", "params.yaml", "", "data", "reports"),
+    Grid("maddpg", "params.maddpg.yaml", "_maddpg", "data/maddpg", "reports/maddpg"),
+)
+
+# Original MADDPG's recipe (Lowe et al. 2017, its reference code): what the maddpg grid sets in train.
+MADDPG_RECIPE: dict[str, Any] = {"warmup_steps": 25600, "explore": "gumbel", "logits_l2": 0.001, "grad_clip": 0.5}
+
+
+def grid(name: str) -> Grid:
+    for g in GRIDS:
+        if g.name == name:
+            return g
+    raise KeyError(name)
+
+
+def maddpg_raw(base: dict[str, Any]) -> dict[str, Any]:
+    """params.maddpg.yaml's content: ``base`` (params.yaml, loaded) with original MADDPG's recipe."""
+    raw = copy.deepcopy(base)
+    raw["train"].update(MADDPG_RECIPE)
+    return raw
+
+
+def maddpg_params(base: dict[str, Any]) -> Params:
+    return parse_params(maddpg_raw(base), source="params.yaml with original MADDPG's recipe")

@@ -181,6 +181,31 @@ stages:
       - reports/metrics.json:
           cache: false
 
+  counts_maddpg:
+    cmd: python stages/counts.py --params params.maddpg.yaml --episodes-dir data/maddpg/summary/episodes --out-dir reports/maddpg
+    deps:
+      - stages/counts.py
+      - src/maddpgx/__init__.py
+      - src/maddpgx/atomic.py
+      - src/maddpgx/cli.py
+      - src/maddpgx/config.py
+      - src/maddpgx/errors.py
+      - src/maddpgx/logs.py
+      - src/maddpgx/metrics.py
+      - src/maddpgx/summary.py
+      - data/maddpg/summary/episodes
+    params:
+      - params.maddpg.yaml:
+          - configs
+    outs:
+      - reports/maddpg/counts.csv:
+          cache: false
+      - reports/maddpg/outcomes.md:
+          cache: false
+    metrics:
+      - reports/maddpg/metrics.json:
+          cache: false
+
   tables:
     cmd: python stages/tables.py
     deps:

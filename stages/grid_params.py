@@ -37,7 +37,7 @@ def render(base_path: str) -> str:
     yaml.default_flow_style = False
     yaml.sort_base_mapping_type_on_output = False  # params.yaml's order (the reports' order of configs)
     yaml.dump(raw, buffer)
-    recipe = ", ".join(f"train.{k}: {v}" for k, v in MADDPG_RECIPE.items())
+    recipe = ", ".join(f"train.{k}: {raw['train'][k]}" for k in ("warmup_steps", *MADDPG_RECIPE))
     return HEADER.format(base=base_path, recipe=recipe) + buffer.getvalue()
 
 

@@ -2,11 +2,12 @@ from __future__ import annotations
 
 import copy
 import os
+import shutil
 import subprocess
 import sys
 from collections.abc import Callable
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 import pytest
 import torch
@@ -100,9 +101,30 @@ def tiny_params_file(tmp_path_factory) -> Path:
     return path
 
 
+def make(target: str, cwd: Path, *args: str) -> str:
+    """``make`` as a user runs it in a new shell: the venv not activated (the stages' ``python`` must
+    still be the venv's), the test's own venv (-o keeps make from reinstalling it into the copy)."""
+    venv = BIN.parent
+    cmd = ["make", target, f"VENV={venv}", "-o", f"{venv}/.installed", *args]
+    env = {"HOME": os.environ.get("HOME", "/root"), "PATH": "/usr/local/bin:/usr/bin:/bin", "DVC_NO_ANALYTICS": "1"}
+    proc = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, timeout=900, env=env)
+    assert proc.returncode == 0, f"make {target} failed:\n{proc.stdout}\n{proc.stderr}"
+    return proc.stdout
+
+
+class SingleMachine(NamedTuple):
+    repo: Path  # the tests of test_pipeline.py go on editing it
+    metrics: str  # its reports/metrics.json as first written
+    repro_output: str  # what `make repro` printed
+    pristine: Path  # an untouched copy, taken right after `make repro`, for tests that build on it
+
+
 @pytest.fixture(scope="session")
-def single_machine(tiny_params_file, tmp_path_factory) -> tuple[Path, str]:
-    """The whole tiny pipeline run once on one machine: its repo and its metrics.json as first written."""
+def single_machine(tiny_params_file, tmp_path_factory) -> SingleMachine:
+    """The whole tiny pipeline (both grids) run once on one machine with `make repro`, as a user runs
+    it; built once, because every end-to-end test needs a trained grid and each build takes minutes."""
     repo = pipeline_copy(tmp_path_factory.mktemp("single") / "repo", tiny_params_file)
-    sh(["dvc", "repro"], cwd=repo, timeout=900)
-    return repo, (repo / "reports/metrics.json").read_text()
+    out = make("repro", repo)
+    pristine = tmp_path_factory.mktemp("pristine") / "repo"
+    shutil.copytree(repo, pristine, symlinks=True)
+    return SingleMachine(repo, (repo / "reports/metrics.json").read_text(), out, pristine)

@@ -8,29 +8,14 @@ either and rebuilds the reports from git alone; editing one configuration retrai
 
 from __future__ import annotations
 
-import os
 import re
 import shutil
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
 import yaml
 
-from .conftest import GIT, ROOT, edit_params, pipeline_copy, sh
-
-VENV = Path(sys.executable).parent.parent
-
-
-def _make(target: str, cwd: Path, *args: str) -> str:
-    """``make`` as a user runs it in a new shell: the venv not activated (the stages' ``python`` must
-    still be the venv's), the test's own venv (-o keeps make from reinstalling it into the clone)."""
-    cmd = ["make", target, f"VENV={VENV}", "-o", f"{VENV}/.installed", *args]
-    env = {"HOME": os.environ.get("HOME", "/root"), "PATH": "/usr/local/bin:/usr/bin:/bin", "DVC_NO_ANALYTICS": "1"}
-    proc = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, timeout=900, env=env)
-    assert proc.returncode == 0, f"make {target} failed:\n{proc.stdout}\n{proc.stderr}"
-    return proc.stdout
+from .conftest import GIT, ROOT, edit_params, make, pipeline_copy, sh
 
 
 def _trained(out: str) -> list[str]:
@@ -39,13 +24,14 @@ def _trained(out: str) -> list[str]:
 
 
 @pytest.fixture(scope="module")
-def origin(tmp_path_factory, tiny_params_file) -> tuple[Path, dict[Path, bytes]]:
-    """A repository whose whole grid was trained, kept in data/store and committed as the project
-    commits it: dvc.lock, data/summary and reports; with the committed reports' bytes."""
-    origin = pipeline_copy(tmp_path_factory.mktemp("durable") / "origin", tiny_params_file)
+def origin(tmp_path_factory, single_machine) -> tuple[Path, dict[Path, bytes]]:
+    """A repository whose whole grid was trained (`make repro`), kept in data/store and committed as
+    the project commits it: dvc.lock, data/summary and reports; with the committed reports' bytes."""
+    origin = tmp_path_factory.mktemp("durable") / "origin"
+    shutil.copytree(single_machine.pristine, origin, symlinks=True)
     configs = list(yaml.safe_load((origin / "params.yaml").read_text())["configs"])
-    assert _trained(_make("repro", origin)) == sorted(f"train{g}@{c}" for g in ("", "_maddpg") for c in configs)
-    out = _make("keep", origin, f"CONFIGS={' '.join(configs)}")
+    assert _trained(single_machine.repro_output) == sorted(f"train{g}@{c}" for g in ("", "_maddpg") for c in configs)
+    out = make("keep", origin, f"CONFIGS={' '.join(configs)}")
     assert "kept" in out and any((origin / "data/store/runs").rglob("*"))
     sh(["git", "add", "data/summary", "data/maddpg/summary", "reports"], cwd=origin)
     sh([*GIT, "commit", "-qm", "the grid, kept"], cwd=origin)
@@ -65,7 +51,7 @@ def test_a_clone_with_the_store_restores_the_runs_and_trains_nothing(origin, tmp
     origin, reports = origin
     clone = _clone(origin, tmp_path / "clone")
     shutil.copytree(origin / "data/store", clone / "data/store")  # the store is this machine's, not git's
-    assert _trained(_make("repro", clone)) == []
+    assert _trained(make("repro", clone)) == []
     assert {p: (clone / p).read_bytes() for p in reports} == reports
     assert (clone / "data/runs/normal.parquet").is_file()
     assert "up to date" in sh(["dvc", "status"], cwd=clone).stdout
@@ -74,7 +60,7 @@ def test_a_clone_with_the_store_restores_the_runs_and_trains_nothing(origin, tmp
 def test_a_clone_without_the_store_rebuilds_the_reports_from_git_alone(origin, tmp_path):
     origin, reports = origin
     clone = _clone(origin, tmp_path / "clone")
-    assert _trained(_make("repro", clone)) == []
+    assert _trained(make("repro", clone)) == []
     assert {p: (clone / p).read_bytes() for p in reports} == reports
     assert not any((clone / "data/runs").glob("*.parquet"))
     status = sh(["dvc", "status"], cwd=clone).stdout  # what the README says to expect
@@ -82,7 +68,7 @@ def test_a_clone_without_the_store_rebuilds_the_reports_from_git_alone(origin, t
 
     # One configuration's params change: that one trains again, its summary and the reports follow.
     edit_params(clone / "params.yaml", lambda d: d["configs"]["pred"]["predator"].update(approximator={"track": "all"}))
-    out = _make("repro", clone)
+    out = make("repro", clone)
     assert _trained(out) == ["train@pred", "train_maddpg@pred"] and "Running stage 'summary@pred'" in out
     assert len(re.findall(r"Running stage 'summary@", out)) == 1
     changed = sh(["git", "status", "--porcelain"], cwd=clone).stdout

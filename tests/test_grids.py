@@ -23,7 +23,7 @@ def test_the_maddpg_grid_is_the_baseline_pilot_and_differs_from_port_in_the_reci
     )
     assert maddpg == baseline  # the full-scale pilot #12 ran (reports/calibration/full/baseline.*)
     differ = {k for k, v in port.train.model_dump().items() if maddpg.train.model_dump()[k] != v}
-    assert differ == set(MADDPG_RECIPE)
+    assert differ == {"warmup_steps", *MADDPG_RECIPE} and maddpg.train.warmup_steps == 25600
     assert (port.env, port.configs, port.report, port.crossplay) == (
         maddpg.env,
         maddpg.configs,

@@ -20,7 +20,7 @@ def _stages_run(output: str) -> set[str]:
 
 @pytest.fixture(scope="module")
 def pipeline(single_machine) -> Path:
-    return single_machine[0]
+    return single_machine.repo
 
 
 def test_every_output_exists_and_is_well_formed(pipeline):
@@ -32,6 +32,10 @@ def test_every_output_exists_and_is_well_formed(pipeline):
         assert (reports / "figures" / f"table{n}.png").read_bytes()[:4] == b"\x89PNG"
     configs = json.loads((reports / "metrics.json").read_text())
     assert len(configs) == 10
+    # The maddpg grid's counts, from its own runs (other numbers than the port grid's).
+    maddpg = json.loads((reports / "maddpg/metrics.json").read_text())
+    assert list(maddpg) == list(configs) and maddpg != configs
+    read_counts(reports / "maddpg/counts.csv")
     for name in configs:
         for fig in (f"curves_{name}.png", f"episode_{name}.png"):
             assert (reports / "figures" / fig).read_bytes()[:4] == b"\x89PNG"
@@ -87,7 +91,12 @@ def test_editing_one_config_reruns_only_it_and_downstream(pipeline):
     downstream = {"summary@pred_dropout_actor", "counts", "tables", "claims", "plots", "crossplay", "report",
                   "reproduction"}  # fmt: skip
     # params.yaml's edit reaches the maddpg grid through grid_params: its stage of that config retrains too.
-    downstream |= {"grid_params", "train_maddpg@pred_dropout_actor", "summary_maddpg@pred_dropout_actor"}
+    downstream |= {
+        "grid_params",
+        "train_maddpg@pred_dropout_actor",
+        "summary_maddpg@pred_dropout_actor",
+        "counts_maddpg",
+    }
     dry = _stages_run(sh(["dvc", "repro", "--dry"], cwd=pipeline).stdout)
     # --dry cannot know that counts.csv will change, so it may leave out tables and claims.
     assert {s for s in dry if s.startswith("train@")} == {"train@pred_dropout_actor"}

@@ -73,7 +73,7 @@ def test_two_workers_and_an_assembler(tmp_path, tiny_params_file, single_machine
     out = sh(["dvc", "repro", "--pull"], cwd=c, timeout=900).stdout
     assert "Running stage 'train" not in out  # of neither grid
     assert out.count("is cached - skipping run") == 2 * len(configs)  # train@ and train_maddpg@ of each
-    assert (c / "reports/metrics.json").read_text() == single_machine[1]
+    assert (c / "reports/metrics.json").read_text() == single_machine.metrics
     assert (c / "reports/README.md").is_file()
 
 

@@ -2,8 +2,8 @@
 
 * ``port``: params.yaml, the recipe #12 chose as the closest to the paper's regime (its policies
   collapse). Stages train@ and summary@; data/runs, data/models, data/summary; reports/.
-* ``maddpg``: the same params on original MADDPG's recipe (warm-up 25,600, Gumbel sampling, logit
-  penalty 1e-3, gradient clipping 0.5), a MADDPG that learns without collapsing. Its params file,
+* ``maddpg``: the same params on original MADDPG's recipe (warm-up batch_size x max_cycles = 25,600,
+  Gumbel sampling, logit penalty 1e-3, gradient clipping 0.5), a MADDPG that learns without collapsing. Its params file,
   params.maddpg.yaml, is written from params.yaml by the grid_params stage, so that the two
   grids differ in the recipe and nothing else. Stages
   train_maddpg@ and summary_maddpg@; data/maddpg/...; reports/maddpg/.
@@ -17,7 +17,7 @@ import copy
 from dataclasses import dataclass
 from typing import Any
 
-from maddpgx.config import Params, parse_params
+from maddpgx.config import EnvParams, Params, TrainParams, parse_params
 
 
 @dataclass(frozen=True)
@@ -43,7 +43,9 @@ GRIDS = (
 )
 
 # Original MADDPG's recipe (Lowe et al. 2017, its reference code): what the maddpg grid sets in train.
-MADDPG_RECIPE: dict[str, Any] = {"warmup_steps": 25600, "explore": "gumbel", "logits_l2": 0.001, "grad_clip": 0.5}
+# Its warm-up is a rule there, batch_size * max_episode_len transitions (25,600 at params.yaml's 1,024 x 25),
+# and stays one here, so that a small profile keeps the recipe's proportions.
+MADDPG_RECIPE: dict[str, Any] = {"explore": "gumbel", "logits_l2": 0.001, "grad_clip": 0.5}
 
 
 def grid(name: str) -> Grid:
@@ -56,7 +58,11 @@ def grid(name: str) -> Grid:
 def maddpg_raw(base: dict[str, Any]) -> dict[str, Any]:
     """params.maddpg.yaml's content: ``base`` (params.yaml, loaded) with original MADDPG's recipe."""
     raw = copy.deepcopy(base)
-    raw["train"].update(MADDPG_RECIPE)
+    train, episode_steps = raw["train"], (raw.get("env") or {}).get("max_cycles", EnvParams().max_cycles)
+    train.update(
+        MADDPG_RECIPE,
+        warmup_steps=train.get("batch_size", TrainParams.model_fields["batch_size"].default) * episode_steps,
+    )
     return raw
 
 

@@ -385,5 +385,52 @@ stages:
       - reports/REPRODUCTION.md:
           cache: false
 
+  # Both grids beside the paper (issue #20): the claims per source, runs needed, modes, collapse, touches.
+  grids:
+    cmd: python stages/grids.py
+    deps:
+      - stages/grids.py
+      - src/maddpgx/__init__.py
+      - src/maddpgx/approximator.py
+      - src/maddpgx/atomic.py
+      - src/maddpgx/backends.py
+      - src/maddpgx/claims.py
+      - src/maddpgx/cli.py
+      - src/maddpgx/comparison.py
+      - src/maddpgx/config.py
+      - src/maddpgx/env.py
+      - src/maddpgx/errors.py
+      - src/maddpgx/grids.py
+      - src/maddpgx/learner.py
+      - src/maddpgx/logs.py
+      - src/maddpgx/metrics.py
+      - src/maddpgx/networks.py
+      - src/maddpgx/replay.py
+      - src/maddpgx/report.py
+      - src/maddpgx/reproduction.py
+      - src/maddpgx/rng.py
+      - src/maddpgx/rollout.py
+      - src/maddpgx/summary.py
+      - src/maddpgx/tables.py
+      - src/maddpgx/vector_env.py
+      - data/paper/tables.csv
+      - reports/counts.csv
+      - reports/maddpg/counts.csv
+      - data/summary/episodes
+      - data/maddpg/summary/episodes
+    params:
+      - report
+      - train
+      - env
+      - configs
+      - params.maddpg.yaml:
+          - train
+          - configs
+    outs:
+      - reports/GRIDS.md:
+          cache: false
+      - reports/grids_claims.csv:
+          cache: false
+
 plots:
   - reports/figures

@@ -2,27 +2,23 @@
 
 from __future__ import annotations
 
-import numpy as np
 import pandas as pd
 import pytest
-from scipy import stats
 
 from maddpgx.comparison import claims_by_source, late_touches, runs_needed, supported
 
 
-def test_runs_needed_is_where_the_t_interval_first_excludes_zero():
-    d = np.array([3.0, -1.0, 4.0, 1.0, 5.0, -2.0, 6.0, 0.0])  # mean 2, sd 2.93
-    n = runs_needed(d)
-    m, s = d.mean(), d.std(ddof=1)
-    assert stats.t.ppf(0.975, n - 1) * s / np.sqrt(n) < m <= stats.t.ppf(0.975, n - 2) * s / np.sqrt(n - 1)
-    assert n == 11
-    # Eight runs are enough when the observed interval already excludes zero.
-    clear = np.array([10.0, 11.0, 9.0, 10.5, 9.5, 10.0, 11.0, 9.0])
-    assert runs_needed(clear) == 2
-    assert runs_needed(-d) == n  # the sign does not matter
-    assert runs_needed(np.zeros(8)) is None and runs_needed(np.array([1.0, -1.0] * 4)) is None
-    assert runs_needed(np.array([5.0])) is None
-    assert runs_needed(np.full(8, 3.0)) == 2
+def test_runs_needed_shrinks_the_observed_interval_as_one_over_root_n():
+    # mean 2 in [-1, 5] over 8 runs: at N runs the interval reaches 3 * sqrt(8 / N) below 2; N > 18.
+    assert runs_needed(2.0, -1.0, 5.0, 8) == 19
+    assert runs_needed(-2.0, -5.0, 1.0, 8) == 19  # a negative mean: the upper bound is on zero's side
+    # An interval that already excludes zero needs at most the runs it has: 8 * (1.5 / 2)^2 = 4.5.
+    assert runs_needed(2.0, 0.5, 3.5, 8) == 5
+    assert runs_needed(2.0, 1.9, 2.1, 8) == 2  # at least two
+    assert runs_needed(0.0, -1.0, 1.0, 8) is None  # a tie stays a tie
+    assert runs_needed(2.0, float("nan"), float("nan"), 8) == 2  # every paired difference equal
+    assert runs_needed(1.0, -1000.0, 1001.0, 8) is None  # beyond the cap
+    assert runs_needed(2.0, -1.0, 5.0, 1) is None
 
 
 def _table(pred: list[float], normal: list[float], prey: list[float]) -> pd.DataFrame:
@@ -39,7 +35,7 @@ def test_claims_by_source_scores_every_source_alike():
     c1 = rows[(rows.claim == "C1") & (rows.table == 1)]
     assert list(c1.source) == ["paper", "maddpg", "paper", "maddpg"]
     pred_paper = c1[(c1.comparison == "pred vs normal") & (c1.source == "paper")].iloc[0]
-    assert pred_paper["mean"] == 40 and pred_paper.runs_needed == 2 and pred_paper.excludes_zero
+    assert pred_paper["mean"] == 40 and pred_paper.runs_needed <= 4 and pred_paper.excludes_zero
     assert pred_paper.rule == "3 / 1 / 0" and pred_paper.verdict == "supports the claim"
     prey_grid = c1[(c1.comparison == "prey vs normal") & (c1.source == "maddpg")].iloc[0]
     assert prey_grid["mean"] == 0 and pd.isna(prey_grid.runs_needed) and not prey_grid.excludes_zero
@@ -54,3 +50,36 @@ def test_late_touches_reads_the_last_episodes_of_each_run():
     ep = pd.DataFrame({"seed": [0] * 4 + [1] * 4, "episode": [0, 1, 2, 3] * 2, "touches": [9, 9, 1, 3, 9, 9, 5, 7]})
     t = late_touches({"normal": ep}, last=2).iloc[0]
     assert (t.touches, t.lowest, t.highest) == (4.0, 2.0, 6.0)
+
+
+def test_the_page_renders_every_section_for_two_grids():
+    """On the committed grid's numbers, standing in for both grids (the layout, not the findings)."""
+    from maddpgx import reproduction
+    from maddpgx.comparison import render_markdown
+    from maddpgx.config import load_params
+    from maddpgx.metrics import read_counts
+    from maddpgx.summary import read_episodes
+    from maddpgx.tables import our_table, paper_table, read_paper_tables
+
+    from .conftest import ROOT
+
+    params = load_params(ROOT / "params.yaml")
+    paper = read_paper_tables(ROOT / "data/paper/tables.csv")
+    counts = read_counts(ROOT / "reports/counts.csv")
+    episodes = {c: read_episodes(ROOT / "data/summary/episodes" / f"{c}.parquet") for c in params.configs}
+    ours = {t.number: our_table(counts, t, params.train.seeds) for t in params.report.tables}
+    tables = {"paper": {t.number: paper_table(paper, t) for t in params.report.tables}, "a": ours, "b": ours}
+    claims = claims_by_source(tables, resamples=200, seed=0)
+    modes = reproduction.mode_table(counts, paper, list(params.configs))
+    collapse, touches = reproduction.collapse_table(episodes), late_touches(episodes)
+    page = render_markdown({"a": params, "b": params}, claims, {"a": modes, "b": modes},
+                           {"a": collapse, "b": collapse}, {"a": touches, "b": touches}, 0.45)  # fmt: skip
+    for heading in ("## The claims, per source", "## Every comparison", "## How many runs each comparison needs",
+                    "## Per configuration: modes, collapse, touches"):  # fmt: skip
+        assert heading in page
+    rows = [line for line in page.splitlines() if line.startswith("| `normal` |")]
+    assert len(rows) == 2 and rows[0].count("|") == 1 + 1 + 1 + 3 * 2  # config, paper modes, 3 cells per grid
+    # The paper's modes, then per grid: modes, collapsed sides, touches against random play's.
+    assert rows[0].startswith("| `normal` | 4 / 1 / 3 | 0 / 2 / 6 | 8 / 7 of 8 | 0.41 (0.24–0.80), ×0.9 random |")
+    table_rows = [line for line in page.splitlines() if line.startswith("| 1 | pred vs normal |")]
+    assert len(table_rows) == 2 and all(line.count("|") == 6 for line in table_rows)

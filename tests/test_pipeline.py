@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import pandas as pd
 import pytest
 
 from maddpgx.logs import read_log
@@ -36,6 +37,14 @@ def test_every_output_exists_and_is_well_formed(pipeline):
     maddpg = json.loads((reports / "maddpg/metrics.json").read_text())
     assert list(maddpg) == list(configs) and maddpg != configs
     read_counts(reports / "maddpg/counts.csv")
+    # Both grids beside the paper, one page (the grids stage).
+    grids = (reports / "GRIDS.md").read_text()
+    assert "## The claims, per source" in grids and "## How many runs each comparison needs" in grids
+    assert all(f"| `{name}` |" in grids for name in configs) and "random play on both sides: " in grids
+    scored = pd.read_csv(reports / "grids_claims.csv")
+    assert list(dict.fromkeys(scored.source)) == ["paper", "port", "maddpg"] and set(scored.claim) == {
+        f"C{k}" for k in range(1, 6)
+    }
     for name in configs:
         for fig in (f"curves_{name}.png", f"episode_{name}.png"):
             assert (reports / "figures" / fig).read_bytes()[:4] == b"\x89PNG"

@@ -5,10 +5,12 @@ the paper's rule, the mean improvement with its bootstrap interval, P(better)); 
 many runs per configuration a comparison needs before its interval excludes zero.
 
 Runs needed: a comparison's improvement is a mean over paired rows (seed k of the variant against
-seed k of the baseline: the same env resets). With the observed mean m and standard deviation s
-of its n paired differences, the t interval at N runs is m ± t(0.975, N − 1) · s / √N; the runs
-needed are the smallest N whose interval excludes zero, if the spread stays as observed. It is
-an estimate from 8 runs (the paper's 8 rows give the paper's), none where m is 0.
+seed k of the baseline: the same env resets), with the percentile-bootstrap 95 % interval of the
+claims. An interval's width shrinks as 1/√N with the runs N (the mean's standard error); so at N
+runs the interval reaches (mean − low) · √(n/N) below the mean (above it, for a negative mean),
+and the runs needed are the smallest N at which that no longer reaches zero: N > n · ((mean − low)
+/ mean)². A comparison whose interval already excludes zero at the n runs it has needs at most n.
+It assumes the spread stays as observed over 8 runs (the paper's 8 rows give the paper's).
 """
 
 from __future__ import annotations
@@ -17,29 +19,26 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 import pandas as pd
-from scipy import stats
 
-from maddpgx.claims import CLAIMS, improvement, score, uncertainty, verdict
+from maddpgx.claims import CLAIMS, score, uncertainty, verdict
+from maddpgx.config import Params
+from maddpgx.metrics import HIGH_MODE_ABOVE, LOW_MODE_BELOW
+from maddpgx.reproduction import COLLAPSED_BELOW, FINAL_EPISODES
 
 RUNS_NEEDED_CAP = 10_000  # beyond this, "> 10,000": the comparison is a tie for any practical grid
 
 
-def runs_needed(differences: Sequence[float] | np.ndarray, confidence: float = 0.95) -> int | None:
-    """The smallest N ≥ 2 at which the t interval of the mean of N paired differences, with the
-    observed mean and spread, excludes zero (module docstring); None if it never does (mean 0, or
-    beyond RUNS_NEEDED_CAP)."""
-    d = np.asarray(differences, dtype=float)
-    if len(d) < 2:
+def runs_needed(mean: float, low: float, high: float, n: int) -> int | None:
+    """The runs per configuration at which a comparison's 95 % interval (observed over ``n`` paired
+    runs: ``mean`` in [``low``, ``high``]) would exclude zero, its width shrinking as 1/√N (module
+    docstring); at least 2. None: never (a mean of zero, no interval, or beyond RUNS_NEEDED_CAP)."""
+    if n < 2 or mean == 0 or np.isnan(mean):
         return None
-    mean, sd = abs(float(d.mean())), float(d.std(ddof=1))
-    if mean == 0:
-        return None
-    if sd == 0:
+    if np.isnan(low) or low == high:  # every paired difference equal and nonzero
         return 2
-    n = np.arange(2, RUNS_NEEDED_CAP + 1)
-    half = stats.t.ppf(0.5 + confidence / 2, n - 1) * sd / np.sqrt(n)
-    ok = np.nonzero(half < mean)[0]
-    return int(n[ok[0]]) if len(ok) else None
+    reach = (mean - low) if mean > 0 else (high - mean)  # from the mean to the bound on zero's side
+    needed = max(2, int(np.floor(n * (reach / abs(mean)) ** 2)) + 1)
+    return needed if needed <= RUNS_NEEDED_CAP else None
 
 
 def claims_by_source(tables: Mapping[str, Mapping[int, pd.DataFrame]], resamples: int, seed: int) -> pd.DataFrame:
@@ -57,8 +56,6 @@ def claims_by_source(tables: Mapping[str, Mapping[int, pd.DataFrame]], resamples
                     if not {c.treated, c.baseline} <= set(table.columns):
                         continue
                     u = uncertainty(table, c, resamples, seed)
-                    both = table[[c.treated, c.baseline]].dropna()
-                    d = improvement(c.side, both[c.treated].to_numpy(float), both[c.baseline].to_numpy(float))
                     rows.append(
                         {
                             "claim": claim.key,
@@ -74,7 +71,7 @@ def claims_by_source(tables: Mapping[str, Mapping[int, pd.DataFrame]], resamples
                             "high": u.high,
                             "p_better": u.p_improve,
                             "excludes_zero": bool(u.low > 0 or u.high < 0),
-                            "runs_needed": runs_needed(d),
+                            "runs_needed": runs_needed(u.mean, u.low, u.high, u.n),
                             "text": u.text(),
                         }
                     )
@@ -107,3 +104,136 @@ def supported(claims: pd.DataFrame) -> pd.DataFrame:
         comparisons=("excludes_zero", "size"), decided=("excludes_zero", "sum")
     )
     return out.join(decided).reset_index()
+
+
+def _needed(n: object) -> str:
+    return "never" if pd.isna(n) else f"{int(n):,}"  # type: ignore[call-overload]
+
+
+def _counts_text(values: Sequence[int]) -> str:
+    return ", ".join(f"{v:,}" for v in values) if values else "—"
+
+
+def _header(*columns: str) -> list[str]:
+    return ["| " + " | ".join(columns) + " |", "|---" * len(columns) + "|"]
+
+
+def _per_comparison(claims: pd.DataFrame, sources: Sequence[str], cell) -> list[str]:  # type: ignore[no-untyped-def]
+    """One row per (table, comparison): ``cell(row)`` for each source that has it."""
+    lines = []
+    for (number, comparison), group in claims.groupby(["table", "comparison"], sort=False):
+        by = group.drop_duplicates("source").set_index("source")
+        cells = [cell(by.loc[s]) if s in by.index else "—" for s in sources]
+        lines.append(f"| {number} | {comparison} | " + " | ".join(cells) + " |")
+    return lines
+
+
+def render_markdown(
+    grids: Mapping[str, Params],
+    claims: pd.DataFrame,
+    modes: Mapping[str, pd.DataFrame],
+    collapse: Mapping[str, pd.DataFrame],
+    touches: Mapping[str, pd.DataFrame],
+    random_touches: float,
+) -> str:
+    """reports/GRIDS.md. ``grids``: name -> params, in the report's order; ``claims``: claims_by_source
+    with sources "paper" and each grid; ``modes``, ``collapse``, ``touches``: per grid, the tables of
+    maddpgx.reproduction.mode_table, collapse_table and late_touches."""
+    names = list(grids)
+    sources = ["paper", *names]
+    first = grids[names[0]]
+    lines = [
+        "# The paper's claims on both grids: a MADDPG that collapses and one that learns",
+        "",
+        f"Two grids of the same {len(first.configs)} configurations × {len(first.train.seeds)} seeds × "
+        f"{first.train.episodes:,} episodes (`src/maddpgx/grids.py`), differing in the recipe only:",
+        "",
+        *_header("grid", "warm-up", "explore", "logit penalty", "grad clip"),
+    ]
+    for name, p in grids.items():
+        t = p.train
+        lines.append(f"| `{name}` | {t.warmup_steps:,} | `{t.explore}` | {t.logits_l2} | {t.grad_clip} |")
+    lines += [
+        "",
+        "Everything below is generated by `dvc repro` (stage `grids`). Scoring as in `claims.md`: the paper's "
+        "rule per table; per comparison the mean improvement over paired rows (positive: the variant is better "
+        "for its side), its percentile-bootstrap 95 % interval and P(better); the paper's printed rows are "
+        "treated as its seeds. *Runs needed*: the runs per configuration at which the comparison's interval "
+        "would exclude zero, its width shrinking as 1/√N from what the 8 runs gave (`maddpgx.comparison`); "
+        "at most 8 where it already does.",
+        "",
+        "## The claims, per source",
+        "",
+        "On how many of its tables the paper's rule supports the claim; and how many of its comparisons have "
+        "a 95 % interval that excludes zero.",
+        "",
+        *_header("claim", *(f"{s}: supported; decided" for s in sources)),
+    ]
+    summary = supported(claims).set_index(["claim", "source"])
+    for claim in CLAIMS:
+        cells = []
+        for s in sources:
+            r = summary.loc[(claim.key, s)] if (claim.key, s) in summary.index else None
+            cells.append("—" if r is None else f"{r.supports} of {r.tables} tables; {r.decided} of {r.comparisons}")
+        if any(c != "—" for c in cells):
+            lines.append(f"| {claim.key}. {claim.statement} | " + " | ".join(cells) + " |")
+    lines += ["", "## Every comparison", ""]
+    for claim in CLAIMS:
+        mine = claims[claims.claim == claim.key]
+        if mine.empty:
+            continue
+        lines += [f"### {claim.key}. {claim.statement}", ""]
+        lines += _header(
+            "table", "comparison", *(f"{s}: improvement [95 % CI]; P(better) (runs needed)" for s in sources)
+        )
+        lines += _per_comparison(mine, sources, lambda r: f"{r.text} ({_needed(r.runs_needed)})")
+        lines += ["", *_header("table", *(f"{s}: rule (verdict)" for s in sources))]
+        for number, group in mine.groupby("table", sort=False):
+            by = group.drop_duplicates("source").set_index("source")
+            cells = [f"{by.loc[s, 'rule']} ({by.loc[s, 'verdict']})" if s in by.index else "—" for s in sources]
+            lines.append(f"| {number} | " + " | ".join(cells) + " |")
+        lines.append("")
+    lines += [
+        "## How many runs each comparison needs",
+        "",
+        "Per comparison (each table's count), the runs per configuration at which its 95 % interval would "
+        'exclude zero, from each source\'s own spread; "never": its mean improvement is zero, or it would '
+        f"take more than {RUNS_NEEDED_CAP:,}. Each source ran 8.",
+        "",
+        *_header("table", "comparison", *sources),
+        *_per_comparison(claims, sources, lambda r: _needed(r.runs_needed)),
+        "",
+        "## Per configuration: modes, collapse, touches",
+        "",
+        f"Modes of the count of episodes with prey reward > 0 (`maddpgx.metrics.run_modes`: *low* < "
+        f"{LOW_MODE_BELOW}, *high* > {HIGH_MODE_ABOVE:,} of 25,000). A side has *collapsed* when its mean action "
+        f"entropy over a run's last {FINAL_EPISODES} episodes is below {COLLAPSED_BELOW} nats (uniform: 1.61). "
+        f"Touches: predator-prey contacts per episode over the last {FINAL_EPISODES} episodes, mean over runs "
+        f"(lowest–highest run); random play on both sides: {random_touches:.2f}.",
+        "",
+        *_header(
+            "configuration",
+            "paper: low / mid / high",
+            *(f"{n}: {what}" for n in names for what in ("low / mid / high", "collapsed pred / prey", "touches")),
+        ),
+    ]
+    prey_modes = {n: m[m.metric == "prey_above_zero"].set_index("config") for n, m in modes.items()}
+    for config in first.configs:
+        paper = prey_modes[names[0]].loc[config]
+        cells = [f"{paper.paper_low} / {paper.paper_mid} / {paper.paper_high}" if paper.paper_runs else "—"]
+        for n in names:
+            m, c = prey_modes[n].loc[config], collapse[n].set_index("config").loc[config]
+            t = touches[n].set_index("config").loc[config]
+            cells += [
+                f"{m.ours_low} / {m.ours_mid} / {m.ours_high}",
+                f"{int(c.predator_collapsed)} / {int(c.prey_collapsed)} of {int(c.runs)}",
+                f"{t.touches:.2f} ({t.lowest:.2f}–{t.highest:.2f}), ×{t.touches / random_touches:.1f} random",
+            ]
+        lines.append(f"| `{config}` | " + " | ".join(cells) + " |")
+    lines += ["", "Per-run counts of episodes with prey reward > 0, sorted:", "", *_header("configuration", *sources)]
+    for config in first.configs:
+        row = [_counts_text(prey_modes[names[0]].loc[config].paper_counts)]
+        row += [_counts_text(prey_modes[n].loc[config].ours_counts) for n in names]
+        lines.append(f"| `{config}` | " + " | ".join(row) + " |")
+    lines.append("")
+    return "\n".join(lines)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections import defaultdict
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -10,7 +11,7 @@ import pandas as pd
 import torch
 
 from maddpgx.backends import BatchedEnv, make_batched_env
-from maddpgx.config import Params
+from maddpgx.config import Params, parse_params
 from maddpgx.env import env_seeds
 from maddpgx.learner import EnvSpec, Learner
 
@@ -107,3 +108,14 @@ def greedy_stats(
             "greedy_prey_outside": outside / steps,
         }
     )
+
+
+def random_play(params: Params, episodes: int = 100) -> pd.DataFrame:
+    """greedy_stats of uniform random play on both sides, per seed of ``train.seeds``: the reference
+    for how often trained predators touch the prey."""
+    raw = params.model_dump(mode="json")
+    raw["configs"] = {"random": {"predator": {"algo": "random"}, "prey": {"algo": "random"}}}
+    raw["report"] = None  # its tables name the grid's configurations
+    random = parse_params(raw, source="random play")
+    models = {"seeds": list(params.train.seeds), "agents": defaultdict(dict)}  # random agents have no nets
+    return greedy_stats(random, "random", models, episodes)

@@ -1,0 +1,52 @@
+"""DVC stage grids: reports/GRIDS.md, the paper's claims on both grids beside its own numbers (#20).
+
+Reads each grid's counts (reports/counts.csv, reports/maddpg/counts.csv) and episode summaries
+(data/summary/episodes, data/maddpg/summary/episodes; src/maddpgx/grids.py) and the paper's
+tables; writes reports/GRIDS.md and reports/grids_claims.csv (one row per claim, table, comparison
+and source: the paper or a grid).
+"""
+
+from __future__ import annotations
+
+import sys
+
+from maddpgx import comparison, reproduction
+from maddpgx.atomic import write_text
+from maddpgx.cli import guarded, stage_args
+from maddpgx.config import load_params
+from maddpgx.grids import GRIDS
+from maddpgx.metrics import read_counts
+from maddpgx.rollout import random_play
+from maddpgx.summary import read_episodes
+from maddpgx.tables import our_table, paper_table, read_paper_tables
+
+RANDOM_PLAY_EPISODES = 100  # per seed: touches per episode to ±0.03
+
+
+@guarded
+def main() -> None:
+    args = stage_args(__doc__, out_dir="reports")
+    grids = {g.name: load_params(g.params_file) for g in GRIDS}
+    first = grids[GRIDS[0].name]
+    report = first.require_report()
+    # Everything is read and checked before anything is written.
+    paper = read_paper_tables(report.paper_tables)
+    counts = {g.name: read_counts(f"{g.reports_dir}/counts.csv") for g in GRIDS}
+    episodes = {
+        g.name: {c: read_episodes(f"{g.episodes_dir}/{c}.parquet") for c in grids[g.name].configs} for g in GRIDS
+    }
+    tables = {"paper": {t.number: paper_table(paper, t) for t in report.tables}}
+    for name, p in grids.items():
+        tables[name] = {t.number: our_table(counts[name], t, p.train.seeds) for t in report.tables}
+    claims = comparison.claims_by_source(tables, report.bootstrap_resamples, report.bootstrap_seed)
+    modes = {name: reproduction.mode_table(counts[name], paper, list(p.configs)) for name, p in grids.items()}
+    collapse = {name: reproduction.collapse_table(episodes[name]) for name in grids}
+    touches = {name: comparison.late_touches(episodes[name]) for name in grids}
+    random_touches = float(random_play(first, RANDOM_PLAY_EPISODES)["greedy_touches"].mean())
+    page = comparison.render_markdown(grids, claims, modes, collapse, touches, random_touches)
+    write_text(f"{args.out_dir}/grids_claims.csv", claims.to_csv(index=False))
+    write_text(f"{args.out_dir}/GRIDS.md", page)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

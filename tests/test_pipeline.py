@@ -83,8 +83,9 @@ def test_crossplay_params_rerun_crossplay_only(pipeline, tmp_path):
     try:
         edit_params(params, lambda d: d["crossplay"].update(episodes=7))
         dry = _stages_run(sh(["dvc", "repro", "--dry"], cwd=pipeline).stdout)
-        # No train@ stage; --dry cannot know that crossplay.md will change, so it may leave out report.
-        assert "crossplay" in dry and dry <= {"crossplay", "report"}
+        # No train stage; --dry cannot know that crossplay.md will change, so it may leave out report;
+        # grid_params rewrites params.maddpg.yaml from any params.yaml edit (no train_maddpg@ key changes).
+        assert "crossplay" in dry and dry <= {"crossplay", "report", "grid_params"}
     finally:
         params.write_text(before)
 

@@ -1,4 +1,4 @@
-# The paper's grid across machines: one job per train@ stage pushes its outputs and run-cache entry
+# Both grids across machines (src/maddpgx/grids.py): one job per train stage (train@, train_maddpg@) pushes its outputs and run-cache entry
 # to the DVC remote; one job assembles the report with `dvc repro --pull`, training nothing.
 # The commands are those of scripts/worker.sh and `make assemble`, which tests/test_scale_out.py runs.
 #
@@ -23,6 +23,7 @@ jobs:
     strategy:
       fail-fast: false
       matrix:
+        grid: [port, maddpg]
         config:
           - normal
           - pred
@@ -47,8 +48,8 @@ jobs:
           touch .venv/.installed
       - name: Point DVC at the remote (local config, not committed)
         run: .venv/bin/dvc remote add --local -d -f shared "${{ secrets.DVC_REMOTE_URL }}"
-      - name: Train ${{ matrix.config }} and push it with the run cache
-        run: make worker CONFIGS=${{ matrix.config }}
+      - name: Train ${{ matrix.config }} of the ${{ matrix.grid }} grid and push it with the run cache
+        run: make worker GRID=${{ matrix.grid }} CONFIGS=${{ matrix.config }}
 
   assemble:
     needs: train
@@ -67,10 +68,10 @@ jobs:
           touch .venv/.installed
       - name: Point DVC at the remote
         run: .venv/bin/dvc remote add --local -d -f shared "${{ secrets.DVC_REMOTE_URL }}"
-      - name: Assemble (restores every train@ stage from the run cache, runs the downstream stages)
+      - name: Assemble (restores every train stage from the run cache, runs the downstream stages)
         run: |
           make assemble 2>&1 | tee assemble.log
-          if grep -q "Running stage 'train@" assemble.log; then echo "a train@ stage ran" >&2; exit 1; fi
+          if grep -q "Running stage 'train" assemble.log; then echo "a train stage ran" >&2; exit 1; fi
       - uses: actions/upload-artifact@v4
         with:
           name: report

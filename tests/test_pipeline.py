@@ -110,7 +110,8 @@ def test_editing_one_config_reruns_only_it_and_downstream(pipeline):
     dry = _stages_run(sh(["dvc", "repro", "--dry"], cwd=pipeline).stdout)
     # --dry cannot know that counts.csv will change, so it may leave out tables and claims.
     assert {s for s in dry if s.startswith("train@")} == {"train@pred_dropout_actor"}
-    assert dry - {"train@pred_dropout_actor"} <= downstream and {"counts", "train_maddpg@pred_dropout_actor"} <= dry
+    # Nor can it see through grid_params to the maddpg grid's stage: that one shows in what ran.
+    assert dry - {"train@pred_dropout_actor"} <= downstream and {"counts", "grid_params"} <= dry
     counts_before = (pipeline / "reports/counts.csv").read_bytes()
     ran = _stages_run(sh(["dvc", "repro"], cwd=pipeline).stdout)
     counts_changed = (pipeline / "reports/counts.csv").read_bytes() != counts_before

@@ -106,6 +106,7 @@ def test_editing_one_config_reruns_only_it_and_downstream(pipeline):
         "train_maddpg@pred_dropout_actor",
         "summary_maddpg@pred_dropout_actor",
         "counts_maddpg",
+        "grids",
     }
     dry = _stages_run(sh(["dvc", "repro", "--dry"], cwd=pipeline).stdout)
     # --dry cannot know that counts.csv will change, so it may leave out tables and claims.

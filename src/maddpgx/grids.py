@@ -17,7 +17,7 @@ import copy
 from dataclasses import dataclass
 from typing import Any
 
-from maddpgx.config import EnvParams, Params, TrainParams, parse_params
+from maddpgx.config import EnvParams, TrainParams
 
 
 @dataclass(frozen=True)
@@ -31,10 +31,6 @@ class Grid:
     @property
     def episodes_dir(self) -> str:
         return f"{self.data_dir}/summary/episodes"
-
-    @property
-    def policies_dir(self) -> str:
-        return f"{self.data_dir}/summary/policies"
 
 
 GRIDS = (
@@ -64,7 +60,3 @@ def maddpg_raw(base: dict[str, Any]) -> dict[str, Any]:
         warmup_steps=train.get("batch_size", TrainParams.model_fields["batch_size"].default) * episode_steps,
     )
     return raw
-
-
-def maddpg_params(base: dict[str, Any]) -> Params:
-    return parse_params(maddpg_raw(base), source="params.yaml with original MADDPG's recipe")

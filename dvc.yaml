@@ -331,6 +331,51 @@ stages:
       - reports/crossplay.png:
           cache: false
 
+  crossplay_grids:
+    cmd: python stages/crossplay_grids.py
+    deps:
+      - stages/crossplay_grids.py
+      - src/maddpgx/__init__.py
+      - src/maddpgx/approximator.py
+      - src/maddpgx/atomic.py
+      - src/maddpgx/backends.py
+      - src/maddpgx/cli.py
+      - src/maddpgx/config.py
+      - src/maddpgx/crossplay.py
+      - src/maddpgx/env.py
+      - src/maddpgx/errors.py
+      - src/maddpgx/grids.py
+      - src/maddpgx/learner.py
+      - src/maddpgx/logs.py
+      - src/maddpgx/metrics.py
+      - src/maddpgx/networks.py
+      - src/maddpgx/plots.py
+      - src/maddpgx/replay.py
+      - src/maddpgx/rng.py
+      - src/maddpgx/rollout.py
+      - src/maddpgx/summary.py
+      - src/maddpgx/tables.py
+      - src/maddpgx/vector_env.py
+      - data/summary/policies
+      - data/maddpg/summary/policies
+    params:
+      - crossplay
+      - report.bootstrap_resamples
+      - report.bootstrap_seed
+      - env
+      - train
+      - configs
+      - params.maddpg.yaml:
+          - train
+          - configs
+    outs:
+      - reports/grids_crossplay.csv:
+          cache: false
+      - reports/grids_crossplay.md:
+          cache: false
+      - reports/grids_crossplay.png:
+          cache: false
+
   report:
     cmd: python stages/report.py
     deps:
@@ -398,6 +443,7 @@ stages:
       - src/maddpgx/cli.py
       - src/maddpgx/comparison.py
       - src/maddpgx/config.py
+      - src/maddpgx/crossplay.py
       - src/maddpgx/env.py
       - src/maddpgx/errors.py
       - src/maddpgx/grids.py
@@ -418,6 +464,7 @@ stages:
       - reports/maddpg/counts.csv
       - data/summary/episodes
       - data/maddpg/summary/episodes
+      - reports/grids_crossplay.csv
     params:
       - report
       - train

@@ -37,7 +37,7 @@ def main() -> None:
     }
     c, s = len(models), len(seeds)
     t0 = time.perf_counter()
-    crossplay.play(params, models, args.episodes, params.require_crossplay().seed)
+    crossplay.play(crossplay.teams_of(params, models), args.episodes, params.require_crossplay().seed)
     seconds = time.perf_counter() - t0
     per_episode = seconds / args.episodes
     total = params.require_crossplay().episodes

@@ -26,7 +26,7 @@ def main() -> None:
     settings, report = params.require_crossplay(), params.require_report()
     torch.set_num_threads(1)  # small networks: see stages/train.py
     models = {name: load_models(f"{args.policies_dir}/{name}.pt") for name in params.configs}  # all, before writing
-    results = crossplay.play(params, models, settings.episodes, settings.seed)
+    results = crossplay.play(crossplay.teams_of(params, models), settings.episodes, settings.seed)
     write_text(f"{args.out_dir}/crossplay.csv", results.to_csv(index=False))
     page = crossplay.render_markdown(results, report.bootstrap_resamples, report.bootstrap_seed)
     write_text(f"{args.out_dir}/crossplay.md", page)

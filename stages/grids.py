@@ -1,16 +1,16 @@
 """DVC stage grids: reports/GRIDS.md, the paper's claims on both grids beside its own numbers (#20).
 
 Reads each grid's counts (reports/counts.csv, reports/maddpg/counts.csv) and episode summaries
-(data/summary/episodes, data/maddpg/summary/episodes; src/maddpgx/grids.py) and the paper's
-tables; writes reports/GRIDS.md and reports/grids_claims.csv (one row per claim, table, comparison
-and source: the paper or a grid).
+(data/summary/episodes, data/maddpg/summary/episodes; src/maddpgx/grids.py), the cross-play
+over both (reports/grids_crossplay.csv) and the paper's tables; writes reports/GRIDS.md and
+reports/grids_claims.csv (one row per claim, table, comparison and source: the paper or a grid).
 """
 
 from __future__ import annotations
 
 import sys
 
-from maddpgx import comparison, reproduction
+from maddpgx import comparison, crossplay, reproduction
 from maddpgx.atomic import write_text
 from maddpgx.cli import guarded, stage_args
 from maddpgx.config import load_params
@@ -43,7 +43,10 @@ def main() -> None:
     collapse = {name: reproduction.collapse_table(episodes[name]) for name in grids}
     touches = {name: comparison.late_touches(episodes[name]) for name in grids}
     random_touches = float(random_play(first, RANDOM_PLAY_EPISODES)["greedy_touches"].mean())
-    page = comparison.render_markdown(grids, claims, modes, collapse, touches, random_touches)
+    blocks = crossplay.grid_blocks(
+        crossplay.read_results(f"{args.out_dir}/grids_crossplay.csv"), report.bootstrap_resamples, report.bootstrap_seed
+    )
+    page = comparison.render_markdown(grids, claims, modes, collapse, touches, random_touches, blocks)
     write_text(f"{args.out_dir}/grids_claims.csv", claims.to_csv(index=False))
     write_text(f"{args.out_dir}/GRIDS.md", page)
 

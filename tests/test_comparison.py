@@ -54,7 +54,7 @@ def test_late_touches_reads_the_last_episodes_of_each_run():
 
 def test_the_page_renders_every_section_for_two_grids():
     """On the committed grid's numbers, standing in for both grids (the layout, not the findings)."""
-    from maddpgx import reproduction
+    from maddpgx import crossplay, reproduction
     from maddpgx.comparison import render_markdown
     from maddpgx.config import load_params
     from maddpgx.metrics import read_counts
@@ -72,11 +72,19 @@ def test_the_page_renders_every_section_for_two_grids():
     claims = claims_by_source(tables, resamples=200, seed=0)
     modes = reproduction.mode_table(counts, paper, list(params.configs))
     collapse, touches = reproduction.collapse_table(episodes), late_touches(episodes)
+    played = crossplay.read_results(ROOT / "reports/crossplay.csv")
+    both = pd.concat([played.assign(predator_config=f"{pg}/" + played.predator_config,
+                                    prey_config=f"{qg}/" + played.prey_config)
+                      for pg in "ab" for qg in "ab"])  # fmt: skip
+    blocks = crossplay.grid_blocks(both, resamples=200, rng_seed=0)
     page = render_markdown({"a": params, "b": params}, claims, {"a": modes, "b": modes},
-                           {"a": collapse, "b": collapse}, {"a": touches, "b": touches}, 0.45)  # fmt: skip
+                           {"a": collapse, "b": collapse}, {"a": touches, "b": touches}, 0.45, blocks)  # fmt: skip
     for heading in ("## The claims, per source", "## Every comparison", "## How many runs each comparison needs",
-                    "## Per configuration: modes, collapse, touches"):  # fmt: skip
+                    "## Per configuration: modes, collapse, touches", "## Cross-play across the grids"):  # fmt: skip
         assert heading in page
+    # The same teams in either grid: 80 predator teams a block, no difference between the grids' predators.
+    cross = [line for line in page.splitlines() if line.startswith("| `a` | `b` | 80 | ")]
+    assert len(cross) == 1 and "| +0.00 (-0." in cross[0], cross
     rows = [line for line in page.splitlines() if line.startswith("| `normal` |")]
     assert len(rows) == 2 and rows[0].count("|") == 1 + 1 + 1 + 3 * 2  # config, paper modes, 3 cells per grid
     # The paper's modes, then per grid: modes, collapsed sides, touches against random play's.

@@ -59,6 +59,14 @@ def test_every_output_exists_and_is_well_formed(pipeline):
     crossplay = (reports / "crossplay.csv").read_text().splitlines()
     assert crossplay[0].startswith("predator_config,predator_seed,prey_config,prey_seed")
     assert len(crossplay) == 1 + 10 * 2 * 10 * 2  # every predator team against every prey, all seed pairs
+    # Both grids' teams in one matrix (crossplay_grids), its grid-against-grid table in GRIDS.md too.
+    across = pd.read_csv(reports / "grids_crossplay.csv")
+    assert len(across) == 20 * 2 * 20 * 2 and set(across.prey_config) == {
+        f"{grid}/{name}" for grid in ("port", "maddpg") for name in configs
+    }
+    assert "## Grid against grid" in (reports / "grids_crossplay.md").read_text()
+    assert (reports / "grids_crossplay.png").read_bytes()[:4] == b"\x89PNG"
+    assert "## Cross-play across the grids" in grids and "| `maddpg` | `port` | 20 | " in grids
 
 
 def test_metrics_equal_counts_recomputed_from_logs(pipeline):

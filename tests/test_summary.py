@@ -58,7 +58,8 @@ def test_policies_play_exactly_as_the_full_models(tmp_path):
         kept[name] = torch.load(tmp_path / f"{name}.pt", weights_only=True)
         assert set(kept[name]["agents"]["adversary_0"]) == {"actor"} | ({"approximator"} if name != "normal" else set())
         assert (tmp_path / f"{name}.pt").stat().st_size < 0.6 * len(_bytes(models))
-    pd.testing.assert_frame_equal(crossplay.play(params, kept, 3, 1000), crossplay.play(params, full, 3, 1000))
+    kept_play, full_play = (crossplay.play(crossplay.teams_of(params, m), 3, 1000) for m in (kept, full))
+    pd.testing.assert_frame_equal(kept_play, full_play)
 
 
 def test_policies_only_refuses_a_foreign_file():

@@ -22,6 +22,7 @@ import pandas as pd
 
 from maddpgx.claims import CLAIMS, score, uncertainty, verdict
 from maddpgx.config import Params
+from maddpgx.crossplay import render_grid_blocks
 from maddpgx.metrics import HIGH_MODE_ABOVE, LOW_MODE_BELOW
 from maddpgx.reproduction import COLLAPSED_BELOW, FINAL_EPISODES
 
@@ -135,10 +136,12 @@ def render_markdown(
     collapse: Mapping[str, pd.DataFrame],
     touches: Mapping[str, pd.DataFrame],
     random_touches: float,
+    crossplay_blocks: pd.DataFrame,
 ) -> str:
     """reports/GRIDS.md. ``grids``: name -> params, in the report's order; ``claims``: claims_by_source
     with sources "paper" and each grid; ``modes``, ``collapse``, ``touches``: per grid, the tables of
-    maddpgx.reproduction.mode_table, collapse_table and late_touches."""
+    maddpgx.reproduction.mode_table, collapse_table and late_touches; ``crossplay_blocks``:
+    maddpgx.crossplay.grid_blocks over both grids' teams."""
     names = list(grids)
     sources = ["paper", *names]
     first = grids[names[0]]
@@ -235,5 +238,16 @@ def render_markdown(
         row = [_counts_text(prey_modes[names[0]].loc[config].paper_counts)]
         row += [_counts_text(prey_modes[n].loc[config].ours_counts) for n in names]
         lines.append(f"| `{config}` | " + " | ".join(row) + " |")
-    lines.append("")
+    lines += [
+        "",
+        "## Cross-play across the grids",
+        "",
+        "Every predator team of both grids against every prey of both, greedy (stage `crossplay_grids`; the "
+        "matrices and rankings per configuration are in `grids_crossplay.md`). A predator team scores its mean "
+        "touches per episode over every prey team of a grid; intervals are percentile-bootstrap 95 % over "
+        "predator teams; the difference is against the other grid's predators meeting the same prey.",
+        "",
+        *render_grid_blocks(crossplay_blocks),
+        "",
+    ]
     return "\n".join(lines)

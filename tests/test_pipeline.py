@@ -91,9 +91,11 @@ def test_crossplay_params_rerun_crossplay_only(pipeline, tmp_path):
     try:
         edit_params(params, lambda d: d["crossplay"].update(episodes=7))
         dry = _stages_run(sh(["dvc", "repro", "--dry"], cwd=pipeline).stdout)
-        # No train stage; --dry cannot know that crossplay.md will change, so it may leave out report;
-        # grid_params rewrites params.maddpg.yaml from any params.yaml edit (no train_maddpg@ key changes).
-        assert "crossplay" in dry and dry <= {"crossplay", "report", "grid_params"}
+        # No train stage; --dry cannot know that crossplay.md will change, so it may leave out report
+        # (nor that grids_crossplay.csv will, for grids); grid_params rewrites params.maddpg.yaml from any
+        # params.yaml edit (no train_maddpg@ key changes).
+        assert {"crossplay", "crossplay_grids"} <= dry <= {"crossplay", "crossplay_grids", "report", "grids",
+                                                          "grid_params"}  # fmt: skip
     finally:
         params.write_text(before)
 
@@ -107,7 +109,7 @@ def test_editing_one_config_reruns_only_it_and_downstream(pipeline):
 
     edit_params(pipeline / "params.yaml", edit)
     downstream = {"summary@pred_dropout_actor", "counts", "tables", "claims", "plots", "crossplay", "report",
-                  "reproduction"}  # fmt: skip
+                  "reproduction", "crossplay_grids"}  # fmt: skip
     # params.yaml's edit reaches the maddpg grid through grid_params: its stage of that config retrains too.
     downstream |= {
         "grid_params",

@@ -465,6 +465,7 @@ stages:
       - data/summary/episodes
       - data/maddpg/summary/episodes
       - reports/grids_crossplay.csv
+      - data/grids/findings.md
     params:
       - report
       - train

@@ -2,8 +2,9 @@
 
 Reads each grid's counts (reports/counts.csv, reports/maddpg/counts.csv) and episode summaries
 (data/summary/episodes, data/maddpg/summary/episodes; src/maddpgx/grids.py), the cross-play
-over both (reports/grids_crossplay.csv) and the paper's tables; writes reports/GRIDS.md and
-reports/grids_claims.csv (one row per claim, table, comparison and source: the paper or a grid).
+over both (reports/grids_crossplay.csv), the paper's tables and the hand-written findings
+(data/grids/findings.md); writes reports/GRIDS.md and reports/grids_claims.csv (one row per
+claim, table, comparison and source: the paper or a grid).
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ from maddpgx.cli import guarded, stage_args
 from maddpgx.config import load_params
 from maddpgx.grids import GRIDS
 from maddpgx.metrics import read_counts
+from maddpgx.report import read_upstream
 from maddpgx.rollout import random_play
 from maddpgx.summary import read_episodes
 from maddpgx.tables import our_table, paper_table, read_paper_tables
@@ -25,7 +27,7 @@ RANDOM_PLAY_EPISODES = 100  # per seed: touches per episode to ±0.03
 
 @guarded
 def main() -> None:
-    args = stage_args(__doc__, out_dir="reports")
+    args = stage_args(__doc__, out_dir="reports", findings="data/grids/findings.md")
     grids = {g.name: load_params(g.params_file) for g in GRIDS}
     first = grids[GRIDS[0].name]
     report = first.require_report()
@@ -46,7 +48,8 @@ def main() -> None:
     blocks = crossplay.grid_blocks(
         crossplay.read_results(f"{args.out_dir}/grids_crossplay.csv"), report.bootstrap_resamples, report.bootstrap_seed
     )
-    page = comparison.render_markdown(grids, claims, modes, collapse, touches, random_touches, blocks)
+    findings = read_upstream(args.findings)
+    page = comparison.render_markdown(grids, claims, modes, collapse, touches, random_touches, blocks, findings)
     write_text(f"{args.out_dir}/grids_claims.csv", claims.to_csv(index=False))
     write_text(f"{args.out_dir}/GRIDS.md", page)
 

@@ -78,7 +78,10 @@ def test_the_page_renders_every_section_for_two_grids():
                       for pg in "ab" for qg in "ab"])  # fmt: skip
     blocks = crossplay.grid_blocks(both, resamples=200, rng_seed=0)
     page = render_markdown({"a": params, "b": params}, claims, {"a": modes, "b": modes},
-                           {"a": collapse, "b": collapse}, {"a": touches, "b": touches}, 0.45, blocks)  # fmt: skip
+                           {"a": collapse, "b": collapse}, {"a": touches, "b": touches}, 0.45, blocks,
+                           "**Headline.** Written by hand.\n")  # fmt: skip
+    # The hand-written findings come as they are, after the recipes and before the generated sections.
+    assert "## Findings\n\n**Headline.** Written by hand.\n\n## The claims, per source" in page
     for heading in ("## The claims, per source", "## Every comparison", "## How many runs each comparison needs",
                     "## Per configuration: modes, collapse, touches", "## Cross-play across the grids"):  # fmt: skip
         assert heading in page

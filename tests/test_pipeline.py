@@ -40,6 +40,7 @@ def test_every_output_exists_and_is_well_formed(pipeline):
     # Both grids beside the paper, one page (the grids stage).
     grids = (reports / "GRIDS.md").read_text()
     assert "## The claims, per source" in grids and "## How many runs each comparison needs" in grids
+    assert "## Findings\n\n" + (pipeline / "data/grids/findings.md").read_text().strip() in grids
     assert all(f"| `{name}` |" in grids for name in configs) and "random play on both sides: " in grids
     scored = pd.read_csv(reports / "grids_claims.csv")
     assert list(dict.fromkeys(scored.source)) == ["paper", "port", "maddpg"] and set(scored.claim) == {

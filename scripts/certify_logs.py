@@ -4,8 +4,9 @@
     (in a worktree of the old commit)  python scripts/certify_logs.py --out /tmp/before.json
     python scripts/certify_logs.py --compare /tmp/before.json /tmp/after.json
 
-Each configuration of params.yaml trains ``--episodes`` episodes over ``--seeds`` at params.yaml's
-settings (long enough that update rounds run: the warm-up is 1,024 transitions), and what the
+Each configuration of params.yaml (or ``--params``) trains ``--episodes`` episodes over ``--seeds``
+at its settings (long enough that update rounds run: params.yaml's warm-up is 1,024 transitions;
+``--warmup-steps`` shortens a longer one, as the maddpg grid's 25,600), and what the
 train@ and summary@ stages would write is hashed: the reward log's Parquet bytes, and the summary's
 episode table and policies (the models file itself is not byte-deterministic: torch.save names its
 zip folder after the file). Equal hashes for every configuration are the evidence that a committed
@@ -33,9 +34,13 @@ def _sha(path: Path) -> str:
     return hashlib.sha256(path.read_bytes()).hexdigest()
 
 
-def hashes(params_path: str, episodes: int, seeds: list[int]) -> dict[str, dict[str, str]]:
+def hashes(
+    params_path: str, episodes: int, seeds: list[int], warmup_steps: int | None = None
+) -> dict[str, dict[str, str]]:
     base = load_params(params_path).model_dump(mode="json")
     base["train"] |= {"episodes": episodes, "seeds": seeds}
+    if warmup_steps is not None:
+        base["train"]["warmup_steps"] = warmup_steps
     params = parse_params(base, source=f"{params_path} (certify)")
     out: dict[str, dict[str, str]] = {}
     with tempfile.TemporaryDirectory() as tmp:
@@ -57,6 +62,11 @@ def main() -> None:
     parser.add_argument("--params", default="params.yaml")
     parser.add_argument("--episodes", type=int, default=100)
     parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
+    parser.add_argument(
+        "--warmup-steps",
+        type=int,
+        help="instead of the params' own, so that a short run updates (the maddpg grid's is 1,024 episodes)",
+    )
     parser.add_argument("--out", type=Path)
     parser.add_argument("--compare", type=Path, nargs=2, metavar=("BEFORE", "AFTER"))
     args = parser.parse_args()
@@ -76,7 +86,7 @@ def main() -> None:
     if args.out is None:
         raise ParamsError("give --out FILE (to hash this tree) or --compare BEFORE AFTER")
     configure_process()
-    result = hashes(args.params, args.episodes, args.seeds)
+    result = hashes(args.params, args.episodes, args.seeds, args.warmup_steps)
     args.out.parent.mkdir(parents=True, exist_ok=True)
     args.out.write_text(json.dumps(result, indent=1, sort_keys=True) + "\n")
 

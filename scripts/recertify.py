@@ -1,20 +1,22 @@
-"""Re-certify the committed grid after a change to its train@ / summary@ code dependencies.
+"""Re-certify the committed grids after a change to their train / summary stages' code dependencies.
 
     python scripts/recertify.py --before 412d6da          # the last commit the lock was true for
 
 A committed grid's raw logs and models live only in the data/store of the machine that trained
 them, so on another machine `dvc commit` cannot re-hash them, and a dependency edit would make a
-fresh clone's `make repro` retrain the grid (about 3 hours). When the edit keeps the defaults'
+fresh clone's `make repro` retrain the grids (hours). When the edit keeps the defaults'
 behaviour, the lock's outputs are still what the new code produces. This script shows that and
-only then records it:
+only then records it, for every grid of src/maddpgx/grids.py (port: params.yaml, train@ and
+summary@; maddpg: params.maddpg.yaml, train_maddpg@ and summary_maddpg@):
 
-1. hashes short runs of every configuration (scripts/certify_logs.py: the reward log, the episode
-   summary and the policies each stage would write) in a worktree of ``--before`` and in this tree,
-   each at its own params.yaml;
+1. hashes short runs of every configuration of each grid (scripts/certify_logs.py: the reward log,
+   the episode summary and the policies each stage would write) in a worktree of ``--before`` and
+   in this tree, each at its own params file; the warm-up is at most one minibatch, so that the
+   short runs update (the maddpg grid's own warm-up is 1,024 episodes);
 2. if any file differs, stops with exit status 1 and leaves dvc.lock alone;
-3. if all are byte-identical, records the new dependency and params hashes of every train@ and
-   summary@ stage in dvc.lock, keeping their output hashes -- what `dvc commit` would write were the
-   outputs here (DVC's own save with allow_missing, without the run cache, which needs the files).
+3. if all are byte-identical, records the new dependency and params hashes of every grid's train
+   and summary stages in dvc.lock, keeping their output hashes -- what `dvc commit` would write were
+   the outputs here (DVC's own save with allow_missing, without the run cache, which needs the files).
 """
 
 from __future__ import annotations
@@ -26,14 +28,31 @@ import sys
 import tempfile
 from pathlib import Path
 
+from maddpgx.config import load_params
+from maddpgx.grids import GRIDS, Grid
+
 ROOT = Path(__file__).resolve().parents[1]
 CERTIFY = ROOT / "scripts" / "certify_logs.py"
 
 
-def _hash_tree(tree: Path, out: Path, episodes: int, seeds: list[str]) -> None:
+def stage_prefixes() -> tuple[str, ...]:
+    """The addresses' prefixes of every grid's train and summary stages (their lock entries are certified)."""
+    return tuple(f"{kind}{g.stage_suffix}@" for g in GRIDS for kind in ("train", "summary"))
+
+
+def certify_warmup(params_file: Path) -> int:
+    """The warm-up a short certifying run uses: the params' own, or one minibatch where that is longer."""
+    train = load_params(params_file).train
+    return min(train.warmup_steps, train.batch_size)
+
+
+def _hash_tree(tree: Path, out: Path, grid: Grid, episodes: int, seeds: list[str]) -> None:
+    params_file = tree / grid.params_file
+    if not params_file.is_file():
+        sys.exit(f"error: {params_file}: missing; --before must be a commit that has the {grid.name} grid")
     env = {**os.environ, "PYTHONPATH": str(tree / "src")}  # that tree's maddpgx, not the installed one
-    cmd = [sys.executable, str(CERTIFY), "--params", str(tree / "params.yaml"), "--out", str(out),
-           "--episodes", str(episodes), "--seeds", *seeds]  # fmt: skip
+    cmd = [sys.executable, str(CERTIFY), "--params", str(params_file), "--out", str(out), "--episodes",
+           str(episodes), "--seeds", *seeds, "--warmup-steps", str(certify_warmup(params_file))]  # fmt: skip
     subprocess.run(cmd, cwd=tree, env=env, check=True)
 
 
@@ -43,26 +62,34 @@ def recertified_stages(before: str, episodes: int, seeds: list[str]) -> list[str
         subprocess.run(["git", "worktree", "add", "--detach", str(worktree), before], cwd=ROOT, check=True,
                        capture_output=True)  # fmt: skip
         try:
-            _hash_tree(worktree, hashes / "before.json", episodes, seeds)
+            for g in GRIDS:
+                _hash_tree(worktree, hashes / f"before.{g.name}.json", g, episodes, seeds)
         finally:
             subprocess.run(["git", "worktree", "remove", "--force", str(worktree)], cwd=ROOT, check=True)
-        _hash_tree(ROOT, hashes / "after.json", episodes, seeds)
-        compare = [sys.executable, str(CERTIFY), "--compare", str(hashes / "before.json"), str(hashes / "after.json")]
-        if subprocess.run(compare, cwd=ROOT).returncode != 0:
-            print("error: the defaults' behaviour changed: dvc.lock left as it was; retrain instead", file=sys.stderr)
+        changed = []
+        for g in GRIDS:
+            _hash_tree(ROOT, hashes / f"after.{g.name}.json", g, episodes, seeds)
+            print(f"grid {g.name}: ", end="", flush=True)
+            compare = [sys.executable, str(CERTIFY), "--compare", *(str(hashes / f"{x}.{g.name}.json")
+                                                                       for x in ("before", "after"))]  # fmt: skip
+            if subprocess.run(compare, cwd=ROOT).returncode != 0:
+                changed.append(g.name)
+        if changed:
+            print(f"error: the defaults' behaviour changed in grid {', '.join(changed)}: dvc.lock left as it was; "
+                  "retrain instead", file=sys.stderr)  # fmt: skip
             sys.exit(1)
     return commit_lock_entries()
 
 
 def commit_lock_entries() -> list[str]:
-    """Record the train@ and summary@ stages' current dependency and params hashes in dvc.lock."""
+    """Record every grid's train and summary stages' current dependency and params hashes in dvc.lock."""
     from dvc.repo import Repo
 
     repo = Repo(str(ROOT))
     done = []
     with repo.lock:
         for stage in repo.index.stages:
-            if not stage.addressing.startswith(("train@", "summary@")):
+            if not stage.addressing.startswith(stage_prefixes()):
                 continue
             stage.save(allow_missing=True, run_cache=False)
             stage.commit(allow_missing=True)

@@ -1,0 +1,42 @@
+"""scripts/recertify.py and certify_logs.py: every grid's train and summary stages are certified, on
+short runs that update."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import yaml
+
+from .conftest import tiny_raw
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "scripts"))
+from certify_logs import hashes  # noqa: E402
+from recertify import certify_warmup, stage_prefixes  # noqa: E402
+
+
+def test_every_grids_train_and_summary_stages_are_certified():
+    stages = yaml.safe_load((ROOT / "dvc.yaml").read_text())["stages"]
+    scripts = {name: s.get("do", s)["cmd"].split()[1] for name, s in stages.items()}
+    trained = {name for name, script in scripts.items() if script in {"stages/train.py", "stages/summary.py"}}
+    assert trained == {"train", "summary", "train_maddpg", "summary_maddpg"}
+    assert set(stage_prefixes()) == {f"{name}@" for name in trained}
+
+
+def test_the_certifying_warmup_is_one_minibatch_at_most():
+    assert certify_warmup(ROOT / "params.yaml") == 1024  # the port recipe's own: from the first minibatch
+    assert certify_warmup(ROOT / "params.maddpg.yaml") == 1024  # not its 25,600 (1,024 episodes)
+
+
+def test_a_shorter_warmup_makes_the_short_run_update(tmp_path):
+    raw = tiny_raw(warmup_steps=100_000)  # beyond the run's 8 episodes x 25 steps: no update round
+    raw["configs"] = {"normal": raw["configs"]["normal"]}
+    params = tmp_path / "params.yaml"
+    params.write_text(yaml.safe_dump(raw))
+    frozen = hashes(str(params), episodes=8, seeds=[0], warmup_steps=None)
+    again = hashes(str(params), episodes=8, seeds=[0], warmup_steps=None)
+    updated = hashes(str(params), episodes=8, seeds=[0], warmup_steps=32)
+    assert frozen == again  # deterministic, so a difference below is the update rounds'
+    assert updated["normal"]["policies"] != frozen["normal"]["policies"]
+    assert updated["normal"]["log"] != frozen["normal"]["log"]

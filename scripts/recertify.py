@@ -26,7 +26,10 @@ import os
 import subprocess
 import sys
 import tempfile
+from collections.abc import Iterable
 from pathlib import Path
+
+from ruamel.yaml import YAML
 
 from maddpgx.config import load_params
 from maddpgx.grids import GRIDS, Grid
@@ -38,6 +41,14 @@ CERTIFY = ROOT / "scripts" / "certify_logs.py"
 def stage_prefixes() -> tuple[str, ...]:
     """The addresses' prefixes of every grid's train and summary stages (their lock entries are certified)."""
     return tuple(f"{kind}{g.stage_suffix}@" for g in GRIDS for kind in ("train", "summary"))
+
+
+def certified(addresses: Iterable[str], locked: Iterable[str]) -> list[str]:
+    """The stages whose lock entries a certification renews: every grid's train and summary stages that
+    dvc.lock already holds. A configuration not yet trained has no entry, and must not get one here:
+    with its outputs missing, a fresh clone's `make repro --allow-missing` would then never train it."""
+    locked = set(locked)
+    return [a for a in addresses if a.startswith(stage_prefixes()) and a in locked]
 
 
 def certify_warmup(params_file: Path) -> int:
@@ -88,8 +99,11 @@ def commit_lock_entries() -> list[str]:
     repo = Repo(str(ROOT))
     done = []
     with repo.lock:
-        for stage in repo.index.stages:
-            if not stage.addressing.startswith(stage_prefixes()):
+        stages = repo.index.stages
+        locked = YAML(typ="safe").load((ROOT / "dvc.lock").read_text())["stages"]
+        renew = set(certified((s.addressing for s in stages), locked))
+        for stage in stages:
+            if stage.addressing not in renew:
                 continue
             stage.save(allow_missing=True, run_cache=False)
             stage.commit(allow_missing=True)

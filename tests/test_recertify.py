@@ -13,7 +13,7 @@ from .conftest import tiny_raw
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "scripts"))
 from certify_logs import hashes  # noqa: E402
-from recertify import certify_warmup, stage_prefixes  # noqa: E402
+from recertify import certified, certify_warmup, stage_prefixes  # noqa: E402
 
 
 def test_every_grids_train_and_summary_stages_are_certified():
@@ -22,6 +22,14 @@ def test_every_grids_train_and_summary_stages_are_certified():
     trained = {name for name, script in scripts.items() if script in {"stages/train.py", "stages/summary.py"}}
     assert trained == {"train", "summary", "train_maddpg", "summary_maddpg"}
     assert set(stage_prefixes()) == {f"{name}@" for name in trained}
+
+
+def test_only_stages_the_lock_holds_are_renewed():
+    addresses = ["grid_params", "train@normal", "summary@normal", "train_maddpg@normal", "train_maddpg@pred",
+                 "summary_maddpg@pred", "counts"]  # fmt: skip
+    locked = ["grid_params", "train@normal", "summary@normal", "train_maddpg@normal", "counts"]
+    # train_maddpg@pred is not trained yet: it gets no entry (a clone would otherwise skip training it).
+    assert certified(addresses, locked) == ["train@normal", "summary@normal", "train_maddpg@normal"]
 
 
 def test_the_certifying_warmup_is_one_minibatch_at_most():

@@ -19,7 +19,14 @@ from scipy import stats
 
 from maddpgx import plots
 from maddpgx.atomic import write_text
-from maddpgx.calibration import compare_with_paper, counts_from_summary, mode_shares, paper_normal, projected_counts
+from maddpgx.calibration import (
+    compare_with_paper,
+    counts_from_summary,
+    mode_shares,
+    paper_normal,
+    projected_counts,
+    starting_low,
+)
 from maddpgx.cli import guarded
 from maddpgx.config import load_params, read_yaml
 from maddpgx.errors import LogError
@@ -30,6 +37,8 @@ from maddpgx.tables import read_paper_tables
 SUMMARY_COLUMNS = ["seed", "bin_start", "episodes", "prey_above_zero", "prey_above_predator_sum", "prey_reward",
                    "touches", "predator_entropy", "prey_entropy"]  # fmt: skip
 GREEDY_COLUMNS = ["seed", "greedy_prey_reward", "greedy_touches", "greedy_prey_outside"]
+# The pattern compares every screen over the same first episodes: the shortest screen's length.
+STARTING_EPISODES = 500
 
 
 def _read(folder: Path, order: list[str]) -> dict[str, tuple[pd.DataFrame, pd.DataFrame | None]]:
@@ -128,7 +137,8 @@ def _share(k: int, n: int) -> str:
 
 def _pattern_table(folder: Path, pilots: list[str], configs: list[str], paper_tables: pd.DataFrame) -> str:
     """Issue #19's test of the pattern: per configuration, the paper's share of low runs (prey > 0 in
-    < 100 of 25,000) beside each every-step screen's share of runs projected low, Wilson intervals on both."""
+    < 100 of 25,000) beside each every-step screen's share of runs starting low (prey > 0 in < 10 % of
+    its first 500 episodes) and of runs projected low, Wilson intervals on all."""
 
     def path(pilot: str, config: str) -> Path:  # as scripts/pilot.py names them
         return folder / (f"{pilot}.summary.csv" if config == "normal" else f"{pilot}.{config}.summary.csv")
@@ -136,22 +146,40 @@ def _pattern_table(folder: Path, pilots: list[str], configs: list[str], paper_ta
     screened = {p: {c: path(p, c) for c in configs if path(p, c).exists()} for p in pilots}
     if not any(len(files) > 1 for files in screened.values()):
         return "None yet: `python scripts/pilot.py port_every_step --config CONFIG --episodes 500 --out pilots/x`."
-    head = "| configuration | paper: runs < 100 |" + "".join(f" `{p}`: runs projected < 100 |" for p in screened)
-    lines = [head, "|---|---|" + "---|" * len(screened)]
+    head = "| configuration | paper: runs < 100 |" + "".join(
+        f" `{p}`: runs starting low | `{p}`: runs projected < 100 |" for p in screened
+    )
+    lines = [head, "|---|---|" + "---|---|" * len(screened)]
+    below: list[int] = []
+    above: list[int] = []
     for config in configs:
         theirs = paper_runs(paper_tables, config, "prey_above_zero")
         cells = []
         for files in screened.values():
             if config not in files:
-                cells.append("—")
+                cells += ["—", "—"]
                 continue
             summary = read_checked_csv(files[config], SUMMARY_COLUMNS, "pilot summary")
+            episodes = int(counts_from_summary(summary)["episodes"].min())
+            early = starting_low(summary, STARTING_EPISODES) if episodes >= STARTING_EPISODES else None
+            cells.append("—" if early is None else _share(int(early.sum()), len(early)))
+            if early is not None:
+                first = counts_from_summary(summary, STARTING_EPISODES)["prey_above_zero"]
+                below += first[early].tolist()
+                above += first[~early].tolist()
             projected = projected_counts(summary)["projected"].to_numpy()
-            episodes = int(counts_from_summary(summary)["episodes"].iloc[0])
             cells.append(f"{_share(mode_counts(projected)[0], len(projected))}, {episodes:,} ep.")
         low = mode_counts(theirs)[0] if theirs else 0
         lines.append(f"| `{config}` | {_share(low, len(theirs))} | " + " | ".join(cells) + " |")
-    return "\n".join(lines)
+
+    def span(counts: list[int]) -> str:
+        return f"{min(counts):,}–{max(counts):,}" if counts else "none"
+
+    gap = (
+        f"\n\nThe screened runs' episodes with prey reward > 0 in their first {STARTING_EPISODES:,}:\n"
+        f"{span(below)} in the {len(below)} that start low, {span(above)} in the other {len(above)}."
+    )
+    return "\n".join(lines) + gap
 
 
 def _early_sign(full: dict[str, tuple[pd.DataFrame, pd.DataFrame | None]], first: int, share: float = 0.04) -> str:
@@ -300,7 +328,10 @@ the low-run column counts.
 The paper's share of low runs differs by configuration, from 0 of 2 (`pred_online_all`) to 8 of 8
 (`prey_dropout_critic`): the same game on the same schedule should show the same order. Per
 configuration, the paper's runs < 100 (its first printed table with the configuration) beside each
-every-step screen's runs whose projection at 25,000 is < 100 (Wilson 95 % intervals):
+every-step screen's runs that start low and runs whose projection at 25,000 is < 100 (Wilson 95 %
+intervals). A run *starts low* when its prey reward is > 0 in fewer than 10 % of its first 500
+episodes: not a projection (`normal`'s screen shows that 2 of its 3 such runs escape by 1,500), but
+the one share that 500-episode screens can compare while exploration still leaks:
 
 {_pattern_table(args.dir / "screens", list(every_step), configs, paper_tables)}
 

@@ -15,6 +15,7 @@ from maddpgx.calibration import (
     mode_shares,
     pilot_params,
     projected_counts,
+    starting_low,
 )
 from maddpgx.config import read_yaml
 from maddpgx.errors import ParamsError
@@ -126,8 +127,10 @@ def test_report_script_writes_the_page_and_figures(tmp_path):
     assert "| **paper** `normal` | 20, 21, 49, 70, 436, 1,646, 2,314, 20,575 |" in page
     assert "| `port_every_step` | 1,500 | 20, 20, 20, 20, 20, 300, 300, 300 |" in page
     assert "| 20, 20, 20, 20, 20, 5,000, 5,000, 5,000 | 5 of 8 |" in page  # 300 + 0.2 x 23,500
-    assert "| `normal` | 4 of 8 (22–78 %) | 5 of 8 (31–86 %), 1,500 ep. |" in page  # the paper: 20, 21, 49, 70
-    assert "| `pred` | " in page and "| 0 of 8 (0–32 %), 500 ep. |" in page
+    # The paper: 20, 21, 49, 70 below 100; ours: five start low (20 of their first 500) and stay low.
+    assert "| `normal` | 4 of 8 (22–78 %) | 5 of 8 (31–86 %) | 5 of 8 (31–86 %), 1,500 ep. |" in page
+    assert "| `pred` | 5 of 8 (31–86 %) | 0 of 8 (0–32 %) | 0 of 8 (0–32 %), 500 ep. |" in page
+    assert "20–20 in the 5 that start low, 100–100 in the other 11." in page
     assert "| `port` | 30, 30, 30, 30, 2,500, 2,500, 2,500, 2,500 |" in page
     assert "| 50% | 0% | 50% |" in page  # four runs low, none between, four high
     assert "in 8 of the 8 full-scale runs." in page
@@ -163,6 +166,15 @@ def test_projection_carries_the_last_rate_to_25000():
     assert p["count"].tolist() == [20, 70] and p["episodes"].tolist() == [1500, 1500]
     assert p["last_rate"].tolist() == [0.0, 0.1]
     assert p["projected"].tolist() == [20, 70 + 2350]
+
+
+def test_starting_low_reads_the_first_500_episodes_only():
+    """Seed 0: 49 of its first 500 (< 10 %), low though it escapes later; seed 1: 50, not low; seed 2: 0."""
+    low = starting_low(_screen([[49, 400, 400], [50, 0, 0], [0, 0, 0]]))
+    assert low.tolist() == [True, False, True]
+    assert starting_low(_screen([[49, 400, 400]]), first_episodes=1000).tolist() == [False]
+    with pytest.raises(ValueError, match="a screen of 1500 episodes has no first 2000"):
+        starting_low(_screen([[49, 400, 400]]), first_episodes=2000)
 
 
 def test_an_unfinished_pilot_is_summarised_from_its_last_checkpoint(tmp_path):

@@ -88,6 +88,16 @@ def projected_counts(summary: pd.DataFrame, total_episodes: int = 25_000, window
     )
 
 
+def starting_low(summary: pd.DataFrame, first_episodes: int = 500, share: float = 0.10) -> pd.Series:
+    """Per seed, whether a screen's run has prey reward > 0 in fewer than ``share`` of its first
+    episodes (a multiple of the bin size). Not a projection: it says which runs start in the low mode,
+    comparable across screens of the same length while exploration still leaks (issue #19's pattern)."""
+    early = counts_from_summary(summary, first_episodes=first_episodes)
+    if int(early["episodes"].min()) < first_episodes:
+        raise ValueError(f"a screen of {int(early['episodes'].min())} episodes has no first {first_episodes}")
+    return early["prey_above_zero"] / early["episodes"] < share
+
+
 def mode_shares(counts: np.ndarray) -> tuple[float, float]:
     """The share of runs in the low mode (< 100 episodes) and in the high mode (> 1,000)."""
     low, _, high = mode_counts(counts)

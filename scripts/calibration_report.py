@@ -161,12 +161,14 @@ def _pattern_table(folder: Path, pilots: list[str], configs: list[str], paper_ta
                 continue
             summary = read_checked_csv(files[config], SUMMARY_COLUMNS, "pilot summary")
             episodes = int(counts_from_summary(summary)["episodes"].min())
-            early = starting_low(summary, STARTING_EPISODES) if episodes >= STARTING_EPISODES else None
-            cells.append("—" if early is None else _share(int(early.sum()), len(early)))
-            if early is not None:
+            if episodes >= STARTING_EPISODES:
+                early = starting_low(summary, STARTING_EPISODES)
                 first = counts_from_summary(summary, STARTING_EPISODES)["prey_above_zero"]
                 below += first[early].tolist()
                 above += first[~early].tolist()
+                cells.append(_share(int(early.sum()), len(early)))
+            else:  # too short to compare over the same first episodes
+                cells.append("—")
             projected = projected_counts(summary)["projected"].to_numpy()
             cells.append(f"{_share(mode_counts(projected)[0], len(projected))}, {episodes:,} ep.")
         low = mode_counts(theirs)[0] if theirs else 0

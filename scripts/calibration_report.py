@@ -12,10 +12,13 @@ from __future__ import annotations
 
 import argparse
 import sys
+from dataclasses import dataclass
 from pathlib import Path
 
+import matplotlib.pyplot as plt
+import numpy as np
 import pandas as pd
-from scipy import stats
+from matplotlib.figure import Figure
 
 from maddpgx import plots
 from maddpgx.atomic import write_text
@@ -26,6 +29,7 @@ from maddpgx.calibration import (
     paper_normal,
     projected_counts,
     starting_low,
+    wilson_interval,
 )
 from maddpgx.cli import guarded
 from maddpgx.config import load_params, read_yaml
@@ -131,57 +135,120 @@ def _share(k: int, n: int) -> str:
     """k of n with its Wilson 95 % interval, in per cent."""
     if n == 0:
         return "—"
-    ci = stats.binomtest(k, n).proportion_ci(confidence_level=0.95, method="wilson")
-    return f"{k} of {n} ({100 * ci.low:.0f}–{100 * ci.high:.0f} %)"
+    low, high = wilson_interval(k, n)
+    return f"{k} of {n} ({100 * low:.0f}–{100 * high:.0f} %)"
 
 
-def _pattern_table(folder: Path, pilots: list[str], configs: list[str], paper_tables: pd.DataFrame) -> str:
-    """Issue #19's test of the pattern: per configuration, the paper's share of low runs (prey > 0 in
-    < 100 of 25,000) beside each every-step screen's share of runs starting low (prey > 0 in < 10 % of
-    its first 500 episodes) and of runs projected low, Wilson intervals on all."""
+@dataclass(frozen=True)
+class Pattern:
+    """Issue #19's test of the pattern, per configuration: the paper's low runs (prey > 0 in < 100 of
+    25,000), and per every-step screen the runs starting low (prey > 0 in < 10 % of its first 500
+    episodes; None for a screen too short) and the runs projected low."""
 
+    configs: list[str]
+    paper: dict[str, tuple[int, int]]  # config -> (low, runs)
+    starting: dict[str, dict[str, tuple[int, int] | None]]  # pilot -> config -> (low, runs)
+    projected: dict[str, dict[str, tuple[int, int, int]]]  # pilot -> config -> (low, runs, episodes)
+    below: list[int]  # first-500 counts of the runs that start low
+    above: list[int]  # ... and of the others
+
+    @property
+    def any_screened(self) -> bool:
+        return any(len(found) > 1 for found in self.projected.values())
+
+
+def _pattern(folder: Path, pilots: list[str], configs: list[str], paper_tables: pd.DataFrame) -> Pattern:
     def path(pilot: str, config: str) -> Path:  # as scripts/pilot.py names them
         return folder / (f"{pilot}.summary.csv" if config == "normal" else f"{pilot}.{config}.summary.csv")
 
-    screened = {p: {c: path(p, c) for c in configs if path(p, c).exists()} for p in pilots}
-    if not any(len(files) > 1 for files in screened.values()):
-        return "None yet: `python scripts/pilot.py port_every_step --config CONFIG --episodes 500 --out pilots/x`."
-    head = "| configuration | paper: runs < 100 |" + "".join(
-        f" `{p}`: runs starting low | `{p}`: runs projected < 100 |" for p in screened
-    )
-    lines = [head, "|---|---|" + "---|---|" * len(screened)]
-    below: list[int] = []
-    above: list[int] = []
+    paper = {}
     for config in configs:
         theirs = paper_runs(paper_tables, config, "prey_above_zero")
-        cells = []
-        for files in screened.values():
-            if config not in files:
-                cells += ["—", "—"]
+        paper[config] = (mode_counts(theirs)[0] if theirs else 0, len(theirs))
+    starting: dict[str, dict[str, tuple[int, int] | None]] = {}
+    projected: dict[str, dict[str, tuple[int, int, int]]] = {}
+    below: list[int] = []
+    above: list[int] = []
+    for pilot in pilots:
+        starting[pilot], projected[pilot] = {}, {}
+        for config in configs:
+            if not path(pilot, config).exists():
                 continue
-            summary = read_checked_csv(files[config], SUMMARY_COLUMNS, "pilot summary")
+            summary = read_checked_csv(path(pilot, config), SUMMARY_COLUMNS, "pilot summary")
             episodes = int(counts_from_summary(summary)["episodes"].min())
+            starting[pilot][config] = None  # too short to compare over the same first episodes
             if episodes >= STARTING_EPISODES:
                 early = starting_low(summary, STARTING_EPISODES)
                 first = counts_from_summary(summary, STARTING_EPISODES)["prey_above_zero"]
                 below += first[early].tolist()
                 above += first[~early].tolist()
-                cells.append(_share(int(early.sum()), len(early)))
-            else:  # too short to compare over the same first episodes
-                cells.append("—")
-            projected = projected_counts(summary)["projected"].to_numpy()
-            cells.append(f"{_share(mode_counts(projected)[0], len(projected))}, {episodes:,} ep.")
-        low = mode_counts(theirs)[0] if theirs else 0
-        lines.append(f"| `{config}` | {_share(low, len(theirs))} | " + " | ".join(cells) + " |")
+                starting[pilot][config] = (int(early.sum()), len(early))
+            runs = projected_counts(summary)["projected"].to_numpy()
+            projected[pilot][config] = (mode_counts(runs)[0], len(runs), episodes)
+    return Pattern(configs, paper, starting, projected, below, above)
+
+
+def _pattern_table(pattern: Pattern) -> str:
+    """The paper's share of low runs beside each every-step screen's runs starting low and projected
+    low, Wilson intervals on all."""
+    if not pattern.any_screened:
+        return "None yet: `python scripts/pilot.py port_every_step --config CONFIG --episodes 500 --out pilots/x`."
+    screened = [p for p, found in pattern.projected.items() if found]
+    head = "| configuration | paper: runs < 100 |" + "".join(
+        f" `{p}`: runs starting low | `{p}`: runs projected < 100 |" for p in screened
+    )
+    lines = [head, "|---|---|" + "---|---|" * len(screened)]
+    for config in pattern.configs:
+        cells = []
+        for pilot in screened:
+            if config not in pattern.projected[pilot]:
+                cells += ["—", "—"]
+                continue
+            start = pattern.starting[pilot][config]
+            cells.append("—" if start is None else _share(*start))
+            low, runs, episodes = pattern.projected[pilot][config]
+            cells.append(f"{_share(low, runs)}, {episodes:,} ep.")
+        lines.append(f"| `{config}` | {_share(*pattern.paper[config])} | " + " | ".join(cells) + " |")
 
     def span(counts: list[int]) -> str:
         return f"{min(counts):,}–{max(counts):,}" if counts else "none"
 
     gap = (
         f"\n\nThe screened runs' episodes with prey reward > 0 in their first {STARTING_EPISODES:,}:\n"
-        f"{span(below)} in the {len(below)} that start low, {span(above)} in the other {len(above)}."
+        f"{span(pattern.below)} in the {len(pattern.below)} that start low, {span(pattern.above)} in the other "
+        f"{len(pattern.above)}."
     )
     return "\n".join(lines) + gap
+
+
+def _plot_pattern(pattern: Pattern) -> Figure:
+    """Per configuration, the paper's share of low runs beside each screen's share starting low, each
+    with its Wilson 95 % interval: whether the order across configurations is the paper's. (Drawn
+    here, not in maddpgx.plots, which the committed grid's plot stages track.)"""
+    series = {"paper: prey > 0 in < 100 of 25,000 episodes": pattern.paper}
+    for pilot, found in pattern.starting.items():
+        series[f"{pilot}: starting low, prey > 0 in < 10 % of the first 500"] = {
+            c: v for c, v in found.items() if v is not None
+        }
+    fig, ax = plt.subplots(figsize=(8.0, 3.6))
+    width = 0.5 / max(1, len(series) - 1)
+    for k, (label, shares) in enumerate(series.items()):
+        x, y, err = [], [], []
+        for i, config in enumerate(pattern.configs):
+            if config not in shares or shares[config][1] == 0:
+                continue
+            low, runs = shares[config]
+            lo, hi = wilson_interval(low, runs)
+            x.append(i - 0.25 + k * width)
+            y.append(low / runs)
+            err.append((low / runs - lo, hi - low / runs))
+        ax.errorbar(x, y, yerr=np.array(err).T if err else None, fmt="x" if k == 0 else "o",
+                    color="black" if k == 0 else f"C{k - 1}", capsize=3, lw=1, label=label)  # fmt: skip
+    ax.set_xticks(range(len(pattern.configs)), pattern.configs, rotation=30, ha="right", fontsize=8)
+    ax.set_ylim(-0.03, 1.03)
+    ax.set_ylabel("share of runs low\n(Wilson 95 %)")
+    ax.legend(fontsize=7, loc="lower center", bbox_to_anchor=(0.5, 1.0), ncol=len(series), frameon=False)
+    return fig
 
 
 def _early_sign(full: dict[str, tuple[pd.DataFrame, pd.DataFrame | None]], first: int, share: float = 0.04) -> str:
@@ -263,6 +330,16 @@ def main() -> None:
     if screens:
         plots.save(plots.plot_calibration_curves({n: s for n, (s, _) in screens.items()}), args.dir / "screens.png")
 
+    pattern = _pattern(args.dir / "screens", list(every_step), configs, paper_tables)
+    if pattern.any_screened:
+        plots.save(_plot_pattern(pattern), args.dir / "pattern.png")
+    pattern_figure = (
+        "![per configuration: the paper's share of low runs beside the screens' share starting low]"
+        "(calibration/pattern.png)"
+        if pattern.any_screened
+        else ""
+    )
+
     def changes(pilot: dict) -> str:
         return ", ".join(f"`{k}: {'null' if v is None else v}`" for k, v in (pilot.get("set") or {}).items()) or "—"
 
@@ -335,7 +412,9 @@ intervals). A run *starts low* when its prey reward is > 0 in fewer than 10 % of
 episodes: not a projection (`normal`'s screen shows that 2 of its 3 such runs escape by 1,500), but
 the one share that 500-episode screens can compare while exploration still leaks:
 
-{_pattern_table(args.dir / "screens", list(every_step), configs, paper_tables)}
+{_pattern_table(pattern)}
+
+{pattern_figure}
 
 Per-seed counts and greedy statistics of every full-scale pilot: `reports/calibration/per_seed_counts.csv`;
 per seed and 500 episodes: `reports/calibration/{{full,screens}}/NAME.summary.csv`; one greedy episode of

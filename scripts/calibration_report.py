@@ -396,7 +396,8 @@ the prey stay inside the arena?):
 ## Screens on Algorithm 1's schedule: an update round at every env step
 
 Algorithm 1 updates every agent inside the step loop, 100 times original MADDPG's schedule; a full run
-is ≈ 19 h per configuration here, so these are screens. A run that stays as it is ends near its count so
+is ≈ 19 h per configuration on the Xeon of `benchmarks/RESULTS.md` and days on an AVX2-only box, so these
+are screens. A run that stays as it is ends near its count so
 far plus its rate over the screen's last 500 episodes times the episodes left: that projection is what
 the low-run column counts.
 

@@ -27,8 +27,16 @@ def _models(params, names):
 
 @pytest.fixture(scope="module")
 def hunters():
-    """Predators trained against a random prey long enough to chase it (≈ 40 s), and an all-random config."""
-    raw = tiny_raw(episodes=600, hidden=32, batch_size=64, warmup_steps=500, update_every=5)
+    """Predators trained against a random prey long enough to chase it, and an all-random config.
+
+    1,000 episodes, where 600 were too few for every CPU: at 600 the team learned on the AVX-512 Xeon
+    (0.69 touches per episode) but not on an AVX2 EPYC (0.56; random predators 0.54 and 0.48), whose
+    kernels round differently (README, "Seeds, batching and determinism"). On the EPYC, by episodes
+    800-1,000 both seeds touch 0.8-1.1 times per episode while exploring, with torch's AVX2 kernels and
+    with ATEN_CPU_CAPABILITY=default alike. The vector backend (the same steps, tested) trains it in
+    ≈ 260 s there, where mpe2's took ≈ 190 s for 600 episodes."""
+    raw = tiny_raw(episodes=1000, hidden=32, batch_size=64, warmup_steps=500, update_every=5)
+    raw["env"]["backend"] = "vector"
     raw["configs"] = {
         "hunters": {"predator": {"algo": "maddpg"}, "prey": {"algo": "random"}},
         "randoms": {"predator": {"algo": "random"}, "prey": {"algo": "random"}},
@@ -41,10 +49,11 @@ def test_trained_predators_beat_random_ones_against_the_same_prey(hunters):
     params, models = hunters
     results = crossplay.play(crossplay.teams_of(params, models), episodes=40, seed=1000)
     touches = crossplay.matrix(results, "touches")
-    # Against the random prey of either configuration, the trained team touches it more than random
-    # predators do (measured here: 0.69 against 0.54 and 0.48 per episode; random play is ≈ 0.45).
+    # Against the random prey of either configuration, the trained team touches it clearly more than
+    # random predators do. Measured on the AVX2 EPYC: 1.31 (AVX2 kernels) and 1.04 (default kernels)
+    # against 0.54 and 0.48 per episode; random play is ≈ 0.5.
     for prey in ("hunters", "randoms"):
-        assert touches.loc["hunters", prey] > touches.loc["randoms", prey] + 0.1, touches
+        assert touches.loc["hunters", prey] > touches.loc["randoms", prey] + 0.25, touches
     ranked = crossplay.ranking(results, "predator", "touches", resamples=500, rng_seed=0)
     assert ranked["config"].tolist() == ["hunters", "randoms"]
     assert (ranked["low"] <= ranked["mean"]).all() and (ranked["mean"] <= ranked["high"]).all()

@@ -97,8 +97,13 @@ def test_adam_matches_torch_adam_bit_for_bit(flush_denormal):
 
 @pytest.mark.parametrize("dropout_p", [0.0, 0.5])
 def test_forward_through_columns_is_autograd_on_the_written_input(dropout_p):
-    """The actor step's critic pass: the output and the gradient for the written columns are, bit for bit,
-    those of writing the columns into a copy and differentiating the ordinary forward."""
+    """The actor step's critic pass: the output is, bit for bit, that of writing the columns into a copy;
+    the gradient for the written columns is that of differentiating the ordinary forward, to within the
+    rounding of the first layer's 16-term dot products.
+
+    Bit for bit only where the BLAS kernel sums the 5-column product as it sums the full one: so on the
+    AVX-512 Xeon the grid was trained on, not on the AVX2 EPYC (MKL's sgemm_batch, whatever
+    ATEN_CPU_CAPABILITY or MKL_CBWR says), where 371 of these 640 entries differ by at most 1.5e-8."""
     net = StackedMLP(init_generators([0, 1], 3), 20, 16, 1, dropout_p)
     gen = torch.Generator().manual_seed(1)
     x = torch.randn(2, 64, 20, generator=gen)
@@ -110,5 +115,7 @@ def test_forward_through_columns_is_autograd_on_the_written_input(dropout_p):
     (expected_grad,) = torch.autograd.grad(expected.sum(), values)
     out = net.forward_through_columns(x.clone(), slice(10, 15), values, rngs[1] if dropout_p else None)
     grad, *weights = torch.autograd.grad(out.sum(), [values, *net.parameters()], allow_unused=True)
-    assert torch.equal(out, expected) and torch.equal(grad, expected_grad)
+    assert torch.equal(out, expected)
+    rounding = net.hidden * torch.finfo(torch.float32).eps * expected_grad.abs().max().item()
+    torch.testing.assert_close(grad, expected_grad, rtol=0.0, atol=rounding)
     assert all(g is None for g in weights)  # the critic's weights are not in the graph

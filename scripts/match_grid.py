@@ -31,13 +31,12 @@ BLOCK = 500
 def first_differences(here: pd.DataFrame, committed: pd.DataFrame) -> pd.DataFrame:
     """Per seed of ``here``: the first episode whose prey reward is not the committed one, bit for bit
     ("none" if none), and the episodes with prey reward > 0 in each, over ``here``'s episodes."""
-    missing = sorted(set(here.seed) - set(committed.seed))
-    if missing or here.episode.max() > committed.episode.max():
-        raise ParamsError(f"the committed episode summary lacks seeds {missing} or episodes up to {here.episode.max()}")
     keys = ["seed", "episode"]
     both = here[[*keys, "prey", "prey_above_zero"]].merge(
         committed[[*keys, "prey", "prey_above_zero"]], on=keys, suffixes=("", "_grid"), validate="one_to_one"
     )
+    if len(both) != len(here):
+        raise ParamsError("the committed episode summary lacks some of this run's seeds or episodes")
     rows = []
     for seed, run in both.groupby("seed"):
         differ = run.episode[run.prey != run.prey_grid]
@@ -69,7 +68,14 @@ def main() -> None:
     chosen = grid(args.grid)
     params = load_params(chosen.params_file)
     params.config(args.config)  # a mistyped name fails here, before any training
-    committed = summary.read_episodes(Path(chosen.episodes_dir) / f"{args.config}.parquet")
+    path = Path(chosen.episodes_dir) / f"{args.config}.parquet"
+    committed = summary.read_episodes(path)
+    # Checked before training, which can take hours: the run must lie inside the committed one.
+    missing = sorted(set(params.train.seeds) - set(committed.seed))
+    if missing:
+        raise ParamsError(f"{path}: no episodes of seeds {missing}, which {chosen.params_file} trains")
+    if args.episodes > committed.episode.max() + 1:
+        raise ParamsError(f"--episodes {args.episodes}: {path} holds {committed.episode.max() + 1} per seed")
     # The grid's params, cut to the first episodes: the shorter run's buffer is smaller, but it never
     # wraps, so it holds and samples what the full run's does by then.
     train = params.train.model_copy(update={"episodes": args.episodes})

@@ -49,7 +49,7 @@ def test_bad_input_is_one_line(tmp_path):
         (["--config", "nope"], "'nope'"),
         (["--config", "pred"], "not found"),
         (["--episodes", "0"], "at least 1"),
-        (["--episodes", "6"], "lacks seeds [] or episodes up to 5"),
+        (["--episodes", "6"], "--episodes 6: data/summary/episodes/normal.parquet holds 4 per seed"),
     ):
         proc = _match(tmp_path, *args)
         assert proc.returncode == 2 and words in proc.stderr and "Traceback" not in proc.stderr, (args, proc.stderr)

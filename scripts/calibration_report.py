@@ -19,6 +19,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
+from scipy import stats
 
 from maddpgx import plots
 from maddpgx.atomic import write_text
@@ -218,7 +219,26 @@ def _pattern_table(pattern: Pattern) -> str:
         f"{span(pattern.below)} in the {len(pattern.below)} that start low, {span(pattern.above)} in the other "
         f"{len(pattern.above)}."
     )
-    return "\n".join(lines) + gap
+    order = [line for line in (_order_agreement(pattern, pilot) for pilot in screened) if line]
+    return "\n".join(lines) + gap + ("\n\n" + "\n".join(order) if order else "")
+
+
+def _order_agreement(pattern: Pattern, pilot: str, fewest: int = 3) -> str:
+    """Whether a screen orders the configurations as the paper does: Spearman's rank correlation
+    between the paper's share of low runs and the screen's share starting low, over the
+    configurations both have (none where fewer than ``fewest``)."""
+    both = [c for c, share in pattern.starting[pilot].items() if share is not None and pattern.paper[c][1] > 0]
+    if len(both) < fewest:
+        return ""
+    paper = [pattern.paper[c][0] / pattern.paper[c][1] for c in both]
+    ours = [pattern.starting[pilot][c][0] / pattern.starting[pilot][c][1] for c in both]  # type: ignore[index]
+    rho, p = stats.spearmanr(paper, ours)
+    if np.isnan(rho):  # one side gives every configuration the same share: no order to compare
+        return f"The order across configurations, `{pilot}` against the paper: undefined (equal shares)."
+    return (
+        f"The order across configurations, `{pilot}` against the paper: Spearman's ρ {rho:.2f}"
+        f" (two-sided p {p:.2f}) over the {len(both)} configurations screened."
+    )
 
 
 def _plot_pattern(pattern: Pattern) -> Figure:

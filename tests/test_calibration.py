@@ -116,6 +116,7 @@ def test_report_script_writes_the_page_and_figures(tmp_path):
         tmp_path / "screens/port_every_step.summary.csv", index=False
     )
     _screen([[100]] * 8).to_csv(tmp_path / "screens/port_every_step.pred.summary.csv", index=False)
+    _screen([[30]] * 4 + [[100]] * 4).to_csv(tmp_path / "screens/port_every_step.prey.summary.csv", index=False)
     out = tmp_path / "calibration.md"
     proc = subprocess.run(
         [sys.executable, str(ROOT / "scripts/calibration_report.py"), "--dir", str(tmp_path), "--out", str(out),
@@ -131,7 +132,10 @@ def test_report_script_writes_the_page_and_figures(tmp_path):
     # The paper: 20, 21, 49, 70 below 100; ours: five start low (20 of their first 500) and stay low.
     assert "| `normal` | 4 of 8 (22–78 %) | 5 of 8 (31–86 %) | 5 of 8 (31–86 %), 1,500 ep. |" in page
     assert "| `pred` | 5 of 8 (31–86 %) | 0 of 8 (0–32 %) | 0 of 8 (0–32 %), 500 ep. |" in page
-    assert "20–20 in the 5 that start low, 100–100 in the other 11." in page
+    assert "| `prey` | 5 of 8 (31–86 %) | 4 of 8 (22–78 %) | 0 of 8 (0–32 %), 500 ep. |" in page
+    assert "20–30 in the 9 that start low, 100–100 in the other 15." in page
+    # The paper ranks normal below pred = prey (4, 5, 5 of 8 low); the screens pred < prey < normal.
+    assert "`port_every_step` against the paper: Spearman's ρ -0.87 (two-sided p 0.33) over the 3" in page
     assert "| `port` | 30, 30, 30, 30, 2,500, 2,500, 2,500, 2,500 |" in page
     assert "| 50% | 0% | 50% |" in page  # four runs low, none between, four high
     assert "in 8 of the 8 full-scale runs." in page

@@ -226,18 +226,19 @@ def _pattern_table(pattern: Pattern) -> str:
 def _order_agreement(pattern: Pattern, pilot: str, fewest: int = 3) -> str:
     """Whether a screen orders the configurations as the paper does: Spearman's rank correlation
     between the paper's share of low runs and the screen's share starting low, over the
-    configurations both have (none where fewer than ``fewest``)."""
-    both = [c for c, share in pattern.starting[pilot].items() if share is not None and pattern.paper[c][1] > 0]
-    if len(both) < fewest:
+    configurations both have (none where fewer than ``fewest``); scipy's p is the t approximation,
+    rough at so few configurations and with ties."""
+    shares = {c: s for c, s in pattern.starting[pilot].items() if s is not None and pattern.paper[c][1] > 0}
+    if len(shares) < fewest:
         return ""
-    paper = [pattern.paper[c][0] / pattern.paper[c][1] for c in both]
-    ours = [pattern.starting[pilot][c][0] / pattern.starting[pilot][c][1] for c in both]  # type: ignore[index]
+    paper = [pattern.paper[c][0] / pattern.paper[c][1] for c in shares]
+    ours = [low / runs for low, runs in shares.values()]
     rho, p = stats.spearmanr(paper, ours)
     if np.isnan(rho):  # one side gives every configuration the same share: no order to compare
         return f"The order across configurations, `{pilot}` against the paper: undefined (equal shares)."
     return (
         f"The order across configurations, `{pilot}` against the paper: Spearman's ρ {rho:.2f}"
-        f" (two-sided p {p:.2f}) over the {len(both)} configurations screened."
+        f" (two-sided p {p:.2f}) over the {len(shares)} configurations screened."
     )
 
 

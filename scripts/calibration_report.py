@@ -233,9 +233,9 @@ def _order_agreement(pattern: Pattern, pilot: str, fewest: int = 3) -> str:
         return ""
     paper = [pattern.paper[c][0] / pattern.paper[c][1] for c in shares]
     ours = [low / runs for low, runs in shares.values()]
-    rho, p = stats.spearmanr(paper, ours)
-    if np.isnan(rho):  # one side gives every configuration the same share: no order to compare
+    if len(set(paper)) == 1 or len(set(ours)) == 1:  # one side gives every configuration one share: no order
         return f"The order across configurations, `{pilot}` against the paper: undefined (equal shares)."
+    rho, p = stats.spearmanr(paper, ours)
     return (
         f"The order across configurations, `{pilot}` against the paper: Spearman's ρ {rho:.2f}"
         f" (two-sided p {p:.2f}) over the {len(shares)} configurations screened."

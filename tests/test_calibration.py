@@ -209,3 +209,27 @@ def test_wilson_interval_of_a_share_of_runs():
     for k, n in ((3, 2), (-1, 8), (0, 0)):
         with pytest.raises(ValueError, match="no share"):
             wilson_interval(k, n)
+
+
+def test_order_agreement_needs_three_configurations_and_an_order(monkeypatch):
+    """The pattern's Spearman line: none under three configurations; undefined when a side is flat."""
+    import importlib.util
+    import sys
+
+    spec = importlib.util.spec_from_file_location("calibration_report", ROOT / "scripts/calibration_report.py")
+    report = importlib.util.module_from_spec(spec)
+    monkeypatch.setitem(sys.modules, spec.name, report)  # its dataclass looks its module up there
+    spec.loader.exec_module(report)
+
+    def pattern(starting: dict[str, tuple[int, int] | None]):
+        paper = {"normal": (4, 8), "pred": (5, 8), "prey": (8, 8), "pred_online": (0, 2)}
+        return report.Pattern(list(paper), paper, {"p": starting}, {"p": {}}, [], [])
+
+    assert report._order_agreement(pattern({"normal": (3, 8), "pred": (5, 8)}), "p") == ""
+    assert report._order_agreement(pattern({"normal": (3, 8), "pred": (5, 8), "prey": None}), "p") == ""
+    flat = report._order_agreement(pattern({"normal": (4, 8), "pred": (4, 8), "prey": (4, 8)}), "p")
+    assert flat.endswith("undefined (equal shares).")
+    same = report._order_agreement(
+        pattern({"normal": (1, 8), "pred": (2, 8), "prey": (7, 8), "pred_online": (0, 8)}), "p"
+    )
+    assert "Spearman's ρ 1.00" in same and "over the 4 configurations" in same

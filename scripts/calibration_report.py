@@ -26,6 +26,7 @@ from maddpgx.atomic import write_text
 from maddpgx.calibration import (
     compare_with_paper,
     counts_from_summary,
+    log_count_distance,
     mode_shares,
     paper_normal,
     projected_counts,
@@ -114,20 +115,25 @@ def _entropy(r: dict) -> str:
 
 def _every_step_table(found: dict[str, tuple[pd.DataFrame, pd.DataFrame | None]], paper: pd.DataFrame) -> str:
     """Screens on Algorithm 1's schedule: per seed (in seed order) the count so far, the rate over the
-    last 500 episodes, and the count that rate projects at 25,000; runs projected low beside the paper's."""
-    paper_low, _, _ = mode_counts(paper["prey_above_zero"].to_numpy())
+    last 500 episodes, and the count that rate projects at 25,000; runs projected low beside the paper's,
+    and the projection's distance d from the paper's `normal` (the full-scale table's d, on a projection)."""
+    paper_counts = paper["prey_above_zero"].to_numpy()
+    paper_low, _, _ = mode_counts(paper_counts)
     lines = [
         "| screen | episodes | prey > 0 so far, per seed 0–7 | rate over the last 500 (%) | projected at 25,000"
-        f" | runs projected < {LOW_MODE_BELOW} (paper: {paper_low} of {len(paper)}) | entropy at the end (pred/prey) |",
-        "|---|---|---|---|---|---|---|",
+        f" | runs projected < {LOW_MODE_BELOW} (paper: {paper_low} of {len(paper)}) | d(prey > 0), projected"
+        " | entropy at the end (pred/prey) |",
+        "|---|---|---|---|---|---|---|---|",
     ]
     for name, (summary, _) in found.items():
         p = projected_counts(summary)
         low, _, _ = mode_counts(p["projected"].to_numpy())
         rates = ", ".join(f"{100 * r:.1f}" for r in p["last_rate"])
+        d = log_count_distance(p["projected"].to_numpy(), paper_counts)
         lines.append(
             f"| `{name}` | {int(p['episodes'].iloc[0]):,} | {_ints(p['count'].tolist())} | {rates} "
-            f"| {_ints(p['projected'].tolist())} | {low} of {len(p)} | {_entropy(compare_with_paper(summary, paper))} |"
+            f"| {_ints(p['projected'].tolist())} | {low} of {len(p)} | {d:.2f} "
+            f"| {_entropy(compare_with_paper(summary, paper))} |"
         )
     return "\n".join(lines)
 
@@ -420,7 +426,9 @@ Algorithm 1 updates every agent inside the step loop, 100 times original MADDPG'
 is ≈ 19 h per configuration on the Xeon of `benchmarks/RESULTS.md` and days on an AVX2-only box, so these
 are screens. A run that stays as it is ends near its count so
 far plus its rate over the screen's last 500 episodes times the episodes left: that projection is what
-the low-run column counts.
+the low-run column counts, and d is the full-scale table's distance from the paper's `normal` taken on
+it (a 500-episode screen projects from its early rate, before the predators collapse, so its d
+compares with screens of the same length, not with a full run's).
 
 {_every_step_table(every_step, paper) if every_step else "None yet."}
 

@@ -128,7 +128,8 @@ def test_report_script_writes_the_page_and_figures(tmp_path):
     page = out.read_text()
     assert "| **paper** `normal` | 20, 21, 49, 70, 436, 1,646, 2,314, 20,575 |" in page
     assert "| `port_every_step` | 1,500 | 20, 20, 20, 20, 20, 300, 300, 300 |" in page
-    assert "| 20, 20, 20, 20, 20, 5,000, 5,000, 5,000 | 5 of 8 |" in page  # 300 + 0.2 x 23,500
+    # 300 + 0.2 x 23,500; d: mean |log10(1 + ours) - log10(1 + paper)| over the sorted counts
+    assert "| 20, 20, 20, 20, 20, 5,000, 5,000, 5,000 | 5 of 8 | 0.46 |" in page
     # The paper: 20, 21, 49, 70 below 100; ours: five start low (20 of their first 500) and stay low.
     assert "| `normal` | 4 of 8 (22–78 %) | 5 of 8 (31–86 %) | 5 of 8 (31–86 %), 1,500 ep. |" in page
     assert "| `pred` | 5 of 8 (31–86 %) | 0 of 8 (0–32 %) | 0 of 8 (0–32 %), 500 ep. |" in page

@@ -7,6 +7,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
+import torch
 
 from maddpgx.calibration import (
     binned_summary,
@@ -234,3 +235,43 @@ def test_order_agreement_needs_three_configurations_and_an_order(monkeypatch):
         pattern({"normal": (1, 8), "pred": (2, 8), "prey": (7, 8), "pred_online": (0, 8)}), "p"
     )
     assert "Spearman's ρ 1.00" in same and "over the 4 configurations" in same
+
+
+def test_tanh_saturation_reads_a_pilots_folder_and_plays_greedy_stats_episodes(tmp_path):
+    """scripts/tanh_saturation.py: shares of |tanh| above the threshold per agent and seed, on the
+    greedy episodes greedy_stats plays (its prey-outside share is theirs, exactly); discrete runs refused."""
+    import importlib.util
+
+    from ruamel.yaml import YAML
+
+    from maddpgx.config import parse_params
+    from maddpgx.rollout import greedy_stats
+    from maddpgx.train import train_config
+
+    from .conftest import tiny_raw
+
+    spec = importlib.util.spec_from_file_location("tanh_saturation", ROOT / "scripts/tanh_saturation.py")
+    script = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(script)
+    raw = tiny_raw(episodes=4)
+    raw["env"] = {"continuous_actions": True, "action_input": "force"}
+    params = parse_params(raw)
+    models = {"seeds": params.train.seeds, "agents": train_config(params, "normal", progress=False).models}
+    YAML().dump(params.model_dump(mode="json"), tmp_path / "params.yaml")
+    torch.save(models, tmp_path / "models.pt")
+
+    table = script.saturation(tmp_path, "normal", episodes=3, threshold=0.99)
+    shares = table.filter(like="saturated_")
+    assert list(shares.columns) == [f"saturated_{a}" for a in ("adversary_0", "adversary_1", "adversary_2", "agent_0")]
+    assert ((shares >= 0) & (shares <= 1)).all().all()
+    greedy = greedy_stats(params, "normal", models, episodes=3)
+    np.testing.assert_allclose(table["prey_outside"], greedy["greedy_prey_outside"])
+    # Every component of a tanh is nonzero (above a tiny threshold) and below 1.
+    assert (script.saturation(tmp_path, "normal", 1, 1e-12).filter(like="saturated_") == 1).all().all()
+    assert (script.saturation(tmp_path, "normal", 1, 1 - 1e-12).filter(like="saturated_") == 0).all().all()
+
+    discrete = tmp_path / "discrete"
+    discrete.mkdir()
+    YAML().dump(parse_params(tiny_raw()).model_dump(mode="json"), discrete / "params.yaml")
+    with pytest.raises(ParamsError, match="discrete actions"):
+        script.saturation(discrete, "normal", 1, 0.99)

@@ -274,7 +274,8 @@ def _plot_pattern(pattern: Pattern) -> Figure:
     ax.set_xticks(range(len(pattern.configs)), pattern.configs, rotation=30, ha="right", fontsize=8)
     ax.set_ylim(-0.03, 1.03)
     ax.set_ylabel("share of runs low\n(Wilson 95 %)")
-    ax.legend(fontsize=7, loc="lower center", bbox_to_anchor=(0.5, 1.0), ncol=len(series), frameon=False)
+    # two columns: one row of five screens' labels is wider than the axes, and a wide png shrinks them
+    ax.legend(fontsize=7, loc="lower center", bbox_to_anchor=(0.5, 1.0), ncol=min(2, len(series)), frameon=False)
     return fig
 
 

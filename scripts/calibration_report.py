@@ -31,12 +31,11 @@ from maddpgx.calibration import (
     paper_normal,
     projected_counts,
     starting_low,
-    wilson_interval,
 )
 from maddpgx.cli import guarded
 from maddpgx.config import load_params, read_yaml
 from maddpgx.errors import LogError
-from maddpgx.metrics import HIGH_MODE_ABOVE, LOW_MODE_BELOW, mode_counts, read_checked_csv
+from maddpgx.metrics import HIGH_MODE_ABOVE, LOW_MODE_BELOW, mode_counts, read_checked_csv, wilson_interval
 from maddpgx.reproduction import paper_runs
 from maddpgx.tables import read_paper_tables
 

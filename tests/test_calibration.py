@@ -17,7 +17,6 @@ from maddpgx.calibration import (
     pilot_params,
     projected_counts,
     starting_low,
-    wilson_interval,
 )
 from maddpgx.config import read_yaml
 from maddpgx.errors import ParamsError
@@ -201,16 +200,6 @@ def test_an_unfinished_pilot_is_summarised_from_its_last_checkpoint(tmp_path):
     log, models = pilot.checkpoint_episodes(params, "pred", tmp_path / CHECKPOINT_FILE)
     pd.testing.assert_frame_equal(log, full.log[full.log["episode"] < 4].reset_index(drop=True))
     assert set(models["agents"]["adversary_0"]) >= {"actor", "approximator"} and models["seeds"] == [0, 1]
-
-
-def test_wilson_interval_of_a_share_of_runs():
-    """The pattern table's intervals: 4 of 8 is 22-78 %, 0 of 2 reaches 66 %, 8 of 8 starts at 68 %."""
-    assert [round(100 * v) for v in wilson_interval(4, 8)] == [22, 78]
-    assert [round(100 * v) for v in wilson_interval(0, 2)] == [0, 66]
-    assert [round(100 * v) for v in wilson_interval(8, 8)] == [68, 100]
-    for k, n in ((3, 2), (-1, 8), (0, 0)):
-        with pytest.raises(ValueError, match="no share"):
-            wilson_interval(k, n)
 
 
 def test_order_agreement_needs_three_configurations_and_an_order(monkeypatch):

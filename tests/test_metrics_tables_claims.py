@@ -19,6 +19,7 @@ from maddpgx.metrics import (
     outcome_shares,
     run_modes,
     tidy_counts,
+    wilson_interval,
 )
 from maddpgx.summary import episode_table, read_episodes
 from maddpgx.tables import our_table, paper_table, read_paper_tables, render_markdown
@@ -88,6 +89,16 @@ def test_outcome_mode_is_the_high_mode_of_the_run():
     a = shares.iloc[0]
     assert a.low == pytest.approx(0.0615, abs=1e-3) and a.high == pytest.approx(0.7923, abs=1e-3)  # Wilson, 1 of 3
     assert "| `a` | 1 / 3 | 33% | 6%–79% |" in outcome_markdown(shares)
+
+
+def test_wilson_interval_of_a_share_of_runs():
+    """The pattern table's intervals: 4 of 8 is 22-78 %, 0 of 2 reaches 66 %, 8 of 8 starts at 68 %."""
+    assert [round(100 * v) for v in wilson_interval(4, 8)] == [22, 78]
+    assert [round(100 * v) for v in wilson_interval(0, 2)] == [0, 66]
+    assert [round(100 * v) for v in wilson_interval(8, 8)] == [68, 100]
+    for k, n in ((3, 2), (-1, 8), (0, 0)):
+        with pytest.raises(ValueError, match="no share"):
+            wilson_interval(k, n)
 
 
 def test_outcome_rule_agrees_with_the_count_modes_on_every_committed_run():

@@ -13,7 +13,6 @@ from typing import Any
 
 import numpy as np
 import pandas as pd
-from scipy import stats
 
 from maddpgx.config import Params, parse_params
 from maddpgx.errors import ParamsError
@@ -97,14 +96,6 @@ def starting_low(summary: pd.DataFrame, first_episodes: int = 500, share: float 
     if int(early["episodes"].min()) < first_episodes:
         raise ValueError(f"a screen of {int(early['episodes'].min())} episodes has no first {first_episodes}")
     return early["prey_above_zero"] / early["episodes"] < share
-
-
-def wilson_interval(k: int, n: int, confidence: float = 0.95) -> tuple[float, float]:
-    """The Wilson interval (low, high) of a share of ``k`` runs in ``n``: honest at 8 runs and at 0 or n."""
-    if not 0 <= k <= n or n == 0:
-        raise ValueError(f"no share of {k} in {n} runs")
-    ci = stats.binomtest(k, n).proportion_ci(confidence_level=confidence, method="wilson")
-    return float(ci.low), float(ci.high)
 
 
 def mode_shares(counts: np.ndarray) -> tuple[float, float]:

@@ -73,13 +73,21 @@ def tidy_counts(episodes: Mapping[str, pd.DataFrame]) -> pd.DataFrame:
     return pd.DataFrame(rows, columns=["config", "seed", "metric", "value"])
 
 
+def wilson_interval(k: int, n: int, confidence: float = 0.95) -> tuple[float, float]:
+    """The Wilson interval (low, high) of a share of ``k`` runs in ``n``: honest at 8 runs and at 0 or n."""
+    if not 0 <= k <= n or n == 0:
+        raise ValueError(f"no share of {k} in {n} runs")
+    ci = stats.binomtest(k, n).proportion_ci(confidence_level=confidence, method="wilson")
+    return float(ci.low), float(ci.high)
+
+
 def outcome_shares(tidy: pd.DataFrame) -> pd.DataFrame:
     """Per configuration: runs, runs whose prey escaped, the share and its Wilson 95 % interval."""
     rows = []
     for config, group in tidy[tidy["metric"] == OUTCOME].groupby("config", sort=False):
         k, n = int(group["value"].sum()), len(group)
-        ci = stats.binomtest(k, n).proportion_ci(confidence_level=0.95, method="wilson")
-        rows.append({"config": config, "runs": n, "escaped": k, "share": k / n, "low": ci.low, "high": ci.high})
+        low, high = wilson_interval(k, n)
+        rows.append({"config": config, "runs": n, "escaped": k, "share": k / n, "low": low, "high": high})
     return pd.DataFrame(rows, columns=["config", "runs", "escaped", "share", "low", "high"])
 
 

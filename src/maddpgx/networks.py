@@ -89,7 +89,8 @@ class StackedMLP(nn.Module):
 
         ``x`` (which must not need a gradient) is written in place. The actor step's critic input is
         the buffer's (o, a) with agent i's fresh action: the gradient of the first layer is computed
-        for i's five columns only, not for all of them (bit-identical: the same dot products)."""
+        for i's five columns only, not for all of them: the same dot products, bit-identical on the
+        AVX-512 Xeon; an AVX2 EPYC's batched matmul sums them in another order (within 1.5e-8)."""
         x[..., columns] = values.detach()
         w, b = self._layers[0]
         h = _HiddenLayerByColumns.apply(x, values, w.detach(), b.detach(), columns)
@@ -128,7 +129,8 @@ class _HiddenLayerByColumns(torch.autograd.Function):
     """relu(x @ w + b) of an input whose ``columns`` hold ``values``; the gradient goes to ``values`` only.
 
     Forward and backward are the ops autograd runs for ``baddbmm(b, x, w).relu_()``, but the input's
-    gradient is the product with those rows of ``w`` only (the same dot products: bit-identical)."""
+    gradient is the product with those rows of ``w`` only: the same dot products, whose order of
+    summation the CPU's batched matmul may choose differently (README, "Seeds, batching and determinism")."""
 
     @staticmethod
     def forward(ctx, x, values, w, b, columns):  # type: ignore[override]

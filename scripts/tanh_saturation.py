@@ -21,9 +21,8 @@ import torch
 from maddpgx.backends import make_batched_env
 from maddpgx.cli import guarded
 from maddpgx.config import load_params
-from maddpgx.env import env_seeds
 from maddpgx.errors import ParamsError
-from maddpgx.rollout import greedy_actions, load_learner
+from maddpgx.rollout import greedy_play, load_learner, prey_outside, unused_resets
 from maddpgx.summary import load_models
 
 
@@ -43,18 +42,14 @@ def saturation(out: Path, config: str, episodes: int, threshold: float) -> pd.Da
     prey = [i for i, team in enumerate(env.teams) if team == "prey"]
     saturated = {a.name: np.zeros(len(seeds)) for a in acting}
     outside = np.zeros(len(seeds))
-    obs = env.reset([s + 1 for s in env_seeds(seeds)])  # as greedy_stats: resets no training episode used
+    obs = env.reset(unused_resets(seeds))  # as greedy_stats
     steps = episodes * params.env.max_cycles
-    for episode in range(episodes):
-        if episode:
-            obs = env.reset()
-        for _ in range(params.env.max_cycles):
-            tensors = [torch.from_numpy(o).unsqueeze(1) for o in obs]
-            for agent in acting:
-                action = torch.tanh(agent.actor(agent.actor_input(tensors)).squeeze(1))  # [S, act_dim]
-                saturated[agent.name] += (action.abs() > threshold).double().mean(-1).numpy()
-            obs, _, _ = env.step(greedy_actions(learner, obs, params.env.vector_actions))
-            outside += (np.abs(env.positions()[0][:, prey]).max(-1) > 1.0).any(-1)
+    for acted_on, _, _ in greedy_play(learner, env, obs, episodes, params.env):
+        tensors = [torch.from_numpy(o).unsqueeze(1) for o in acted_on]
+        for agent in acting:
+            action = torch.tanh(agent.actor(agent.actor_input(tensors)).squeeze(1))  # [S, act_dim]
+            saturated[agent.name] += (action.abs() > threshold).double().mean(-1).numpy()
+        outside += prey_outside(env, prey)
     shares = {f"saturated_{name}": counts / steps for name, counts in saturated.items()}
     return pd.DataFrame({"seed": seeds, **shares, "prey_outside": outside / steps})
 

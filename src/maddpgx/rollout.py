@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from collections import defaultdict
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -11,7 +11,7 @@ import pandas as pd
 import torch
 
 from maddpgx.backends import BatchedEnv, make_batched_env
-from maddpgx.config import Params, parse_params
+from maddpgx.config import EnvParams, Params, parse_params
 from maddpgx.env import env_seeds
 from maddpgx.learner import EnvSpec, Learner
 
@@ -49,18 +49,42 @@ def greedy_actions(learner: Learner, obs: list[np.ndarray], vectors: bool) -> np
     return actions.numpy() if vectors else actions.argmax(-1).numpy()
 
 
+def unused_resets(seeds: Sequence[int]) -> list[int]:
+    """Reset seeds no training episode used, one per run seed: the run's env seed, shifted."""
+    return [s + 1 for s in env_seeds(seeds)]
+
+
+def greedy_play(
+    learner: Learner, env: BatchedEnv, obs: list[np.ndarray], episodes: int, env_params: EnvParams
+) -> Iterator[tuple[list[np.ndarray], np.ndarray, np.ndarray]]:
+    """Greedy episodes of ``learner`` in ``env``, the first from the reset the caller just made (whose
+    observations are ``obs``), each later one from the env's next reset: per step, the observations
+    acted on, the step's rewards ``[S, N]`` and its touches ``[S]``."""
+    for episode in range(episodes):
+        if episode:
+            obs = env.reset()
+        for _ in range(env_params.max_cycles):
+            acted_on = obs
+            obs, rewards, touches = env.step(greedy_actions(learner, obs, env_params.vector_actions))
+            yield acted_on, rewards, touches
+
+
+def prey_outside(env: BatchedEnv, prey: Sequence[int]) -> np.ndarray:
+    """Per world, whether a prey is outside the arena (|x| or |y| > 1, where mpe2's boundary penalty
+    grows to its cap)."""
+    return (np.abs(env.positions()[0][:, prey]).max(-1) > 1.0).any(-1)
+
+
 @torch.no_grad()
 def play_episode(params: Params, config: str, models: dict[str, object], seed_index: int = 0) -> Trajectory:
     """One greedy episode of every seed's final policies, from a fresh reset; returns seed ``seed_index``'s."""
     seeds = list(models["seeds"])  # type: ignore[call-overload]
     env = make_batched_env(params.env, len(seeds))
     learner = load_learner(params, config, models, env)
-    # A reset seed no training episode used: the run's env seed, shifted.
-    obs = env.reset([s + 1 for s in env_seeds(seeds)])
+    obs = env.reset(unused_resets(seeds))
     positions = [env.positions()[0][seed_index]]
     touches = 0
-    for _ in range(params.env.max_cycles):
-        obs, _, step_touches = env.step(greedy_actions(learner, obs, params.env.vector_actions))
+    for _, _, step_touches in greedy_play(learner, env, obs, 1, params.env):
         touches += int(step_touches[seed_index])
         positions.append(env.positions()[0][seed_index])
     agent_sizes, obstacle_size = env.sizes()
@@ -90,15 +114,11 @@ def greedy_stats(
     reward = np.zeros(len(seeds))
     touches = np.zeros(len(seeds))
     outside = np.zeros(len(seeds))
-    obs = env.reset(list(reset_seeds) if reset_seeds is not None else [s + 1 for s in env_seeds(seeds)])
-    for episode in range(episodes):
-        if episode:
-            obs = env.reset()
-        for _ in range(params.env.max_cycles):
-            obs, rewards, step_touches = env.step(greedy_actions(learner, obs, params.env.vector_actions))
-            reward += rewards[:, prey].sum(1)
-            touches += step_touches
-            outside += (np.abs(env.positions()[0][:, prey]).max(-1) > 1.0).any(-1)
+    obs = env.reset(list(reset_seeds) if reset_seeds is not None else unused_resets(seeds))
+    for _, rewards, step_touches in greedy_play(learner, env, obs, episodes, params.env):
+        reward += rewards[:, prey].sum(1)
+        touches += step_touches
+        outside += prey_outside(env, prey)
     steps = episodes * params.env.max_cycles
     return pd.DataFrame(
         {

@@ -46,6 +46,14 @@ def test_claims_by_source_scores_every_source_alike():
     assert (one.tables, one.supports, one.comparisons, one.decided) == (1, 1, 2, 1)
 
 
+def test_a_claim_whose_configurations_a_table_lacks_is_left_out():
+    """C1 compares `prey` too: without it no row (it was a KeyError), and no claim at all still renders."""
+    only_predators = _table([10, 20, 30, 40], [50, 60, 70, 80], [90, 10, 95, 99])[["pred", "normal"]]
+    rows = claims_by_source({"paper": {1: only_predators}}, resamples=200, seed=0)
+    assert rows.empty and "runs_needed" in rows.columns
+    assert supported(rows).empty
+
+
 def test_late_touches_reads_the_last_episodes_of_each_run():
     ep = pd.DataFrame({"seed": [0] * 4 + [1] * 4, "episode": [0, 1, 2, 3] * 2, "touches": [9, 9, 1, 3, 9, 9, 5, 7]})
     t = late_touches({"normal": ep}, last=2).iloc[0]

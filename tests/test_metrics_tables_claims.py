@@ -8,7 +8,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from maddpgx.claims import CLAIMS, Comparison, dominance, score, uncertainty, wins
+from maddpgx.claims import CLAIMS, Comparison, dominance, score, score_all, uncertainty, wins
+from maddpgx.claims import render_markdown as render_claims
 from maddpgx.config import load_params
 from maddpgx.metrics import (
     counts_per_seed,
@@ -178,3 +179,16 @@ def test_uncertainty():
     u = uncertainty(noisy, Comparison("prey", "treated", "baseline"), 5000, 0)
     assert u.low < u.mean < u.high and u.low < 0 < u.high
     assert u.p_improve == pytest.approx(2 / 5)
+
+
+def test_claims_need_every_configuration_they_compare(paper_tables):
+    """A params.yaml with fewer configurations (the mini profile, a study of a few) scores the claims its
+    tables hold and names the rest, where a missing column was a KeyError's traceback."""
+    paper, _ = paper_tables
+    ours = {n: t[["pred_online_all", "pred_online"]] for n, t in paper.items() if n in (5, 6)}
+    rows = score_all(paper, ours, resamples=200, seed=0)
+    assert {(r["claim"], r["table"]) for r in rows} == {("C5", 5), ("C5", 6)}
+    md = render_claims(rows)
+    assert "*Not scored: C1, C2, C3, C4 (no table holds every configuration they compare).*" in md
+    assert "## C5." in md and "## C1." not in md
+    assert "Not scored" not in render_claims(score_all(paper, paper, resamples=200, seed=0))

@@ -95,6 +95,12 @@ CLAIMS: tuple[Claim, ...] = (
 )
 
 
+def compares_within(claim: Claim, table: pd.DataFrame) -> bool:
+    """Whether ``table`` has a column for every configuration the claim compares: a params.yaml with
+    fewer configurations (a small profile, a study of a few) scores only the claims it can."""
+    return all(name in table.columns for c in claim.comparisons for name in (c.treated, c.baseline))
+
+
 def improvement(side: Side, treated: np.ndarray, baseline: np.ndarray) -> np.ndarray:
     """Positive = the treated variant is better for its side."""
     return baseline - treated if side == "predator" else treated - baseline
@@ -198,7 +204,7 @@ def score_all(
     rows: list[dict[str, object]] = []
     for claim in CLAIMS:
         for number in claim.tables:
-            if number not in ours:
+            if number not in ours or not compares_within(claim, ours[number]):
                 continue
             row: dict[str, object] = {
                 "claim": claim.key,
@@ -238,6 +244,9 @@ def render_markdown(rows: list[dict[str, object]]) -> str:
         "Mann–Whitney U / (n·m), ties half. The paper gives none of these; its rows are treated as seeds.",
         "",
     ]
+    unscored = [claim.key for claim in CLAIMS if not any(r["claim"] == claim.key for r in rows)]
+    if unscored:
+        lines += [f"*Not scored: {', '.join(unscored)} (no table holds every configuration they compare).*", ""]
     for claim in CLAIMS:
         mine = [r for r in rows if r["claim"] == claim.key]
         if not mine:

@@ -20,7 +20,7 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 import pandas as pd
 
-from maddpgx.claims import CLAIMS, score, uncertainty, verdict
+from maddpgx.claims import CLAIMS, compares_within, score, uncertainty, verdict
 from maddpgx.config import Params
 from maddpgx.crossplay import render_grid_blocks
 from maddpgx.metrics import HIGH_MODE_ABOVE, LOW_MODE_BELOW
@@ -54,7 +54,7 @@ def claims_by_source(tables: Mapping[str, Mapping[int, pd.DataFrame]], resamples
                     if number not in by_number:
                         continue
                     table = by_number[number]
-                    if not {c.treated, c.baseline} <= set(table.columns):
+                    if not compares_within(claim, table):
                         continue
                     u = uncertainty(table, c, resamples, seed)
                     rows.append(
@@ -76,9 +76,10 @@ def claims_by_source(tables: Mapping[str, Mapping[int, pd.DataFrame]], resamples
                             "text": u.text(),
                         }
                     )
-    out = pd.DataFrame(rows)
-    if not out.empty:
-        out["runs_needed"] = out["runs_needed"].astype("Int64")  # <NA>: never, at the observed spread
+    columns = ["claim", "table", "comparison", "side", "source", "rule", "verdict", "n", "mean", "low", "high",
+               "p_better", "excludes_zero", "runs_needed", "text"]  # fmt: skip
+    out = pd.DataFrame(rows, columns=columns)  # no rows where no table holds a claim's configurations
+    out["runs_needed"] = out["runs_needed"].astype("Int64")  # <NA>: never, at the observed spread
     return out
 
 

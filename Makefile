@@ -23,21 +23,20 @@ test: install
 
 # Learning checks that take minutes; left out of `make test`.
 test-slow: install
-	$(PY) -m pytest -q -m slow -s
+	$(PY) -m pytest -q -m slow -s -n 0
 
 lint: install
 	$(VENV)/bin/ruff check src stages tests benchmarks
 
 # Both grids (src/maddpgx/grids.py): first params.maddpg.yaml from params.yaml (grid_params). DVC has
-# no `repro --jobs`: the train stages (train@ and train_maddpg@) run JOBS at a time, each through
-# scripts/repro_train.sh (restored from data/store if kept there, skipped if only its data is missing
-# and git has its summary, trained otherwise). Then the summary stages the same way, and last the
+# no `repro --jobs`: scripts/repro_train.sh restores the train stages (train@ and train_maddpg@) kept in
+# data/store, skips those whose only change is missing data (git has their summary), and trains the
+# rest JOBS at a time. Then the summary stages the same way, and last the
 # stages after them, each on its own (-s) and without --allow-missing (which would skip a missing
 # report), on what git keeps.
 repro: install
 	$(DVC) repro -s grid_params
-	$(PY) scripts/check_configs.py $$($(PY) -c "from maddpgx.config import load_params; print(*load_params().configs)") \
-	  | xargs -P $(JOBS) -I{} scripts/repro_train.sh {}
+	scripts/repro_train.sh $(JOBS)
 	$(DVC) repro --allow-missing --glob -s 'summary@*' 'summary_maddpg@*'
 	$(DVC) stage list --name-only | grep -v -E '^(train|summary)(_[a-z]+)?@|^grid_params$$' | xargs $(DVC) repro -s
 

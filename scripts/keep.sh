@@ -7,13 +7,14 @@
 # Outputs go up before the run-cache entries that point at them, as in scripts/worker.sh.
 set -euo pipefail
 source "$(dirname "$0")/train_stages.sh"
-for s in "${stages[@]}"; do
-  # Only a stage whose outputs match params, code and dvc.lock now is worth keeping.
-  if [ "$(dvc status --json "$s")" != "{}" ]; then
-    echo "error: $s is not up to date (train it first: dvc repro -s $s); nothing kept" >&2
-    exit 2
-  fi
-done
+# Only a stage whose outputs match params, code and dvc.lock now is worth keeping (one status call for
+# all: each dvc call reads the whole pipeline).
+stale=$(dvc status --json "${stages[@]}" | python -c 'import json, sys; print(*sorted(json.load(sys.stdin)))')
+if [ -n "$stale" ]; then
+  verb=$([ "$stale" = "${stale%% *}" ] && echo is || echo are)
+  echo "error: ${stale// /, } $verb not up to date (train first: dvc repro -s ${stale%% *}); nothing kept" >&2
+  exit 2
+fi
 dvc push -q -r results "${stages[@]}"
 dvc push -q -r results --run-cache "${stages[@]}"
 git add dvc.lock

@@ -5,6 +5,7 @@ python scripts/sync_stage_deps.py        (tests/test_pipeline_deps.py checks the
 
 from __future__ import annotations
 
+import ast
 import subprocess
 import sys
 from pathlib import Path
@@ -20,11 +21,45 @@ PROBE = (
 )
 
 
+def _file(module: str) -> str:
+    return "src/maddpgx/__init__.py" if module == "maddpgx" else f"src/{module.replace('.', '/')}.py"
+
+
+def _maddpgx_imports(path: Path) -> set[str]:
+    """The maddpgx modules that the file's import statements name (``from maddpgx import x`` names
+    ``maddpgx.x`` where that is a module)."""
+    names: set[str] = set()
+    for node in ast.walk(ast.parse(path.read_text(), str(path))):
+        if isinstance(node, ast.Import):
+            names |= {a.name for a in node.names if a.name.split(".")[0] == "maddpgx"}
+        elif isinstance(node, ast.ImportFrom) and node.module and node.module.split(".")[0] == "maddpgx":
+            names.add(node.module)
+            names |= {
+                f"{node.module}.{a.name}" for a in node.names if (ROOT / _file(f"{node.module}.{a.name}")).is_file()
+            }
+    return names
+
+
 def imported_module_files(script: Path) -> list[str]:
-    """The src/ files of the maddpgx modules that importing ``script`` loads."""
+    """The src/ files of the maddpgx modules that importing ``script`` loads, read from the import
+    statements of the script and of each module they reach (no import of the script: a Python start-up
+    a stage, with torch, costs seconds). A module's parent packages load with it."""
+    seen: set[str] = set()
+    todo = _maddpgx_imports(script)
+    while todo:
+        module = todo.pop()
+        if module in seen:
+            continue
+        parts = module.split(".")
+        seen |= {".".join(parts[: k + 1]) for k in range(len(parts))}
+        todo |= _maddpgx_imports(ROOT / _file(module)) - seen
+    return sorted(_file(m) for m in seen)
+
+
+def imported_module_files_at_run_time(script: Path) -> list[str]:
+    """The same, read off ``sys.modules`` after importing ``script`` in a new Python process."""
     out = subprocess.run([sys.executable, "-c", PROBE, str(script)], capture_output=True, text=True, check=True)
-    names = out.stdout.split()
-    return sorted("src/maddpgx/__init__.py" if m == "maddpgx" else f"src/{m.replace('.', '/')}.py" for m in names)
+    return sorted(_file(m) for m in out.stdout.split())
 
 
 def main() -> None:

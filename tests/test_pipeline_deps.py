@@ -10,7 +10,7 @@ import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "scripts"))
-from sync_stage_deps import imported_module_files  # noqa: E402
+from sync_stage_deps import imported_module_files, imported_module_files_at_run_time  # noqa: E402
 
 STAGES = yaml.safe_load((ROOT / "dvc.yaml").read_text())["stages"]
 
@@ -25,6 +25,14 @@ def test_stage_deps_match_imports(stage):
     imported = set(imported_module_files(ROOT / script))
     hint = f"{stage} (run scripts/sync_stage_deps.py): missing {sorted(imported - listed)}"
     assert listed == imported, f"{hint}, extra {sorted(listed - imported)}"
+
+
+@pytest.mark.parametrize("stage", ["train", "plots"])  # the most modules; another stage's set
+def test_the_import_statements_name_what_importing_the_script_loads(stage):
+    """The deps check reads import statements (no Python start-up per stage); a new process that imports
+    the script loads the same maddpgx modules."""
+    script = ROOT / "stages" / f"{stage}.py"
+    assert imported_module_files(script) == imported_module_files_at_run_time(script)
 
 
 def test_train_params_are_all_result_shaping_keys():
@@ -44,6 +52,7 @@ def test_make_repro_uses_the_cores_memory_allows():
     dry = subprocess.run(["make", "-n", "repro", f"VENV={venv}"], cwd=ROOT, capture_output=True, text=True, check=True)
     memory_jobs = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES") // (4 * 2**30)
     jobs = max(1, min(os.cpu_count() or 1, memory_jobs))
-    assert f"xargs -P {jobs} " in dry.stdout
+    assert f"scripts/repro_train.sh {jobs}\n" in dry.stdout
     one = subprocess.run(["make", "-n", "repro", f"VENV={venv}", "JOBS=1"], cwd=ROOT, capture_output=True, text=True)
-    assert "xargs -P 1 " in one.stdout and "scripts/repro_train.sh" in one.stdout
+    assert "scripts/repro_train.sh 1\n" in one.stdout
+    assert 'xargs -P "$jobs"' in (ROOT / "scripts/repro_train.sh").read_text()

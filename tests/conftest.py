@@ -1,16 +1,27 @@
 from __future__ import annotations
 
+import contextlib
 import copy
+import functools
+import importlib.util
+import io
 import os
+import shlex
 import shutil
 import subprocess
 import sys
+import time
+import traceback
 from collections.abc import Callable
 from pathlib import Path
+from types import ModuleType
 from typing import Any, NamedTuple
 
+import networkx as nx
 import pytest
 import torch
+from dvc.repo import Repo
+from filelock import FileLock
 from ruamel.yaml import YAML
 
 from maddpgx.config import Params, parse_params
@@ -60,10 +71,17 @@ def tiny() -> Params:
 ROOT = Path(__file__).resolve().parents[1]
 BIN = Path(sys.executable).parent
 GIT = ["git", "-c", "user.email=t@localhost", "-c", "user.name=t"]
-# The pipeline end-to-end tests' profile: all ten configurations, a few episodes each.
+# The end-to-end tests' two profiles: params.smoke.yaml's grid and stages on schedules of seconds.
+# - tiny: all ten configurations, 2 seeds x 6 episodes: every stage's outputs for the real grid's
+#   configurations (full_pipeline, its stages run in this process);
+# - mini: two configurations, 1 seed x 4 episodes: DVC's own mechanics (caching by params, restore,
+#   clones, remotes), every stage its own process as `make repro` runs it (mini_pipeline). Each stage
+#   costs a Python start-up (seconds: torch), so the mechanics run on as few stages as show them.
 TINY_PIPELINE_TRAIN = {
     "episodes": 6, "seeds": [0, 1], "batch_size": 32, "warmup_steps": 64, "update_every": 10, "hidden": 16,
 }  # fmt: skip
+MINI_CONFIGS = ("normal", "pred")
+MINI_PIPELINE_TRAIN = {**TINY_PIPELINE_TRAIN, "episodes": 4, "seeds": [0]}
 
 
 def sh(cmd: list[str], cwd: Path, timeout: int = 600) -> subprocess.CompletedProcess[str]:
@@ -74,10 +92,70 @@ def sh(cmd: list[str], cwd: Path, timeout: int = 600) -> subprocess.CompletedPro
     return proc
 
 
-def run_stage(stage: str, cwd: Path, *args: str, timeout: int = 300) -> subprocess.CompletedProcess[str]:
+def run_stage_process(stage: str, cwd: Path, *args: str, timeout: int = 300) -> subprocess.CompletedProcess[str]:
     """Run ``stages/<stage>.py`` as DVC would (its own process, in ``cwd``); never raises on failure."""
     cmd = [sys.executable, str(ROOT / "stages" / f"{stage}.py"), *args]
     return subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, timeout=timeout)
+
+
+@functools.cache
+def load_script(path: Path) -> ModuleType:
+    """A stage's or script's file as a module (its ``main`` not run: it is no ``__main__``)."""
+    name = f"script_{path.parent.name}_{path.stem}"
+    spec = importlib.util.spec_from_file_location(name, path)
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[name] = module  # as an imported module is (dataclasses look their module up there)
+    spec.loader.exec_module(module)
+    return module
+
+
+def load_stage(stage: str) -> ModuleType:
+    return load_script(ROOT / "stages" / f"{stage}.py")
+
+
+def run_main(path: Path, cwd: Path, *args: str) -> subprocess.CompletedProcess[str]:
+    """Run the script at ``path`` with these arguments in ``cwd`` as its own process would, but in this
+    one: its exit status (``main``'s return, ``SystemExit``'s code, 1 and a traceback on stderr for an
+    uncaught exception), stdout and stderr. Each Python start-up costs seconds (torch's import), so
+    only the tests that need a real process (DVC, a kill, the interpreter's own exit) start one
+    (``run_stage_process``); ``tests/test_params_errors.py`` checks one that way."""
+    main = load_script(path).main
+    out, err = io.StringIO(), io.StringIO()
+    here, argv = Path.cwd(), sys.argv
+    os.chdir(cwd)
+    sys.argv = [path.name, *args]
+    try:
+        with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+            try:
+                code = main()
+            except SystemExit as exc:  # argparse's usage errors
+                code = exc.code if isinstance(exc.code, int) else (exc.code is not None)
+                if isinstance(exc.code, str):
+                    print(exc.code, file=sys.stderr)
+            except Exception:
+                traceback.print_exc()
+                code = 1
+    finally:
+        os.chdir(here)
+        sys.argv = argv
+        # The train stage sets the process up for training (maddpgx.train.configure_process): undo what
+        # would outlive this call and change other tests' arithmetic.
+        torch.set_flush_denormal(False)
+        torch.set_num_threads(1)
+    return subprocess.CompletedProcess(
+        [sys.executable, str(path), *args], int(code or 0), out.getvalue(), err.getvalue()
+    )
+
+
+def run_stage(stage: str, cwd: Path, *args: str) -> subprocess.CompletedProcess[str]:
+    """``stages/<stage>.py`` run as ``run_main`` runs a script."""
+    return run_main(ROOT / "stages" / f"{stage}.py", cwd, *args)
+
+
+def run_script(name: str, cwd: Path, *args: str) -> subprocess.CompletedProcess[str]:
+    """``scripts/<name>.py`` run as ``run_main`` runs a script."""
+    return run_main(ROOT / "scripts" / f"{name}.py", cwd, *args)
 
 
 def edit_params(path: Path, edit: Callable[[Any], None]) -> None:
@@ -93,12 +171,37 @@ def pipeline_copy(dest: Path, params_file: Path) -> Path:
     return dest
 
 
+def _profile(path: Path, train: dict[str, Any], configs: tuple[str, ...] | None = None) -> Path:
+    """params.smoke.yaml with ``train`` and, if given, only ``configs`` (every table's columns too)."""
+    path.write_text((ROOT / "params.smoke.yaml").read_text())
+
+    def edit(d: Any) -> None:
+        d["train"].update(train)
+        d["crossplay"]["episodes"] = 2  # per pairing: the matrices' shape, not their precision
+        if configs is not None:
+            for name in [n for n in d["configs"] if n not in configs]:
+                del d["configs"][name]
+            for table in d["report"]["tables"]:
+                table["columns"] = list(configs)
+
+    edit_params(path, edit)
+    return path
+
+
 @pytest.fixture(scope="session")
 def tiny_params_file(tmp_path_factory) -> Path:
-    path = tmp_path_factory.mktemp("params") / "params.tiny.yaml"
-    path.write_text((ROOT / "params.smoke.yaml").read_text())
-    edit_params(path, lambda d: d["train"].update(TINY_PIPELINE_TRAIN))
-    return path
+    return _profile(tmp_path_factory.mktemp("params") / "params.tiny.yaml", TINY_PIPELINE_TRAIN)
+
+
+@pytest.fixture(scope="session")
+def mini_params_file(tmp_path_factory) -> Path:
+    return _profile(tmp_path_factory.mktemp("params") / "params.mini.yaml", MINI_PIPELINE_TRAIN, MINI_CONFIGS)
+
+
+def _user_env() -> dict[str, str]:
+    """A new shell's environment: no venv on PATH (coverage.py's variables kept, to measure the suite)."""
+    env = {"HOME": os.environ.get("HOME", "/root"), "PATH": "/usr/local/bin:/usr/bin:/bin", "DVC_NO_ANALYTICS": "1"}
+    return env | {k: v for k, v in os.environ.items() if k.startswith("COVERAGE")}
 
 
 def make(target: str, cwd: Path, *args: str) -> str:
@@ -106,25 +209,111 @@ def make(target: str, cwd: Path, *args: str) -> str:
     still be the venv's), the test's own venv (-o keeps make from reinstalling it into the copy)."""
     venv = BIN.parent
     cmd = ["make", target, f"VENV={venv}", "-o", f"{venv}/.installed", *args]
-    env = {"HOME": os.environ.get("HOME", "/root"), "PATH": "/usr/local/bin:/usr/bin:/bin", "DVC_NO_ANALYTICS": "1"}
-    proc = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, timeout=900, env=env)
+    proc = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, timeout=900, env=_user_env())
     assert proc.returncode == 0, f"make {target} failed:\n{proc.stdout}\n{proc.stderr}"
     return proc.stdout
 
 
-class SingleMachine(NamedTuple):
-    repo: Path  # the tests of test_pipeline.py go on editing it
-    metrics: str  # its reports/metrics.json as first written
+def built_once(tmp_path_factory: pytest.TempPathFactory, name: str, build: Callable[[Path], None]) -> Path:
+    """``build(folder)`` once per test run, by whichever xdist worker needs it first; the others wait for
+    it and read the same folder (a test copies what it changes)."""
+    root = tmp_path_factory.getbasetemp()
+    if os.environ.get("PYTEST_XDIST_WORKER"):
+        root = root.parent  # the run's folder, which every worker's own folder is in
+    folder = root / name
+    with FileLock(str(root / f"{name}.lock")):
+        if not (folder / ".built").is_file():
+            shutil.rmtree(folder, ignore_errors=True)
+            folder.mkdir()
+            build(folder)
+            (folder / ".built").touch()
+    return folder
+
+
+class Pipeline(NamedTuple):
+    pristine: Path  # the repository right after `make repro`, shared: copy it before changing it
+    metrics: str  # its reports/metrics.json
     repro_output: str  # what `make repro` printed
-    pristine: Path  # an untouched copy, taken right after `make repro`, for tests that build on it
+
+
+def copy_repo(source: Path, dest: Path) -> Path:
+    shutil.copytree(source, dest, symlinks=True)
+    return dest
+
+
+_BACKGROUND: list[subprocess.Popen[bytes]] = []  # the mini build this process started, if any
+
+
+def _shared_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """The run's temporary folder, which every xdist worker's own is in (this process's without xdist)."""
+    root = tmp_path_factory.getbasetemp()
+    return root.parent if os.environ.get("PYTEST_XDIST_WORKER") else root
+
+
+@pytest.fixture(scope="session", autouse=True)
+def _mini_pipeline_started(request: pytest.FixtureRequest, tmp_path_factory: pytest.TempPathFactory) -> None:
+    """Start the mini pipeline's build (`make repro`, a minute of DVC stages) in the background as soon
+    as the session holds a test that needs it, once for the run: it trains while the first tests run,
+    and ``mini_pipeline`` waits for it where it is not done yet."""
+    if not any("mini_pipeline" in item.fixturenames for item in request.session.items):
+        return
+    folder = _shared_dir(tmp_path_factory) / "mini_pipeline"
+    with FileLock(str(folder.parent / "mini_pipeline.lock")):
+        if folder.exists():
+            return  # another worker started it
+        folder.mkdir()
+        params = _profile(folder / "params.mini.yaml", MINI_PIPELINE_TRAIN, MINI_CONFIGS)
+        venv = BIN.parent
+        script = (  # as pipeline_copy() and make("repro") would run them; the status in rc whatever fails
+            f"(cd {ROOT} && PATH={BIN}:$PATH bash scripts/pipeline_copy.sh {folder}/repo {params}) && "
+            f"cd {folder}/repo && make repro VENV={venv} -o {venv}/.installed; echo $? > {folder}/rc"
+        )
+        with (folder / "log").open("wb") as log:
+            proc = subprocess.Popen(["bash", "-c", script], cwd=folder, stdout=log, stderr=log, env=_user_env())
+        _BACKGROUND.append(proc)
+
+
+def pytest_sessionfinish(session: pytest.Session) -> None:
+    for proc in _BACKGROUND:  # an interrupted run leaves no build behind
+        if proc.poll() is None:
+            proc.kill()
 
 
 @pytest.fixture(scope="session")
-def single_machine(tiny_params_file, tmp_path_factory) -> SingleMachine:
-    """The whole tiny pipeline (both grids) run once on one machine with `make repro`, as a user runs
-    it; built once, because every end-to-end test needs a trained grid and each build takes minutes."""
-    repo = pipeline_copy(tmp_path_factory.mktemp("single") / "repo", tiny_params_file)
-    out = make("repro", repo)
-    pristine = tmp_path_factory.mktemp("pristine") / "repo"
-    shutil.copytree(repo, pristine, symlinks=True)
-    return SingleMachine(repo, (repo / "reports/metrics.json").read_text(), out, pristine)
+def mini_pipeline(_mini_pipeline_started, tmp_path_factory) -> Pipeline:
+    """The mini profile's whole pipeline (both grids) run once on one machine with `make repro`, as a
+    user runs it: the trained grid the DVC tests start from, built once for the whole test run."""
+    folder = _shared_dir(tmp_path_factory) / "mini_pipeline"
+    deadline = time.monotonic() + 900
+    while not (folder / "rc").is_file() and time.monotonic() < deadline:
+        time.sleep(0.2)
+    rc = (folder / "rc").read_text().strip() if (folder / "rc").is_file() else "timed out"
+    assert rc == "0", f"the mini pipeline's build failed ({rc}):\n{(folder / 'log').read_text()[-4000:]}"
+    repo = folder / "repo"
+    return Pipeline(repo, (repo / "reports/metrics.json").read_text(), (folder / "log").read_text())
+
+
+def run_pipeline_in_process(repo: Path) -> list[str]:
+    """Every stage of ``repo``'s dvc.yaml, dependencies first (DVC's own graph of it), each command run
+    in this process (``run_stage``); returns the commands, each a ``python stages/<name>.py ...`` line."""
+    with Repo(str(repo)) as dvc_repo:
+        commands = [stage.cmd for stage in reversed(list(nx.topological_sort(dvc_repo.index.graph)))]
+    for command in commands:
+        python, script, *args = shlex.split(command)
+        assert python == "python" and script.startswith("stages/"), command
+        proc = run_stage(Path(script).stem, repo, *args)
+        assert proc.returncode == 0, f"{command} failed:\n{proc.stdout}\n{proc.stderr}"
+    return commands
+
+
+@pytest.fixture(scope="session")
+def full_pipeline(tiny_params_file, tmp_path_factory) -> Path:
+    """The tiny profile's pipeline, all ten configurations of both grids: every stage of dvc.yaml in
+    DVC's order, run in this process (DVC's own mechanics are mini_pipeline's); built once for the run,
+    read only."""
+
+    def build(folder: Path) -> None:
+        commands = run_pipeline_in_process(pipeline_copy(folder / "repo", tiny_params_file))
+        assert sum(c.startswith("python stages/train.py") for c in commands) == 20  # both grids, ten each
+
+    return built_once(tmp_path_factory, "full_pipeline", build) / "repo"

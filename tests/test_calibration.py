@@ -22,6 +22,8 @@ from maddpgx.config import read_yaml
 from maddpgx.errors import ParamsError
 from maddpgx.summary import episode_table
 
+from .conftest import run_script
+
 ROOT = Path(__file__).resolve().parents[1]
 
 
@@ -88,9 +90,6 @@ def test_mode_shares_and_distance():
 
 def test_report_script_writes_the_page_and_figures(tmp_path):
     """From synthetic pilot summaries: the paper's row, a pilot's sorted counts, the early-sign line."""
-    import subprocess
-    import sys
-
     rows = []
     for seed in range(8):
         for episode in range(25_000):
@@ -118,11 +117,10 @@ def test_report_script_writes_the_page_and_figures(tmp_path):
     _screen([[100]] * 8).to_csv(tmp_path / "screens/port_every_step.pred.summary.csv", index=False)
     _screen([[30]] * 4 + [[100]] * 4).to_csv(tmp_path / "screens/port_every_step.prey.summary.csv", index=False)
     out = tmp_path / "calibration.md"
-    proc = subprocess.run(
-        [sys.executable, str(ROOT / "scripts/calibration_report.py"), "--dir", str(tmp_path), "--out", str(out),
-         "--spec", str(ROOT / "data/calibration/pilots.yaml"), "--paper-tables", str(ROOT / "data/paper/tables.csv"),
-         "--findings", str(tmp_path / "none.md")],
-        capture_output=True, text=True, timeout=120, cwd=ROOT,
+    proc = run_script(
+        "calibration_report", ROOT, "--dir", str(tmp_path), "--out", str(out),
+        "--spec", str(ROOT / "data/calibration/pilots.yaml"), "--paper-tables", str(ROOT / "data/paper/tables.csv"),
+        "--findings", str(tmp_path / "none.md"),
     )  # fmt: skip
     assert proc.returncode == 0, proc.stderr
     page = out.read_text()
@@ -144,8 +142,7 @@ def test_report_script_writes_the_page_and_figures(tmp_path):
     assert (tmp_path / "pattern.png").stat().st_size > 0 and "(calibration/pattern.png)" in page
     empty = tmp_path / "empty"
     (empty / "full").mkdir(parents=True)
-    proc = subprocess.run([sys.executable, str(ROOT / "scripts/calibration_report.py"), "--dir", str(empty),
-                           "--out", str(tmp_path / "x.md")], capture_output=True, text=True, cwd=ROOT)  # fmt: skip
+    proc = run_script("calibration_report", ROOT, "--dir", str(empty), "--out", str(tmp_path / "x.md"))
     assert proc.returncode == 2 and "no pilot summaries" in proc.stderr and not (tmp_path / "x.md").exists()
 
 

@@ -2,20 +2,16 @@
 
 from __future__ import annotations
 
-import subprocess
-import sys
-
 import yaml
 
 from maddpgx.summary import episode_table, write_episodes
 from maddpgx.train import run
 
-from .conftest import ROOT, tiny_params, tiny_raw
+from .conftest import run_script, tiny_params, tiny_raw
 
 
 def _check(cwd, *args):
-    return subprocess.run([sys.executable, str(ROOT / "scripts/check_run.py"), *args], cwd=cwd,
-                          capture_output=True, text=True, timeout=120)  # fmt: skip
+    return run_script("check_run", cwd, *args)
 
 
 def test_names_the_collapsed_side_of_each_seed(tmp_path):

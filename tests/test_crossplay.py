@@ -45,6 +45,7 @@ def hunters():
     return params, _models(params, ["hunters", "randoms"])
 
 
+@pytest.mark.slow  # a learning check (≈ 140-260 s of training): `make test-slow`
 def test_trained_predators_beat_random_ones_against_the_same_prey(hunters):
     params, models = hunters
     results = crossplay.play(crossplay.teams_of(params, models), episodes=40, seed=1000)

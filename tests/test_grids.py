@@ -54,8 +54,8 @@ def test_the_maddpg_stages_are_the_port_stages_on_other_paths():
     assert [g.name for g in GRIDS] == ["port", "maddpg"]
 
 
-def test_editing_params_yaml_regenerates_the_grid_params(tmp_path, tiny_params_file):
-    repo = pipeline_copy(tmp_path / "repo", tiny_params_file)
+def test_editing_params_yaml_regenerates_the_grid_params(tmp_path, mini_params_file):
+    repo = pipeline_copy(tmp_path / "repo", mini_params_file)
     sh(["dvc", "repro", "-s", "grid_params"], cwd=repo)
     assert load_params(repo / "params.maddpg.yaml").train.episodes == load_params(repo / "params.yaml").train.episodes
     edit_params(repo / "params.yaml", lambda d: d["configs"]["pred"]["predator"].update(dropout="actor"))

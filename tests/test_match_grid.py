@@ -2,20 +2,16 @@
 
 from __future__ import annotations
 
-import subprocess
-import sys
-
 import yaml
 
 from maddpgx.summary import episode_table, write_episodes
 from maddpgx.train import run
 
-from .conftest import ROOT, tiny_params, tiny_raw
+from .conftest import run_script, tiny_params, tiny_raw
 
 
 def _match(cwd, *args):
-    return subprocess.run([sys.executable, str(ROOT / "scripts/match_grid.py"), *args], cwd=cwd,
-                          capture_output=True, text=True, timeout=300)  # fmt: skip
+    return run_script("match_grid", cwd, *args)
 
 
 def _rows(stdout: str) -> dict[str, list[str]]:

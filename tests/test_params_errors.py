@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import copy
-import importlib.util
 import sys
 from pathlib import Path
 from typing import Any
@@ -11,7 +10,7 @@ from typing import Any
 import pytest
 import yaml
 
-from .conftest import run_stage
+from .conftest import load_stage, run_stage, run_stage_process
 
 ROOT = Path(__file__).resolve().parents[1]
 BASE = yaml.safe_load((ROOT / "params.yaml").read_text())
@@ -80,13 +79,6 @@ CASES = [
 ]
 
 
-def _load_stage(name: str):
-    spec = importlib.util.spec_from_file_location(f"stage_{name}", ROOT / "stages" / f"{name}.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
 @pytest.mark.parametrize(("edit", "words"), [c[1:] for c in CASES], ids=[c[0] for c in CASES])
 def test_bad_params(tmp_path, monkeypatch, capsys, edit, words):
     raw = copy.deepcopy(BASE)
@@ -94,7 +86,7 @@ def test_bad_params(tmp_path, monkeypatch, capsys, edit, words):
     (tmp_path / "params.yaml").write_text(yaml.safe_dump(raw))
     monkeypatch.chdir(tmp_path)
     monkeypatch.setattr(sys, "argv", ["train.py", "--config", "pred"])
-    assert _load_stage("train").main() == 2
+    assert load_stage("train").main() == 2
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and err.startswith("error: params.yaml: "), err
     for w in words:
@@ -104,7 +96,8 @@ def test_bad_params(tmp_path, monkeypatch, capsys, edit, words):
 
 def test_yaml_syntax_error_names_file_and_line(tmp_path):
     (tmp_path / "params.yaml").write_text("env:\n  num_prey: 1\ntrain: {episodes: [1, 2}\n")
-    proc = run_stage("train", tmp_path, "--config", "pred", timeout=120)
+    # A real process: the interpreter's own exit status and stderr, as DVC sees them.
+    proc = run_stage_process("train", tmp_path, "--config", "pred", timeout=120)
     assert proc.returncode == 2 and "Traceback" not in proc.stderr
     assert proc.stderr.startswith("error: params.yaml: line 3") and "YAML syntax error" in proc.stderr
     assert not (tmp_path / "data").exists()
@@ -115,6 +108,6 @@ def test_every_stage_validates_params_first(tmp_path, stage):
     raw = copy.deepcopy(BASE)
     raw["train"]["gamma"] = 2
     (tmp_path / "params.yaml").write_text(yaml.safe_dump(raw))
-    proc = run_stage(stage, tmp_path, timeout=120)
+    proc = run_stage(stage, tmp_path)
     assert proc.returncode == 2 and "train.gamma" in proc.stderr and "Traceback" not in proc.stderr
     assert list(tmp_path.iterdir()) == [tmp_path / "params.yaml"]

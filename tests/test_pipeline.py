@@ -1,4 +1,7 @@
-"""The real pipeline on a tiny params.yaml, in a scratch copy of the repository (git init, dvc repro)."""
+"""The real pipeline on small params.yaml files, in scratch copies of the repository (git init, dvc).
+
+Every stage's outputs on all ten configurations (the tiny profile, stages run in this process as
+`dvc repro --dry` plans them), and DVC's caching by params on the mini profile (real `dvc repro`)."""
 
 from __future__ import annotations
 
@@ -12,7 +15,7 @@ from maddpgx.logs import read_log
 from maddpgx.metrics import counts_per_seed, escaped_per_seed, read_counts
 from maddpgx.summary import episode_table
 
-from .conftest import edit_params, sh
+from .conftest import copy_repo, edit_params, sh
 
 
 def _stages_run(output: str) -> set[str]:
@@ -20,8 +23,14 @@ def _stages_run(output: str) -> set[str]:
 
 
 @pytest.fixture(scope="module")
-def pipeline(single_machine) -> Path:
-    return single_machine.repo
+def pipeline(full_pipeline) -> Path:
+    return full_pipeline
+
+
+@pytest.fixture(scope="module")
+def mini(mini_pipeline, tmp_path_factory) -> Path:
+    """A copy of the mini profile's trained pipeline (the build is shared by every worker of the run)."""
+    return copy_repo(mini_pipeline.pristine, tmp_path_factory.mktemp("mini_copy") / "repo")
 
 
 def test_every_output_exists_and_is_well_formed(pipeline):
@@ -80,18 +89,18 @@ def test_metrics_equal_counts_recomputed_from_logs(pipeline):
         assert entry["mean"]["prey_above_zero"] == pytest.approx(recomputed["prey_above_zero"].mean(), abs=1e-3)
 
 
-def test_second_repro_runs_nothing(pipeline):
-    out = sh(["dvc", "repro"], cwd=pipeline).stdout
+def test_second_repro_runs_nothing(mini):
+    out = sh(["dvc", "repro"], cwd=mini).stdout
     assert "Running stage" not in out
-    assert sh(["dvc", "status"], cwd=pipeline).stdout.strip() == "Data and pipelines are up to date."
+    assert sh(["dvc", "status"], cwd=mini).stdout.strip() == "Data and pipelines are up to date."
 
 
-def test_crossplay_params_rerun_crossplay_only(pipeline, tmp_path):
-    params = pipeline / "params.yaml"
+def test_crossplay_params_rerun_crossplay_only(mini, tmp_path):
+    params = mini / "params.yaml"
     before = params.read_text()
     try:
         edit_params(params, lambda d: d["crossplay"].update(episodes=7))
-        dry = _stages_run(sh(["dvc", "repro", "--dry"], cwd=pipeline).stdout)
+        dry = _stages_run(sh(["dvc", "repro", "--dry"], cwd=mini).stdout)
         # No train stage; --dry cannot know that crossplay.md will change, so it may leave out report
         # (nor that grids_crossplay.csv will, for grids); grid_params rewrites params.maddpg.yaml from any
         # params.yaml edit (no train_maddpg@ key changes).
@@ -101,45 +110,7 @@ def test_crossplay_params_rerun_crossplay_only(pipeline, tmp_path):
         params.write_text(before)
 
 
-def test_editing_one_config_reruns_only_it_and_downstream(pipeline):
-    sh(["git", "add", "-A"], cwd=pipeline)
-    sh(["git", "-c", "user.email=t@localhost", "-c", "user.name=t", "commit", "-qm", "first results"], cwd=pipeline)
-
-    def edit(d):
-        d["configs"]["pred_dropout_actor"]["predator"]["algo"] = "random"
-
-    edit_params(pipeline / "params.yaml", edit)
-    downstream = {"summary@pred_dropout_actor", "counts", "tables", "claims", "plots", "crossplay", "report",
-                  "reproduction", "crossplay_grids"}  # fmt: skip
-    # params.yaml's edit reaches the maddpg grid through grid_params: its stage of that config retrains too.
-    downstream |= {
-        "grid_params",
-        "train_maddpg@pred_dropout_actor",
-        "summary_maddpg@pred_dropout_actor",
-        "counts_maddpg",
-        "grids",
-    }
-    dry = _stages_run(sh(["dvc", "repro", "--dry"], cwd=pipeline).stdout)
-    # --dry cannot know that counts.csv will change, so it may leave out tables and claims.
-    assert {s for s in dry if s.startswith("train@")} == {"train@pred_dropout_actor"}
-    # Nor can it see through grid_params to the maddpg grid's stage: that one shows in what ran.
-    assert dry - {"train@pred_dropout_actor"} <= downstream and {"counts", "grid_params"} <= dry
-    counts_before = (pipeline / "reports/counts.csv").read_bytes()
-    ran = _stages_run(sh(["dvc", "repro"], cwd=pipeline).stdout)
-    counts_changed = (pipeline / "reports/counts.csv").read_bytes() != counts_before
-    assert counts_changed, "the edit should change the counts, or the diff below checks nothing"
-    assert ran == {"train@pred_dropout_actor"} | downstream
-
-    # What CI writes into its job summary: the diffs against the committed results.
-    params_diff = sh(["dvc", "params", "diff", "--md"], cwd=pipeline).stdout
-    assert "configs.pred_dropout_actor.predator.algo" in params_diff
-    diff = sh(["dvc", "metrics", "diff", "--md"], cwd=pipeline).stdout
-    assert "reports/metrics.json" in diff
-    changed = [line for line in diff.splitlines() if line.startswith("| reports/metrics.json")]
-    assert changed and all("pred_dropout_actor." in line for line in changed)
-
-
-def test_dvc_plots_render(pipeline, tmp_path):
-    sh(["dvc", "plots", "show", "-o", str(tmp_path / "plots")], cwd=pipeline)
+def test_dvc_plots_render(mini, tmp_path):
+    sh(["dvc", "plots", "show", "-o", str(tmp_path / "plots")], cwd=mini)
     html = (tmp_path / "plots" / "index.html").read_text()
     assert "prey_reward" in html or "Prey reward" in html

@@ -21,7 +21,7 @@ from maddpgx.env import BatchedTagEnv
 from maddpgx.errors import NumericsError, ParamsError
 from maddpgx.train import train_config
 
-from .conftest import tiny_params, tiny_raw
+from .conftest import run_stage, tiny_params, tiny_raw
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -46,8 +46,8 @@ def test_kill_and_resume_gives_the_uninterrupted_log(tmp_path):
     clean, crashed = tmp_path / "clean", tmp_path / "crashed"
     for d in (clean, crashed):
         _write_params(d, **settings)
-    proc = _train_stage(clean)
-    assert proc.wait(timeout=300) == 0, proc.stderr.read()
+    done = run_stage("train", clean, "--config", "pred")  # uninterrupted: no process of its own needed
+    assert done.returncode == 0, done.stderr
 
     proc = _train_stage(crashed)
     ckpt = crashed / "data/checkpoints/pred/state.pt"

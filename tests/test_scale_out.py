@@ -2,7 +2,8 @@
 
 Three clones of one repository stand in for machines, a local folder for the remote: clone A
 trains half the configurations, clone B the other half, at the same time; clone C assembles the
-report with `dvc repro --pull` and trains nothing, and its metrics equal one machine's.
+report with `dvc repro --pull` and trains nothing, and its metrics equal one machine's. On the mini
+profile (tests/conftest.py): one configuration a worker, of both grids.
 """
 
 from __future__ import annotations
@@ -56,8 +57,8 @@ def _assert_remote_consistent(remote: Path) -> None:
                 assert (objects / md5[:2] / md5[2:]).is_file(), f"run entry {entry} points at missing {out['path']}"
 
 
-def test_two_workers_and_an_assembler(tmp_path, tiny_params_file, single_machine):
-    origin, remote = _origin(tmp_path, tiny_params_file)
+def test_two_workers_and_an_assembler(tmp_path, mini_params_file, mini_pipeline):
+    origin, remote = _origin(tmp_path, mini_params_file)
     configs = list(yaml.safe_load((origin / "params.yaml").read_text())["configs"])
     half = len(configs) // 2
     a, b = (
@@ -73,18 +74,17 @@ def test_two_workers_and_an_assembler(tmp_path, tiny_params_file, single_machine
     out = sh(["dvc", "repro", "--pull"], cwd=c, timeout=900).stdout
     assert "Running stage 'train" not in out  # of neither grid
     assert out.count("is cached - skipping run") == 2 * len(configs)  # train@ and train_maddpg@ of each
-    assert (c / "reports/metrics.json").read_text() == single_machine.metrics
+    assert (c / "reports/metrics.json").read_text() == mini_pipeline.metrics
     assert (c / "reports/README.md").is_file()
 
 
-def test_worker_killed_mid_push_leaves_the_remote_consistent(tmp_path, tiny_params_file):
+def test_worker_killed_mid_push_leaves_the_remote_consistent(tmp_path, mini_params_file):
     """Kill the worker's push (outputs, then run-cache entries) at spread-out moments, each time
     into an empty remote: whatever it left must be whole objects and entries with their outputs."""
-    origin, remote = _origin(tmp_path, tiny_params_file)
+    origin, remote = _origin(tmp_path, mini_params_file)
     clone = _clone(origin, tmp_path / "A")
     stages = ["train@normal", "train@pred"]
-    for stage in stages:
-        sh(["dvc", "repro", "-s", stage], cwd=clone)
+    sh(["dvc", "repro", "-s", *stages], cwd=clone)  # as a worker's: a run cache of these stages only
     env = {**os.environ, "PATH": f"{BIN}{os.pathsep}{os.environ['PATH']}", "DVC_NO_ANALYTICS": "1"}
     push = f"dvc push {' '.join(stages)} && dvc push --run-cache {' '.join(stages)}"  # as scripts/worker.sh
     left_something = False
@@ -104,8 +104,8 @@ def test_worker_killed_mid_push_leaves_the_remote_consistent(tmp_path, tiny_para
     assert any((remote / "runs").rglob("*"))
 
 
-def test_worker_rejects_unknown_configs(tmp_path, tiny_params_file):
-    origin, _ = _origin(tmp_path, tiny_params_file)
+def test_worker_rejects_unknown_configs(tmp_path, mini_params_file):
+    origin, _ = _origin(tmp_path, mini_params_file)
     proc = _worker(origin, ["normal", "nope"])
     out, _ = proc.communicate(timeout=120)
     assert proc.returncode == 2 and "'nope'" in out and "Traceback" not in out

@@ -46,7 +46,7 @@ def workdir(tmp_path) -> Path:
 
 
 def _stage(name: str, cwd: Path) -> subprocess.CompletedProcess[str]:
-    return run_stage(name, cwd, timeout=120)
+    return run_stage(name, cwd)
 
 
 def _assert_user_error(proc: subprocess.CompletedProcess[str], *needles: str) -> None:
@@ -65,7 +65,7 @@ def test_counts_succeeds_on_good_summaries(workdir):
 
 
 def _summary(config: str, cwd: Path) -> subprocess.CompletedProcess[str]:
-    return run_stage("summary", cwd, "--config", config, timeout=120)
+    return run_stage("summary", cwd, "--config", config)
 
 
 def test_summary_of_a_missing_log_or_models_file(workdir):

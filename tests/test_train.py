@@ -68,7 +68,7 @@ def test_unwritable_output_fails_before_training(tmp_path):
     (tmp_path / "params.yaml").write_text(yaml.safe_dump(tiny_raw(episodes=400)))  # minutes, were it to train
     (tmp_path / "data").mkdir()
     (tmp_path / "data/models").write_text("a file where the models folder should be")
-    proc = run_stage("train", tmp_path, "--config", "normal", timeout=60)
+    proc = run_stage("train", tmp_path, "--config", "normal")
     assert proc.returncode == 2 and "Traceback" not in proc.stderr
     assert proc.stderr.strip().splitlines() == [proc.stderr.strip()]
     assert "data/models" in proc.stderr and "cannot be written" in proc.stderr

@@ -50,7 +50,7 @@ smoke: install
 	scripts/pipeline_copy.sh $(SMOKE_DIR) params.smoke.yaml
 	cd $(SMOKE_DIR) && $(MAKE) -f $(CURDIR)/Makefile repro VENV=$(abspath $(VENV)) JOBS=$(JOBS)
 
-# Several machines (README, "Running on several machines"): a worker trains CONFIGS and pushes them
+# Several machines (docs/several-machines.md): a worker trains CONFIGS and pushes them
 # with the run cache; the assembler restores every trained stage from the remote and runs the rest.
 worker: install
 	scripts/worker.sh $(CONFIGS)

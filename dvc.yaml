@@ -49,7 +49,7 @@ stages:
         - data/runs/${key}.parquet
         - data/models/${key}.pt
 
-  # What git keeps of each configuration (README, "Results that outlive a machine"): every stage
+  # What git keeps of each configuration (docs/durable-results.md): every stage
   # below reads these, so a clone without the logs and models rebuilds the reports.
   summary:
     foreach: ${configs}

@@ -5,9 +5,9 @@ the grid's params, and compare them, episode by episode, with the grid's committ
     python scripts/match_grid.py --grid maddpg --config pred --episodes 2000
 
 Runs are deterministic on one machine, but their float rounding follows the CPU's BLAS and vector
-kernels, so another CPU can part from the grid's numbers after a while (README, "Seeds, batching and
-determinism"). Per seed this prints the first episode whose prey reward differs from the grid's ("none":
-identical so far) and the episodes with prey reward > 0 here and in the grid, per block of 500.
+kernels, so another CPU can part from the grid's numbers after a while (docs/determinism.md). Per
+seed this prints the first episode whose prey reward differs from the grid's ("none": identical so
+far) and the episodes with prey reward > 0 here and in the grid, per block of 500.
 """
 
 from __future__ import annotations

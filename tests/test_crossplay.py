@@ -31,7 +31,7 @@ def hunters():
 
     1,000 episodes, where 600 were too few for every CPU: at 600 the team learned on the AVX-512 Xeon
     (0.69 touches per episode) but not on an AVX2 EPYC (0.56; random predators 0.54 and 0.48), whose
-    kernels round differently (README, "Seeds, batching and determinism"). On the EPYC, by episodes
+    kernels round differently (docs/determinism.md). On the EPYC, by episodes
     800-1,000 both seeds touch 0.8-1.1 times per episode while exploring, with torch's AVX2 kernels and
     with ATEN_CPU_CAPABILITY=default alike. The vector backend (the same steps, tested) trains it in
     ≈ 260 s there, where mpe2's took ≈ 190 s for 600 episodes."""

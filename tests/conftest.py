@@ -214,12 +214,16 @@ def make(target: str, cwd: Path, *args: str) -> str:
     return proc.stdout
 
 
+def _shared_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """The run's temporary folder, which every xdist worker's own is in (this process's without xdist)."""
+    root = tmp_path_factory.getbasetemp()
+    return root.parent if os.environ.get("PYTEST_XDIST_WORKER") else root
+
+
 def built_once(tmp_path_factory: pytest.TempPathFactory, name: str, build: Callable[[Path], None]) -> Path:
     """``build(folder)`` once per test run, by whichever xdist worker needs it first; the others wait for
     it and read the same folder (a test copies what it changes)."""
-    root = tmp_path_factory.getbasetemp()
-    if os.environ.get("PYTEST_XDIST_WORKER"):
-        root = root.parent  # the run's folder, which every worker's own folder is in
+    root = _shared_dir(tmp_path_factory)
     folder = root / name
     with FileLock(str(root / f"{name}.lock")):
         if not (folder / ".built").is_file():
@@ -242,12 +246,6 @@ def copy_repo(source: Path, dest: Path) -> Path:
 
 
 _BACKGROUND: list[subprocess.Popen[bytes]] = []  # the mini build this process started, if any
-
-
-def _shared_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """The run's temporary folder, which every xdist worker's own is in (this process's without xdist)."""
-    root = tmp_path_factory.getbasetemp()
-    return root.parent if os.environ.get("PYTEST_XDIST_WORKER") else root
 
 
 @pytest.fixture(scope="session", autouse=True)

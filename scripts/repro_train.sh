@@ -7,8 +7,9 @@
 # - changed: restored from the run cache when some machine pushed that run (#7), else trained,
 #   JOBS stages at a time (DVC has no `repro --jobs`).
 # The first two cases are decided for every stage at once, by one `dvc pull` and one dry run: a clone
-# whose stages are all up to date should not pay two dvc calls (seconds each) per stage. `repro --pull --allow-missing` alone would skip a kept stage without restoring
-# it, so the kept outputs are pulled first; a pull that finds nothing is not an error here.
+# whose stages are all up to date should not pay two dvc calls (seconds each) per stage.
+# `repro --pull --allow-missing` alone would skip a kept stage without restoring it, so the kept
+# outputs are pulled first; a pull that finds nothing is not an error here.
 set -euo pipefail
 if [ $# -ne 1 ] || ! [[ $1 =~ ^[1-9][0-9]*$ ]]; then
   echo "usage: scripts/repro_train.sh JOBS   (JOBS: how many stages train at a time, a whole number > 0)" >&2
@@ -22,7 +23,7 @@ stages=$(python "$(dirname "$0")/check_configs.py" --all)  # params.yaml checked
 mapfile -t globs < <(sed 's/@.*/@*/' <<<"$stages" | sort -u)
 dvc --wait-for-lock pull -q >/dev/null 2>&1 || true
 dry=$(dvc --wait-for-lock repro --dry --allow-missing --glob -s "${globs[@]}")
-mapfile -t todo < <(sed -n "s/^Running stage '\(.*\)':$/\1/p" <<<"$dry" | grep -Fx -f <(printf '%s\n' "$stages") || true)
+mapfile -t todo < <(sed -n "s/^Running stage '\(.*\)':$/\1/p" <<<"$dry")  # -s: the globs' stages only
 if [ ${#todo[@]} -eq 0 ]; then
   echo "train stages: none to run of $(wc -l <<<"$stages")"
   exit 0

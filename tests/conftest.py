@@ -6,10 +6,12 @@ import functools
 import importlib.util
 import io
 import os
+import re
 import shlex
 import shutil
 import subprocess
 import sys
+import threading
 import time
 import traceback
 from collections.abc import Callable
@@ -245,14 +247,27 @@ def copy_repo(source: Path, dest: Path) -> Path:
     return dest
 
 
-_BACKGROUND: list[subprocess.Popen[bytes]] = []  # the mini build this process started, if any
+def stages_run(output: str) -> set[str]:
+    """The stages that `dvc repro` (or `make repro`, or --dry) says it runs."""
+    return set(re.findall(r"^Running stage '([^']+)'", output, flags=re.M))
+
+
+def _build_mini_pipeline(folder: Path) -> None:
+    """pipeline_copy + `make repro` of the mini profile in ``folder``; then ``rc``: 0, or why not."""
+    try:
+        params = _profile(folder / "params.mini.yaml", MINI_PIPELINE_TRAIN, MINI_CONFIGS)
+        (folder / "log").write_text(make("repro", pipeline_copy(folder / "repo", params)))
+        (folder / "rc").write_text("0")
+    except BaseException as exc:  # make's and sh's assertions carry the output
+        (folder / "log").write_text(str(exc))
+        (folder / "rc").write_text("failed")
 
 
 @pytest.fixture(scope="session", autouse=True)
 def _mini_pipeline_started(request: pytest.FixtureRequest, tmp_path_factory: pytest.TempPathFactory) -> None:
-    """Start the mini pipeline's build (`make repro`, a minute of DVC stages) in the background as soon
-    as the session holds a test that needs it, once for the run: it trains while the first tests run,
-    and ``mini_pipeline`` waits for it where it is not done yet."""
+    """Start the mini pipeline's build (`make repro`, a minute of DVC stages) in a background thread as
+    soon as the session holds a test that needs it, once for the run: it trains while the first tests
+    run, and ``mini_pipeline`` waits for it where it is not done yet."""
     if not any("mini_pipeline" in item.fixturenames for item in request.session.items):
         return
     folder = _shared_dir(tmp_path_factory) / "mini_pipeline"
@@ -260,21 +275,8 @@ def _mini_pipeline_started(request: pytest.FixtureRequest, tmp_path_factory: pyt
         if folder.exists():
             return  # another worker started it
         folder.mkdir()
-        params = _profile(folder / "params.mini.yaml", MINI_PIPELINE_TRAIN, MINI_CONFIGS)
-        venv = BIN.parent
-        script = (  # as pipeline_copy() and make("repro") would run them; the status in rc whatever fails
-            f"(cd {ROOT} && PATH={BIN}:$PATH bash scripts/pipeline_copy.sh {folder}/repo {params}) && "
-            f"cd {folder}/repo && make repro VENV={venv} -o {venv}/.installed; echo $? > {folder}/rc"
-        )
-        with (folder / "log").open("wb") as log:
-            proc = subprocess.Popen(["bash", "-c", script], cwd=folder, stdout=log, stderr=log, env=_user_env())
-        _BACKGROUND.append(proc)
-
-
-def pytest_sessionfinish(session: pytest.Session) -> None:
-    for proc in _BACKGROUND:  # an interrupted run leaves no build behind
-        if proc.poll() is None:
-            proc.kill()
+    # Its subprocesses are given their cwd: the tests' os.chdir (run_main) does not reach them.
+    threading.Thread(target=_build_mini_pipeline, args=(folder,), daemon=True).start()
 
 
 @pytest.fixture(scope="session")

@@ -16,16 +16,12 @@ from pathlib import Path
 import pytest
 import yaml
 
-from .conftest import GIT, ROOT, built_once, copy_repo, edit_params, make, pipeline_copy, sh
+from .conftest import GIT, ROOT, built_once, copy_repo, edit_params, make, pipeline_copy, sh, stages_run
 
 
 def _trained(out: str) -> list[str]:
     """The train stages that ran, of both grids (train@<config>, train_maddpg@<config>), sorted."""
     return sorted(re.findall(r"Running stage '(train(?:_\w+)?@\w+)'", out))
-
-
-def _stages_run(output: str) -> set[str]:
-    return set(re.findall(r"^Running stage '([^']+)'", output, flags=re.M))
 
 
 @pytest.fixture(scope="module")
@@ -61,7 +57,7 @@ def test_a_clone_with_the_store_restores_the_runs_and_trains_nothing(origin, tmp
     clone = _clone(origin, tmp_path / "clone")
     shutil.copytree(origin / "data/store", clone / "data/store")  # the store is this machine's, not git's
     out = make("repro", clone)
-    assert _trained(out) == [] and not _stages_run(out)  # restored: every stage after it is up to date too
+    assert _trained(out) == [] and not stages_run(out)  # restored: every stage after it is up to date too
     assert {p: (clone / p).read_bytes() for p in reports} == reports
     assert (clone / "data/runs/normal.parquet").is_file() and (clone / "data/maddpg/models/pred.pt").is_file()
     assert "up to date" in sh(["dvc", "status"], cwd=clone).stdout
@@ -89,15 +85,16 @@ def test_editing_one_configuration_in_a_clone_without_the_store_retrains_it_alon
     edit_params(clone / "params.yaml", lambda d: d["configs"]["pred"]["prey"].update(algo="random"))
     downstream = {"summary@pred", "counts", "tables", "claims", "plots", "crossplay", "report", "reproduction",
                   "crossplay_grids", "grid_params", "summary_maddpg@pred", "counts_maddpg", "grids"}  # fmt: skip
-    dry = _stages_run(sh(["dvc", "repro", "--dry", "--allow-missing"], cwd=clone).stdout)
+    dry = stages_run(sh(["dvc", "repro", "--dry", "--allow-missing"], cwd=clone).stdout)
     # --dry cannot know that counts.csv will change, so it may leave out tables and claims, nor see
     # through grid_params to the maddpg grid's stage: that one shows in what ran.
     assert {s for s in dry if s.startswith("train")} == {"train@pred"} and dry - {"train@pred"} <= downstream
+    assert {"counts", "grid_params"} <= dry
     counts_before = (clone / "reports/counts.csv").read_bytes()
     out = make("repro", clone)
     assert _trained(out) == ["train@pred", "train_maddpg@pred"]
     assert not (clone / "data/runs/normal.parquet").exists()  # the others are not restored nor retrained
-    assert _stages_run(out) == {"train@pred", "train_maddpg@pred"} | downstream
+    assert stages_run(out) == {"train@pred", "train_maddpg@pred"} | downstream
     assert (clone / "reports/counts.csv").read_bytes() != counts_before, "the edit should change the counts"
     changed = sh(["git", "status", "--porcelain"], cwd=clone).stdout
     assert "data/summary/episodes/pred.parquet" in changed and "data/summary/episodes/normal" not in changed

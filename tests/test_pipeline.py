@@ -1,7 +1,7 @@
 """The real pipeline on small params.yaml files, in scratch copies of the repository (git init, dvc).
 
-Every stage's outputs on all ten configurations (the tiny profile, stages run in this process as
-`dvc repro --dry` plans them), and DVC's caching by params on the mini profile (real `dvc repro`)."""
+Every stage's outputs on all ten configurations (the tiny profile, stages run in this process in the
+order of DVC's graph), and DVC's caching by params on the mini profile (real `dvc repro`)."""
 
 from __future__ import annotations
 
@@ -15,11 +15,7 @@ from maddpgx.logs import read_log
 from maddpgx.metrics import counts_per_seed, escaped_per_seed, read_counts
 from maddpgx.summary import episode_table
 
-from .conftest import copy_repo, edit_params, sh
-
-
-def _stages_run(output: str) -> set[str]:
-    return {line.split("'")[1] for line in output.splitlines() if line.startswith("Running stage")}
+from .conftest import copy_repo, edit_params, sh, stages_run
 
 
 @pytest.fixture(scope="module")
@@ -100,7 +96,7 @@ def test_crossplay_params_rerun_crossplay_only(mini, tmp_path):
     before = params.read_text()
     try:
         edit_params(params, lambda d: d["crossplay"].update(episodes=7))
-        dry = _stages_run(sh(["dvc", "repro", "--dry"], cwd=mini).stdout)
+        dry = stages_run(sh(["dvc", "repro", "--dry"], cwd=mini).stdout)
         # No train stage; --dry cannot know that crossplay.md will change, so it may leave out report
         # (nor that grids_crossplay.csv will, for grids); grid_params rewrites params.maddpg.yaml from any
         # params.yaml edit (no train_maddpg@ key changes).

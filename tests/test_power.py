@@ -36,3 +36,5 @@ def test_the_readings():
         read(up, 0, delta=1.0)
     with pytest.raises(ValueError, match="at least 2"):
         read(up[:1], 1, delta=1.0)
+    with pytest.raises(ValueError, match="that vary"):
+        read(np.ones(4), 1, delta=1.0)

@@ -63,18 +63,15 @@ def read(differences: np.ndarray, sign: int, delta: float, alpha: float = 0.05) 
     if sign not in (1, -1):
         raise ValueError(f"sign must be +1 (higher is better) or -1 (lower is better), got {sign}")
     d = np.asarray(differences, dtype=float)
-    n = len(d)
-    if n < 2:
-        raise ValueError(f"a paired reading needs at least 2 differences, got {n}")
-    mean, se = float(d.mean()), float(d.std(ddof=1) / math.sqrt(n))
-    df = n - 1
-    half, half_90 = stats.t.ppf(1 - alpha / 2, df) * se, stats.t.ppf(1 - alpha, df) * se
-    low, high = mean - half, mean + half
-    p = float(2 * stats.t.sf(abs(mean) / se, df)) if se > 0 else (0.0 if mean != 0 else 1.0)
-    if low > 0 or high < 0:
-        verdict = HOLDS if (low > 0) == (sign > 0) else REVERSED
-    elif -delta < mean - half_90 and mean + half_90 < delta:
+    if len(d) < 2 or np.ptp(d) == 0:
+        raise ValueError(f"a paired reading needs at least 2 differences that vary, got {d.tolist()}")
+    test = stats.ttest_1samp(d, 0.0)
+    ci, ci_tost = test.confidence_interval(1 - alpha), test.confidence_interval(1 - 2 * alpha)
+    if ci.low > 0 or ci.high < 0:
+        verdict = HOLDS if (ci.low > 0) == (sign > 0) else REVERSED
+    elif -delta < ci_tost.low and ci_tost.high < delta:
         verdict = EQUIVALENT
     else:
         verdict = UNDECIDED
-    return Reading(n, mean, low, high, mean - half_90, mean + half_90, p, verdict)
+    bounds = (float(ci.low), float(ci.high), float(ci_tost.low), float(ci_tost.high))
+    return Reading(len(d), float(d.mean()), *bounds, float(test.pvalue), verdict)

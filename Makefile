@@ -28,17 +28,18 @@ test-slow: install
 lint: install
 	$(VENV)/bin/ruff check src stages tests benchmarks
 
-# Both grids (src/maddpgx/grids.py): first params.maddpg.yaml from params.yaml (grid_params). DVC has
-# no `repro --jobs`: scripts/repro_train.sh restores the train stages (train@ and train_maddpg@) kept in
+# Both grids (src/maddpgx/grids.py) and the extra blocks (params.extra.yaml): first params.maddpg.yaml from
+# params.yaml (grid_params) and the blocks' params files (extra_params). DVC has no `repro --jobs`:
+# scripts/repro_train.sh restores the train stages (train@, train_maddpg@, train_extra@) kept in
 # data/store, skips those whose only change is missing data (git has their summary), and trains the
 # rest JOBS at a time. Then the summary stages the same way, and last the
 # stages after them, each on its own (-s) and without --allow-missing (which would skip a missing
 # report), on what git keeps.
 repro: install
-	$(DVC) repro -s grid_params
+	$(DVC) repro -s grid_params extra_params
 	scripts/repro_train.sh $(JOBS)
-	$(DVC) repro --allow-missing --glob -s 'summary@*' 'summary_maddpg@*'
-	$(DVC) stage list --name-only | grep -v -E '^(train|summary)(_[a-z]+)?@|^grid_params$$' | xargs $(DVC) repro -s
+	$(DVC) repro --allow-missing --glob -s 'summary@*' 'summary_maddpg@*' 'summary_extra@*'
+	$(DVC) stage list --name-only | grep -v -E '^(train|summary)(_[a-z]+)?@|^(grid|extra)_params$$' | xargs $(DVC) repro -s
 
 # Finished train stages into the local DVC remote data/store (git-ignored); dvc.lock staged for a commit.
 # CONFIGS of both grids, or of one with GRID=port or GRID=maddpg.
@@ -47,7 +48,7 @@ keep: install
 
 # The small profile: the same stages on params.smoke.yaml, in a scratch copy; reports in $(SMOKE_DIR)/reports.
 smoke: install
-	scripts/pipeline_copy.sh $(SMOKE_DIR) params.smoke.yaml
+	scripts/pipeline_copy.sh $(SMOKE_DIR) params.smoke.yaml params.extra.smoke.yaml
 	cd $(SMOKE_DIR) && $(MAKE) -f $(CURDIR)/Makefile repro VENV=$(abspath $(VENV)) JOBS=$(JOBS)
 
 # Several machines (docs/several-machines.md): a worker trains CONFIGS and pushes them

@@ -2,6 +2,8 @@
 #                                            summary policies -> crossplay -> report.
 # Each stage lists its own script and exactly the library modules it imports
 # (tests/test_pipeline_deps.py checks this), so that editing a plot does not retrain.
+vars:
+  - params.extra.yaml  # its blocks: the train_extra@ and summary_extra@ stages
 stages:
   train:
     foreach: ${configs}
@@ -156,6 +158,131 @@ stages:
             cache: false
         - data/maddpg/summary/policies/${key}.pt:
             cache: false
+
+  # Extra seeds of a grid (issue #35; params.extra.yaml, src/maddpgx/extra_runs.py): one params file
+  # per block, the grid's with the block's seeds; each block trains and is summarized by the same stage
+  # scripts, into data/extra/<block> (logs, models) and data/extra/summary/<block> (what git keeps: its
+  # summary and which machine trained it).
+  extra_params:
+    cmd: python stages/extra_params.py
+    deps:
+      - stages/extra_params.py
+      - src/maddpgx/__init__.py
+      - src/maddpgx/atomic.py
+      - src/maddpgx/cli.py
+      - src/maddpgx/config.py
+      - src/maddpgx/errors.py
+      - src/maddpgx/extra_runs.py
+      - src/maddpgx/grids.py
+      - params.extra.yaml
+      - params.maddpg.yaml
+    outs:
+      - data/extra/params:
+          cache: false
+
+  train_extra:
+    foreach: ${blocks}
+    do:
+      cmd:
+        - python stages/train.py --params data/extra/params/${key}.yaml --config ${item.config} --runs-dir data/extra/${key}/runs --models-dir data/extra/${key}/models --checkpoints-dir data/extra/${key}/checkpoints
+        - python stages/record_machine.py --out data/extra/summary/${key}/machine.json
+      deps:
+        - stages/train.py
+        - stages/record_machine.py
+        - src/maddpgx/__init__.py
+        - src/maddpgx/approximator.py
+        - src/maddpgx/atomic.py
+        - src/maddpgx/backends.py
+        - src/maddpgx/checkpoint.py
+        - src/maddpgx/cli.py
+        - src/maddpgx/config.py
+        - src/maddpgx/env.py
+        - src/maddpgx/errors.py
+        - src/maddpgx/learner.py
+        - src/maddpgx/logs.py
+        - src/maddpgx/machine.py
+        - src/maddpgx/networks.py
+        - src/maddpgx/replay.py
+        - src/maddpgx/rng.py
+        - src/maddpgx/train.py
+        - src/maddpgx/vector_env.py
+      params:
+        - data/extra/params/${key}.yaml:
+            - configs.${item.config}
+            - train.episodes
+            - train.seeds
+            - train.lr
+            - train.gamma
+            - train.tau
+            - train.batch_size
+            - train.hidden
+            - train.buffer_size
+            - train.update_every
+            - train.warmup_steps
+            - train.grad_clip
+            - train.logits_l2
+            - train.explore
+            - train.noise_std
+            - train.noise
+            - train.ou_theta
+            - train.device
+            - env
+      outs:
+        - data/extra/${key}/runs/${item.config}.parquet
+        - data/extra/${key}/models/${item.config}.pt
+        - data/extra/summary/${key}/machine.json:
+            cache: false
+
+  summary_extra:
+    foreach: ${blocks}
+    do:
+      cmd: python stages/summary.py --params data/extra/params/${key}.yaml --config ${item.config} --runs-dir data/extra/${key}/runs --models-dir data/extra/${key}/models --out-dir data/extra/summary/${key}
+      deps:
+        - stages/summary.py
+        - src/maddpgx/__init__.py
+        - src/maddpgx/atomic.py
+        - src/maddpgx/cli.py
+        - src/maddpgx/config.py
+        - src/maddpgx/errors.py
+        - src/maddpgx/logs.py
+        - src/maddpgx/summary.py
+        - data/extra/${key}/runs/${item.config}.parquet
+        - data/extra/${key}/models/${item.config}.pt
+      outs:
+        - data/extra/summary/${key}/episodes/${item.config}.parquet:
+            cache: false
+        - data/extra/summary/${key}/policies/${item.config}.pt:
+            cache: false
+
+  # The extra runs read by the plan fixed before they trained (issue #35; data/plan.md).
+  extra_runs:
+    cmd: python stages/extra_runs.py
+    deps:
+      - stages/extra_runs.py
+      - src/maddpgx/__init__.py
+      - src/maddpgx/atomic.py
+      - src/maddpgx/cli.py
+      - src/maddpgx/config.py
+      - src/maddpgx/errors.py
+      - src/maddpgx/extra_report.py
+      - src/maddpgx/extra_runs.py
+      - src/maddpgx/grids.py
+      - src/maddpgx/logs.py
+      - src/maddpgx/metrics.py
+      - src/maddpgx/power.py
+      - src/maddpgx/report.py
+      - src/maddpgx/summary.py
+      - params.extra.yaml
+      - params.maddpg.yaml
+      - data/plan.md
+      - data/extra/findings.md
+      - data/maddpg/summary/episodes
+      - data/extra/summary
+    outs:
+      - reports/extra_runs.md:
+          cache: false
+      - reports/extra_counts.csv:
+          cache: false
 
   counts:
     cmd: python stages/counts.py

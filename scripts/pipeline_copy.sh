@@ -1,23 +1,32 @@
 #!/usr/bin/env bash
 # Lay out a scratch copy of this repository that runs the pipeline with another params file:
-#   scripts/pipeline_copy.sh DIR PARAMS_FILE
+#   scripts/pipeline_copy.sh DIR PARAMS_FILE [EXTRA_FILE]
 # The copy holds the working tree's tracked and untracked-but-not-ignored files except the kept
-# results (data/store, data/summary, data/maddpg/summary: another params file's runs), PARAMS_FILE
-# as its params.yaml and params.maddpg.yaml written from it, no dvc.lock, and a git repository of
+# results (data/store, data/summary, data/maddpg/summary, data/extra/summary: another params file's runs), PARAMS_FILE
+# as its params.yaml and params.maddpg.yaml written from it, EXTRA_FILE as its params.extra.yaml (without
+# it, no extra blocks) and their params files, no dvc.lock, and a git repository of
 # its own (DVC needs one). Used by `make smoke` and by the end-to-end tests, so that both run
 # exactly the project's stages.
 set -euo pipefail
 dir=$1
 params=$2
+extra=${3:-}
 root=$(git rev-parse --show-toplevel)
 rm -rf "$dir"
 mkdir -p "$dir"
-(cd "$root" && git ls-files -co --exclude-standard -z -- . ':!data/store' ':!data/summary' ':!data/maddpg/summary' | tar --null -T - -cf -) | tar -xf - -C "$dir"
+(cd "$root" && git ls-files -co --exclude-standard -z -- . ':!data/store' ':!data/summary' ':!data/maddpg/summary' ':!data/extra/summary' | tar --null -T - -cf -) | tar -xf - -C "$dir"
 cp "$params" "$dir/params.yaml"
+if [ -n "$extra" ]; then
+  cp "$extra" "$dir/params.extra.yaml"
+else
+  printf '# No extra blocks in this copy (scripts/pipeline_copy.sh).\ngrid: maddpg\nblocks: {}\n' >"$dir/params.extra.yaml"
+fi
+mkdir -p "$dir/data/extra/summary" && touch "$dir/data/extra/summary/.gitkeep"  # stage extra_runs reads the folder
 rm -f "$dir/dvc.lock"
 rm -rf "$dir/reports" && mkdir -p "$dir/reports"
 cd "$dir"
 python stages/grid_params.py  # the maddpg grid's params follow the copy's params.yaml (src/maddpgx/grids.py)
+python stages/extra_params.py  # and the extra blocks' follow the grid's
 git init -q
 git add -A
 git -c user.email=pipeline@localhost -c user.name=pipeline commit -qm "pipeline copy"

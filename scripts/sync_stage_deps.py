@@ -62,17 +62,28 @@ def imported_module_files_at_run_time(script: Path) -> list[str]:
     return sorted(_file(m) for m in out.stdout.split())
 
 
+def stage_scripts(body: dict) -> list[str]:
+    """The scripts a stage runs: ``python SCRIPT ...``, of its one command or of each in its list."""
+    commands = [body["cmd"]] if isinstance(body["cmd"], str) else list(body["cmd"])
+    return [command.split()[1] for command in commands]
+
+
+def stage_imports(body: dict) -> list[str]:
+    """Library files the stage's scripts import, each once."""
+    return sorted({f for script in stage_scripts(body) for f in imported_module_files(ROOT / script)})
+
+
 def main() -> None:
     yaml = YAML()
-    yaml.width = 200
+    yaml.width = 1000  # a long cmd stays one line
     yaml.indent(mapping=2, sequence=4, offset=2)
     path = ROOT / "dvc.yaml"
     dvc = yaml.load(path.read_text())
     for stage in dvc["stages"].values():
         body = stage.get("do", stage)
-        script = body["cmd"].split()[1]
-        others = [d for d in body["deps"] if d != script and not (isinstance(d, str) and d.startswith("src/"))]
-        deps = [script, *imported_module_files(ROOT / script), *others]
+        scripts = stage_scripts(body)
+        others = [d for d in body["deps"] if d not in scripts and not (isinstance(d, str) and d.startswith("src/"))]
+        deps = [*scripts, *stage_imports(body), *others]
         body["deps"].clear()
         body["deps"].extend(deps)
     with path.open("w") as f:

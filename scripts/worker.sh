@@ -10,7 +10,7 @@
 # two workers pushing the same object write the same bytes.
 set -euo pipefail
 source "$(dirname "$0")/train_stages.sh"
-dvc repro -s grid_params  # the maddpg grid's params from params.yaml (the same bytes on every worker)
+dvc repro -s grid_params extra_params  # the maddpg grid's and the extra blocks' params (the same bytes on every worker)
 for s in "${stages[@]}"; do
   dvc repro --pull -s "$s"
 done

@@ -168,8 +168,9 @@ def edit_params(path: Path, edit: Callable[[Any], None]) -> None:
         yaml.dump(data, f)
 
 
-def pipeline_copy(dest: Path, params_file: Path) -> Path:
-    sh(["bash", str(ROOT / "scripts/pipeline_copy.sh"), str(dest), str(params_file)], cwd=ROOT)
+def pipeline_copy(dest: Path, params_file: Path, extra_file: Path | None = None) -> Path:
+    extra = [str(extra_file)] if extra_file is not None else []
+    sh(["bash", str(ROOT / "scripts/pipeline_copy.sh"), str(dest), str(params_file), *extra], cwd=ROOT)
     return dest
 
 
@@ -193,6 +194,31 @@ def _profile(path: Path, train: dict[str, Any], configs: tuple[str, ...] | None 
 @pytest.fixture(scope="session")
 def tiny_params_file(tmp_path_factory) -> Path:
     return _profile(tmp_path_factory.mktemp("params") / "params.tiny.yaml", TINY_PIPELINE_TRAIN)
+
+
+# The tiny profile's extra blocks: params.extra.yaml's shape and plan on the tiny profile's seeds 0-1,
+# one more seed of each configuration the plan reads (its N is 3).
+TINY_EXTRA = """grid: maddpg
+grid_machine: {cpu: test, vector_capability: test}
+plan:
+  runs: 3
+  comparisons:
+    - {treated: prey_online, baseline: prey, better: higher}
+    - {treated: prey, baseline: normal, better: higher}
+  delta: 500
+  alpha: 0.05
+blocks:
+  prey_online_02: {config: prey_online, seeds: [2]}
+  prey_02: {config: prey, seeds: [2]}
+  normal_02: {config: normal, seeds: [2]}
+"""
+
+
+@pytest.fixture(scope="session")
+def tiny_extra_file(tmp_path_factory) -> Path:
+    path = tmp_path_factory.mktemp("params") / "params.extra.tiny.yaml"
+    path.write_text(TINY_EXTRA)
+    return path
 
 
 @pytest.fixture(scope="session")
@@ -297,7 +323,8 @@ def run_pipeline_in_process(repo: Path) -> list[str]:
     """Every stage of ``repo``'s dvc.yaml, dependencies first (DVC's own graph of it), each command run
     in this process (``run_stage``); returns the commands, each a ``python stages/<name>.py ...`` line."""
     with Repo(str(repo)) as dvc_repo:
-        commands = [stage.cmd for stage in reversed(list(nx.topological_sort(dvc_repo.index.graph)))]
+        stages = reversed(list(nx.topological_sort(dvc_repo.index.graph)))
+        commands = [c for stage in stages for c in ([stage.cmd] if isinstance(stage.cmd, str) else stage.cmd)]
     for command in commands:
         python, script, *args = shlex.split(command)
         assert python == "python" and script.startswith("stages/"), command
@@ -307,13 +334,14 @@ def run_pipeline_in_process(repo: Path) -> list[str]:
 
 
 @pytest.fixture(scope="session")
-def full_pipeline(tiny_params_file, tmp_path_factory) -> Path:
-    """The tiny profile's pipeline, all ten configurations of both grids: every stage of dvc.yaml in
-    DVC's order, run in this process (DVC's own mechanics are mini_pipeline's); built once for the run,
-    read only."""
+def full_pipeline(tiny_params_file, tiny_extra_file, tmp_path_factory) -> Path:
+    """The tiny profile's pipeline, all ten configurations of both grids and three extra blocks: every
+    stage of dvc.yaml in DVC's order, run in this process (DVC's own mechanics are mini_pipeline's);
+    built once for the run, read only."""
 
     def build(folder: Path) -> None:
-        commands = run_pipeline_in_process(pipeline_copy(folder / "repo", tiny_params_file))
-        assert sum(c.startswith("python stages/train.py") for c in commands) == 20  # both grids, ten each
+        commands = run_pipeline_in_process(pipeline_copy(folder / "repo", tiny_params_file, tiny_extra_file))
+        # both grids, ten each, and the three extra blocks
+        assert sum(c.startswith("python stages/train.py") for c in commands) == 20 + 3
 
     return built_once(tmp_path_factory, "full_pipeline", build) / "repo"

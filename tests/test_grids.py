@@ -83,6 +83,12 @@ def test_check_configs_names_the_stages_of_one_grid_or_both(tmp_path):
     assert bad.returncode == 2 and bad.stderr.strip() == "error: GRID='madpg' is not a grid; known: port, maddpg"
     bad = run("nope")
     assert bad.returncode == 2 and "'nope' is not a configuration" in bad.stderr and not bad.stdout
+    # A block of params.extra.yaml names its one stage, on its grid's recipe (issue #35).
+    block = next(iter(yaml.safe_load((ROOT / "params.extra.yaml").read_text())["blocks"]))
+    assert run(block, "normal").stdout.split() == ["train@normal", "train_maddpg@normal", f"train_extra@{block}"]
+    assert run(block, grid="port").stdout.split() == []
+    every = run("--all").stdout.split()
+    assert len(every) == 20 + len(yaml.safe_load((ROOT / "params.extra.yaml").read_text())["blocks"])
 
 
 def test_a_pipeline_copy_holds_no_grids_kept_summaries():

@@ -110,3 +110,24 @@ def test_dvc_plots_render(mini, tmp_path):
     sh(["dvc", "plots", "show", "-o", str(tmp_path / "plots")], cwd=mini)
     html = (tmp_path / "plots" / "index.html").read_text()
     assert "prey_reward" in html or "Prey reward" in html
+
+
+def test_extra_blocks_train_beside_the_grid_and_are_read_by_the_plan(pipeline):
+    """Each extra block trains its configuration on the grid's recipe over its own seeds, records its
+    machine, and the extra_runs page reads the grid's seeds with the blocks' once the plan's N are in."""
+    import yaml
+
+    for block, config in (("prey_online_02", "prey_online"), ("prey_02", "prey"), ("normal_02", "normal")):
+        params = yaml.safe_load((pipeline / f"data/extra/params/{block}.yaml").read_text())
+        grid = yaml.safe_load((pipeline / "params.maddpg.yaml").read_text())
+        assert params["train"].pop("seeds") == [2] and grid["train"].pop("seeds") == [0, 1] and params == grid
+        log = read_log(pipeline / f"data/extra/{block}/runs/{config}.parquet")
+        assert set(log.seed) == {2}
+        machine = json.loads((pipeline / f"data/extra/summary/{block}/machine.json").read_text())
+        assert set(machine) >= {"cpu", "vector_capability"}
+        assert (pipeline / f"data/extra/summary/{block}/policies/{config}.pt").is_file()
+    counts = pd.read_csv(pipeline / "reports/extra_counts.csv")
+    assert set(counts.seed) == {0, 1, 2} and set(counts.source) == {"grid", "prey_online_02", "prey_02", "normal_02"}
+    page = (pipeline / "reports/extra_runs.md").read_text()
+    assert "| `prey_online` | 3 | 3 | 0–2 |" in page and "3 runs: mean [95 %]" in page and "Holm p" in page
+    assert "| block `normal_02` | `normal` | 2 |" in page and "## The plan, as committed before the runs" in page

@@ -10,7 +10,12 @@ import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "scripts"))
-from sync_stage_deps import imported_module_files, imported_module_files_at_run_time  # noqa: E402
+from sync_stage_deps import (  # noqa: E402
+    imported_module_files,
+    imported_module_files_at_run_time,
+    stage_imports,
+    stage_scripts,
+)
 
 STAGES = yaml.safe_load((ROOT / "dvc.yaml").read_text())["stages"]
 
@@ -19,10 +24,10 @@ STAGES = yaml.safe_load((ROOT / "dvc.yaml").read_text())["stages"]
 def test_stage_deps_match_imports(stage):
     body = STAGES[stage].get("do", STAGES[stage])
     deps = [d if isinstance(d, str) else next(iter(d)) for d in body["deps"]]
-    script = body["cmd"].split()[1]
-    assert script in deps, f"{stage}: its script {script} is not in deps"
+    for script in stage_scripts(body):
+        assert script in deps, f"{stage}: its script {script} is not in deps"
     listed = {d for d in deps if d.startswith("src/")}
-    imported = set(imported_module_files(ROOT / script))
+    imported = set(stage_imports(body))
     hint = f"{stage} (run scripts/sync_stage_deps.py): missing {sorted(imported - listed)}"
     assert listed == imported, f"{hint}, extra {sorted(listed - imported)}"
 

@@ -1,0 +1,36 @@
+# Extra seeds of the maddpg grid, trained in blocks beside its committed runs (issue #35).
+# The plan that fixed how many and why, before any trained: data/plan.md (N = 32 runs of each
+# configuration: the grid's seeds 0-7 and these, 8-31). A block is one train_extra@<block> and one
+# summary_extra@<block> stage (src/maddpgx/extra_runs.py); 4 seeds a block, so that one trains
+# within a session on a 2-core box, two at a time.
+grid: maddpg
+# Which machine trained the grid's own runs (seeds 0-7; docs/determinism.md): the blocks record theirs.
+grid_machine: {cpu: Intel Xeon, vector_capability: AVX512}
+# The plan's reading (data/plan.md, fixed before the runs trained; stage extra_runs): N runs per
+# configuration, each comparison's treated minus baseline per seed, read on both counts.
+plan:
+  runs: 32
+  comparisons:
+    - {treated: prey_online, baseline: prey, better: higher}  # C4 on the prey's side
+    - {treated: prey, baseline: normal, better: higher}  # C1 on the prey's side
+  delta: 500  # the equivalence bound, in episodes of 25,000
+  alpha: 0.05
+blocks:
+  prey_online_08_11: {config: prey_online, seeds: [8, 9, 10, 11]}
+  prey_online_12_15: {config: prey_online, seeds: [12, 13, 14, 15]}
+  prey_online_16_19: {config: prey_online, seeds: [16, 17, 18, 19]}
+  prey_online_20_23: {config: prey_online, seeds: [20, 21, 22, 23]}
+  prey_online_24_27: {config: prey_online, seeds: [24, 25, 26, 27]}
+  prey_online_28_31: {config: prey_online, seeds: [28, 29, 30, 31]}
+  prey_08_11: {config: prey, seeds: [8, 9, 10, 11]}
+  prey_12_15: {config: prey, seeds: [12, 13, 14, 15]}
+  prey_16_19: {config: prey, seeds: [16, 17, 18, 19]}
+  prey_20_23: {config: prey, seeds: [20, 21, 22, 23]}
+  prey_24_27: {config: prey, seeds: [24, 25, 26, 27]}
+  prey_28_31: {config: prey, seeds: [28, 29, 30, 31]}
+  normal_08_11: {config: normal, seeds: [8, 9, 10, 11]}
+  normal_12_15: {config: normal, seeds: [12, 13, 14, 15]}
+  normal_16_19: {config: normal, seeds: [16, 17, 18, 19]}
+  normal_20_23: {config: normal, seeds: [20, 21, 22, 23]}
+  normal_24_27: {config: normal, seeds: [24, 25, 26, 27]}
+  normal_28_31: {config: normal, seeds: [28, 29, 30, 31]}

@@ -1,0 +1,264 @@
+"""The extra runs read by the plan fixed before they trained (issue #35; data/plan.md).
+
+Pure functions from episode summaries to tables and a page:
+
+* :func:`pooled_counts`: every run's two counts, the grid's own seeds and each block's;
+* :func:`machine_check`: per configuration, do the grid's runs and the blocks' (trained on other
+  CPUs) differ more than chance would say? A two-sided Mann-Whitney U test of their first count;
+* :func:`readings`: per target comparison and count, the paired reading (maddpgx.power.read) on the
+  grid's seeds alone and, once every configuration has the plan's N runs, on all N, with
+  Holm-adjusted p-values over the N-run readings and the power the plan expected beside what the
+  N runs gave.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+
+import numpy as np
+import pandas as pd
+from scipy import stats
+
+from maddpgx.extra_runs import ExtraRuns, Plan
+from maddpgx.metrics import METRICS, counts_per_seed
+from maddpgx.power import Reading, paired_power, read
+from maddpgx.report import nested
+
+GRID_SOURCE = "grid"  # the `source` of the grid's own runs in pooled_counts
+NO_SPREAD = "no spread"
+
+
+def pooled_counts(grid: Mapping[str, pd.DataFrame], blocks: Mapping[str, tuple[str, pd.DataFrame]]) -> pd.DataFrame:
+    """Long table: config, seed, source (``grid`` or the block's name), metric, value. ``grid``: the
+    grid's episode summaries by configuration; ``blocks``: (configuration, summary) by block name."""
+    parts = [(config, GRID_SOURCE, ep) for config, ep in grid.items()]
+    parts += [(config, name, ep) for name, (config, ep) in blocks.items()]
+    rows = []
+    for config, source, ep in parts:
+        for seed, row in counts_per_seed(ep).iterrows():
+            for metric in METRICS:
+                rows.append({"config": config, "seed": int(seed), "source": source, "metric": metric,
+                             "value": int(row[metric])})  # fmt: skip
+    counts = pd.DataFrame(rows, columns=["config", "seed", "source", "metric", "value"])
+    twice = counts[counts.duplicated(["config", "seed", "metric"], keep=False)]
+    if not twice.empty:
+        first = twice.iloc[0]
+        raise ValueError(f"{first.config} seed {first.seed} is in more than one source: {sorted(set(twice.source))}")
+    return counts
+
+
+def machine_check(counts: pd.DataFrame, configs: Sequence[str], metric: str = METRICS[0]) -> pd.DataFrame:
+    """Per configuration: the grid's runs against the blocks' runs on ``metric``, two-sided Mann-Whitney U
+    (exact for small samples, as scipy chooses); p is NaN where either side has no runs."""
+    rows = []
+    for config in configs:
+        values = counts[(counts.config == config) & (counts.metric == metric)]
+        grid = values[values.source == GRID_SOURCE].value.to_numpy()
+        new = values[values.source != GRID_SOURCE].value.to_numpy()
+        u, p = (np.nan, np.nan)
+        if len(grid) and len(new):
+            test = stats.mannwhitneyu(grid, new, alternative="two-sided")
+            u, p = float(test.statistic), float(test.pvalue)
+        rows.append({"config": config, "grid_runs": len(grid), "new_runs": len(new),
+                     "grid_median": float(np.median(grid)) if len(grid) else np.nan,
+                     "new_median": float(np.median(new)) if len(new) else np.nan, "u": u, "p": p})  # fmt: skip
+    return pd.DataFrame(rows)
+
+
+def holm(pvalues: Sequence[float]) -> np.ndarray:
+    """Holm's step-down adjustment (family-wise error), in the order given."""
+    p = np.asarray(pvalues, dtype=float)
+    order = np.argsort(p)
+    adjusted = np.maximum.accumulate((len(p) - np.arange(len(p))) * p[order]).clip(max=1.0)
+    out = np.empty_like(p)
+    out[order] = adjusted
+    return out
+
+
+def _differences(counts: pd.DataFrame, treated: str, baseline: str, metric: str, seeds: Sequence[int]) -> np.ndarray:
+    wide = counts[counts.metric == metric].pivot(index="seed", columns="config", values="value")
+    return (wide.loc[list(seeds), treated] - wide.loc[list(seeds), baseline]).to_numpy(dtype=float)
+
+
+def _read(d: np.ndarray, sign: int, plan: Plan) -> Reading:
+    """maddpgx.power.read, or a reading of NaNs with verdict "no spread" where the differences do not vary
+    (a t interval does not exist; tiny schedules, not the plan's runs)."""
+    try:
+        return read(d, sign, plan.delta, plan.alpha)
+    except ValueError:
+        nan = float("nan")
+        return Reading(len(d), float(np.mean(d)), nan, nan, nan, nan, nan, NO_SPREAD)
+
+
+def _power(effect: float, sd: float, plan: Plan) -> float:
+    return paired_power(effect, sd, plan.runs, plan.alpha) if sd > 0 else float("nan")
+
+
+def seeds_in(counts: pd.DataFrame, config: str) -> list[int]:
+    return sorted(set(counts[counts.config == config].seed))
+
+
+def complete(counts: pd.DataFrame, plan: Plan) -> bool:
+    """Whether every configuration the plan reads has its seeds 0 .. N-1, no more and no fewer."""
+    return all(seeds_in(counts, c) == list(range(plan.runs)) for c in plan.configs())
+
+
+def readings(counts: pd.DataFrame, plan: Plan, grid_seeds: Sequence[int]) -> pd.DataFrame:
+    """Per comparison and count: the reading on the grid's seeds (``at8_*``) and, when the plan's N runs
+    are all in, on all of them (``atN_*``, NaN and verdict "" until then); the power the plan expected
+    (the grid's mean effect and spread at N runs) and that effect's power with the N runs' spread."""
+    full = complete(counts, plan)
+    check = machine_check(counts, plan.configs()).set_index("config").p
+    new_seeds = [s for s in range(plan.runs) if s not in set(grid_seeds)]
+    rows = []
+    for c in plan.comparisons:
+        for metric in METRICS:
+            d8 = _differences(counts, c.treated, c.baseline, metric, grid_seeds)
+            at8 = _read(d8, c.sign, plan)
+            sd8 = float(np.std(d8, ddof=1))
+            row = {"comparison": c.name, "metric": metric, "n8": at8.n, "at8_mean": at8.mean, "at8_low": at8.low,
+                   "at8_high": at8.high, "at8_p": at8.p, "at8_verdict": at8.verdict, "sd8": sd8,
+                   "power_planned": _power(at8.mean, sd8, plan)}  # fmt: skip
+            if full:
+                dn = _differences(counts, c.treated, c.baseline, metric, range(plan.runs))
+                atn = _read(dn, c.sign, plan)
+                sdn = float(np.std(dn, ddof=1))
+                row |= {"n": atn.n, "atN_mean": atn.mean, "atN_low": atn.low, "atN_high": atn.high,
+                        "atN_low90": atn.low_90, "atN_high90": atn.high_90, "atN_p": atn.p,
+                        "atN_verdict": atn.verdict, "sdN": sdn,
+                        "power_with_sdN": _power(at8.mean, sdn, plan)}  # fmt: skip
+                # The plan: where a configuration's two machines' runs differ, the blocks' runs alone too.
+                if (check[[c.treated, c.baseline]] < plan.alpha).any():
+                    new = _read(_differences(counts, c.treated, c.baseline, metric, new_seeds), c.sign, plan)
+                    row |= {"new_n": new.n, "new_mean": new.mean, "new_low": new.low, "new_high": new.high,
+                            "new_verdict": new.verdict}  # fmt: skip
+            rows.append(row)
+    table = pd.DataFrame(rows)
+    if full:
+        readable = table["atN_p"].notna()  # Holm over the readings that have a p-value
+        table["atN_p_holm"] = np.nan
+        table.loc[readable, "atN_p_holm"] = holm(table.loc[readable, "atN_p"].to_list())
+    return table
+
+
+def _fmt(x: float) -> str:
+    return "–" if np.isnan(x) else f"{x:+,.0f}".replace("-", "−")
+
+
+def _num(x: float) -> str:
+    return "–" if np.isnan(x) else f"{x:,.0f}"
+
+
+def _power_text(x: float) -> str:
+    return "–" if np.isnan(x) else f"{x:.2f}"
+
+
+def _p(x: float) -> str:
+    return "–" if np.isnan(x) else f"{x:.3f}" if x >= 0.001 else f"{x:.1e}"
+
+
+HEADER = (
+    "Generated by `stages/extra_runs.py` (DVC stage `extra_runs`) from params.extra.yaml, the grid's summaries "
+    "and the blocks' (data/extra/summary)."
+)
+
+
+def _machines(extra: ExtraRuns, machines: Mapping[str, Mapping[str, str]], configs: Sequence[str],
+              grid_seeds: Sequence[int]) -> list[str]:  # fmt: skip
+    """The table of which machine trained which runs: the grid's, then each block's."""
+    grid = extra.grid_machine
+    cpu, capability = (grid.cpu, grid.vector_capability) if grid is not None else ("not recorded", "not recorded")
+    lines = ["| runs | configuration | seeds | CPU | vector capability |", "|---|---|---|---|---|"]
+    if grid_seeds:
+        names = ", ".join(f"`{c}`" for c in configs)
+        lines.append(f"| the grid's | {names} | {_ranges(grid_seeds)} | {cpu} | {capability} |")
+    for name, block in extra.blocks.items():
+        m = machines[name]
+        lines.append(f"| block `{name}` | `{block.config}` | {_ranges(block.seeds)} | {m['cpu']} | "
+                     f"{m['vector_capability']} |")  # fmt: skip
+    return lines
+
+
+def render(extra: ExtraRuns, counts: pd.DataFrame, machines: Mapping[str, Mapping[str, str]], plan_text: str,
+           findings: str, grid_seeds: Sequence[int]) -> str:  # fmt: skip
+    """reports/extra_runs.md: progress, the machines and their check, the readings, the findings (by
+    hand) and the plan itself; with no plan in params.extra.yaml, the blocks and their machines only."""
+    plan = extra.plan
+    if plan is None:
+        configs = list(dict.fromkeys(b.config for b in extra.blocks.values()))
+        lines = [f"# Extra runs on the `{extra.grid}` grid", "", f"*{HEADER}*", "",
+                 "params.extra.yaml holds no plan, so nothing is read here: the blocks and their machines.", "",
+                 *_machines(extra, machines, configs, [])]  # fmt: skip
+        return "\n".join(lines) + "\n"
+    configs = plan.configs()
+    full = complete(counts, plan)
+    lines = [f"# Extra runs on the `{extra.grid}` grid, read by the plan fixed before they trained (issue #35)", "",
+             f"*{HEADER} The plan is at the end of this page, as committed before the first extra run trained.*", "",
+             "## Runs in", "", "| configuration | runs | of the plan's | seeds |", "|---|---|---|---|"]  # fmt: skip
+    for config in configs:
+        seeds = seeds_in(counts, config)
+        lines.append(f"| `{config}` | {len(seeds)} | {plan.runs} | {_ranges(seeds)} |")
+    lines += ["", "## Which machine trained which runs", "",
+              "Runs are exact per CPU vector capability, not across (docs/determinism.md), so the grid's seeds "
+              "and the blocks' are one sample of one procedure only if the CPU does not shift the counts. "
+              "The check: per configuration, a two-sided Mann–Whitney U test of the grid's runs' first count "
+              f"(prey reward > 0) against the blocks' (α = {plan.alpha}; with three tests, one rejection is "
+              "within chance at about 14 %).", "", *_machines(extra, machines, configs, grid_seeds)]  # fmt: skip
+    lines += ["", "| configuration | grid's runs | median | blocks' runs | median | U | p | differ at α? |",
+              "|---|---|---|---|---|---|---|---|"]  # fmt: skip
+    for r in machine_check(counts, configs).itertuples():
+        differs = "–" if np.isnan(r.p) else "yes" if r.p < plan.alpha else "no"
+        lines.append(f"| `{r.config}` | {r.grid_runs} | {_num(r.grid_median)} | {r.new_runs} | {_num(r.new_median)} | "
+                     f"{_num(r.u)} | {_p(r.p)} | {differs} |")  # fmt: skip
+    table = readings(counts, plan, grid_seeds)
+    lines += ["", "## The target comparisons", "",
+              "Paired by seed, treated − baseline, in episodes of 25,000; 95 % t intervals. The verdicts are "
+              f"the plan's: *holds*, *reversed*, *no effect larger than δ* (δ = {plan.delta:,.0f}, TOST at "
+              f"α = {plan.alpha}: the 90 % interval inside [−δ, +δ]) or *undecided*."]  # fmt: skip
+    if not full:
+        lines += ["", f"**No verdict at N yet:** the plan reads all {plan.runs} runs of each configuration at once "
+                  "and nothing before (no look at a partial sample decides anything). Below, the grid's own "
+                  f"{len(grid_seeds)} runs, read the same way."]  # fmt: skip
+    head = f"| comparison | count | {len(grid_seeds)} runs: mean [95 %] | p | verdict |"
+    rule = "|---|---|---|---|---|"
+    if full:
+        head += f" {plan.runs} runs: mean [95 %] | 90 % | p | Holm p | verdict |"
+        rule += "---|---|---|---|---|"
+    lines += ["", head, rule]
+    for r in table.itertuples():
+        row = (f"| `{r.comparison}` | {r.metric} | {_fmt(r.at8_mean)} [{_fmt(r.at8_low)}, {_fmt(r.at8_high)}] | "
+               f"{_p(r.at8_p)} | {r.at8_verdict} |")  # fmt: skip
+        if full:
+            row += (f" {_fmt(r.atN_mean)} [{_fmt(r.atN_low)}, {_fmt(r.atN_high)}] | [{_fmt(r.atN_low90)}, "
+                    f"{_fmt(r.atN_high90)}] | {_p(r.atN_p)} | {_p(r.atN_p_holm)} | **{r.atN_verdict}** |")  # fmt: skip
+        lines.append(row)
+    if full and "new_n" in table:
+        lines += ["", "The machine check rejected for a configuration these comparisons read, so, as the plan says, "
+                  "the blocks' runs alone too:", "", "| comparison | count | blocks' runs | mean [95 %] | verdict |",
+                  "|---|---|---|---|---|"]  # fmt: skip
+        for r in table.dropna(subset=["new_n"]).itertuples():
+            lines.append(f"| `{r.comparison}` | {r.metric} | {r.new_n:.0f} | {_fmt(r.new_mean)} [{_fmt(r.new_low)}, "
+                         f"{_fmt(r.new_high)}] | {r.new_verdict} |")  # fmt: skip
+    lines += ["", "### Power: what the plan expected and what the runs gave", "",
+              f"The plan's power is the paired t-test's at {plan.runs} runs for the grid's mean effect and its "
+              "spread of differences (σ); beside it, the same effect's power with the spread the N runs show.", "",
+              "| comparison | count | effect (grid's mean) | σ, grid's runs | power planned | σ, N runs | "
+              "power with that σ |", "|---|---|---|---|---|---|---|"]  # fmt: skip
+    for r in table.itertuples():
+        given = f"{_num(r.sdN)} | {_power_text(r.power_with_sdN)}" if full else "– | –"
+        lines.append(f"| `{r.comparison}` | {r.metric} | {_fmt(r.at8_mean)} | {_num(r.sd8)} | "
+                     f"{_power_text(r.power_planned)} | {given} |")  # fmt: skip
+    lines += ["", nested(findings.rstrip("\n")), "", "## The plan, as committed before the runs", "",
+              nested(nested(plan_text.rstrip("\n")))]  # fmt: skip
+    return "\n".join(lines) + "\n"
+
+
+def _ranges(seeds: Sequence[int]) -> str:
+    """``[0, 1, 2, 5]`` as "0–2, 5"."""
+    spans: list[list[int]] = []
+    for seed in sorted(seeds):
+        if spans and seed == spans[-1][1] + 1:
+            spans[-1][1] = seed
+        else:
+            spans.append([seed, seed])
+    return ", ".join(f"{a}–{b}" if b > a else f"{a}" for a, b in spans) or "none"

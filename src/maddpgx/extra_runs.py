@@ -1,0 +1,156 @@
+"""Extra seeds of a grid's configurations, trained in blocks beside its committed runs (issue #35).
+
+params.extra.yaml names the grid and its blocks: each block is one configuration over seeds that
+the grid's own runs do not have. A block trains with the stage scripts the grids use, on its own
+params file (data/extra/params/<block>.yaml: the grid's params file with ``train.seeds`` set to the
+block's seeds and nothing else changed), so no train@ or summary@ dependency changes, and a block
+that is trained stays trained while others are added. Blocks are the unit a session can finish:
+their size is chosen by wall time, not by the statistics (seed s's run does not depend on which
+seeds share its batch, :mod:`maddpgx.rng`).
+"""
+
+from __future__ import annotations
+
+import copy
+from pathlib import Path
+from typing import Annotated, Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, ValidationError
+
+from maddpgx.config import _phrase, parse_params, read_yaml
+from maddpgx.errors import ParamsError
+from maddpgx.grids import GRIDS, Grid, grid
+
+EXTRA_FILE = "params.extra.yaml"
+EXTRA_DIR = "data/extra"  # {EXTRA_DIR}/params/<block>.yaml; {EXTRA_DIR}/<block>/runs, models, summary, ...
+RESERVED = ("params", "summary")  # folders of EXTRA_DIR that are not a block's
+Seed = Annotated[int, Field(ge=0, lt=2**31)]
+
+
+class Block(BaseModel):
+    model_config = ConfigDict(extra="forbid", strict=True, frozen=True)
+    config: str
+    seeds: Annotated[list[Seed], Field(min_length=1)]
+
+
+class Machine(BaseModel):
+    model_config = ConfigDict(extra="forbid", strict=True, frozen=True)
+    cpu: str
+    vector_capability: str
+
+
+class Comparison(BaseModel):
+    model_config = ConfigDict(extra="forbid", strict=True, frozen=True)
+    treated: str
+    baseline: str
+    better: Literal["higher", "lower"]  # which way the claim goes on the prey's counts
+
+    @property
+    def sign(self) -> int:
+        return 1 if self.better == "higher" else -1
+
+    @property
+    def name(self) -> str:
+        return f"{self.treated} vs {self.baseline}"
+
+
+class Plan(BaseModel):
+    """The reading fixed before the runs trained (data/plan.md; maddpgx.power.read)."""
+
+    model_config = ConfigDict(extra="forbid", strict=True, frozen=True)
+    runs: Annotated[int, Field(ge=2)]
+    comparisons: Annotated[list[Comparison], Field(min_length=1)]
+    delta: Annotated[float, Field(gt=0)]
+    alpha: Annotated[float, Field(gt=0, lt=0.5)]
+
+    def configs(self) -> list[str]:
+        """The configurations the plan reads, in the order its comparisons name them."""
+        return list(dict.fromkeys(n for c in self.comparisons for n in (c.treated, c.baseline)))
+
+
+class ExtraRuns(BaseModel):
+    model_config = ConfigDict(extra="forbid", strict=True, frozen=True)
+    grid: str
+    # Which machine trained the grid's own runs (the blocks record their own); None: not known.
+    grid_machine: Machine | None = None
+    plan: Plan | None = None  # None: blocks with no reading planned (a scratch copy's, scripts/pipeline_copy.sh)
+    blocks: dict[str, Block]
+
+    def grid_spec(self) -> Grid:
+        return grid(self.grid)
+
+    def seeds_of(self, config: str) -> list[int]:
+        """Every extra seed of ``config``, in block order."""
+        return [s for b in self.blocks.values() if b.config == config for s in b.seeds]
+
+
+def parse_extra(raw: Any, base: dict[str, Any], source: str = EXTRA_FILE) -> ExtraRuns:
+    """Validate params.extra.yaml against the grid's params (``base``, its file loaded)."""
+    if not isinstance(raw, dict):
+        raise ParamsError(f"{source}: the top level must be a mapping with grid and blocks")
+    if raw.get("blocks") is None:
+        raw = {**raw, "blocks": {}}  # `blocks:` with nothing under it: no blocks
+    try:
+        extra = ExtraRuns.model_validate(raw)
+    except ValidationError as exc:
+        raise ParamsError(_phrase(exc.errors()[0], source)) from None
+    known_grids = [g.name for g in GRIDS]
+    if extra.grid not in known_grids:
+        raise ParamsError(f"{source}: grid {extra.grid!r} is not a grid; known: {', '.join(known_grids)}")
+    params = parse_params(base, source=extra.grid_spec().params_file)
+    for k, comparison in enumerate(extra.plan.comparisons if extra.plan else []):
+        for role in ("treated", "baseline"):
+            name = getattr(comparison, role)
+            if name not in params.configs:
+                known = ", ".join(params.configs)
+                where = f"{source}: plan.comparisons[{k}].{role}"
+                raise ParamsError(f"{where} {name!r} is not a configuration; known: {known}")
+        if comparison.treated == comparison.baseline:
+            raise ParamsError(f"{source}: plan.comparisons[{k}] compares {comparison.treated} with itself")
+    taken: dict[str, dict[int, str]] = {}  # config -> seed -> who has it
+    for name, block in extra.blocks.items():
+        if not name.replace("_", "").replace("-", "").isalnum():
+            raise ParamsError(f"{source}: block name {name!r} must be letters, digits, '_' and '-' (a stage name)")
+        if name in RESERVED:
+            raise ParamsError(f"{source}: block name {name!r} is taken by {EXTRA_DIR}/{name}; pick another")
+        where = f"{source}: blocks.{name}"
+        if block.config not in params.configs:
+            known = ", ".join(params.configs)
+            raise ParamsError(f"{where}.config {block.config!r} is not a configuration of the grid; known: {known}")
+        owners = taken.setdefault(block.config, {s: "the grid's own runs" for s in params.train.seeds})
+        for seed in block.seeds:
+            if seed in owners:
+                raise ParamsError(f"{where}.seeds: seed {seed} of {block.config} is already in {owners[seed]}")
+            owners[seed] = f"block {name}"
+        if params.crossplay is not None and params.crossplay.seed in block.seeds:
+            raise ParamsError(f"{where}.seeds: {params.crossplay.seed} is crossplay.seed, not a training seed")
+    for name in extra.plan.configs() if extra.plan else []:
+        have = len(params.train.seeds) + len(extra.seeds_of(name))
+        if have > extra.plan.runs:
+            runs = extra.plan.runs
+            raise ParamsError(f"{source}: {name} has {have} runs with its blocks, more than plan.runs ({runs})")
+    return extra
+
+
+def load_extra(path: str | Path = EXTRA_FILE) -> tuple[ExtraRuns, dict[str, Any]]:
+    """params.extra.yaml, validated, and its grid's params file as loaded (a mapping)."""
+    raw = read_yaml(path)
+    grid_name = raw.get("grid") if isinstance(raw, dict) else None
+    spec = next((g for g in GRIDS if g.name == grid_name), None)
+    base = read_yaml(spec.params_file) if spec is not None else {}
+    return parse_extra(raw, base, source=str(path)), base
+
+
+def block_raw(base: dict[str, Any], block: Block) -> dict[str, Any]:
+    """A block's params file: the grid's, with train.seeds the block's."""
+    raw = copy.deepcopy(base)
+    raw["train"]["seeds"] = list(block.seeds)
+    return raw
+
+
+def block_dir(name: str, root: str = EXTRA_DIR) -> str:
+    return f"{root}/{name}"
+
+
+def block_params_file(name: str, root: str = EXTRA_DIR) -> str:
+    return f"{root}/params/{name}.yaml"

@@ -1,0 +1,67 @@
+"""DVC stage extra_runs: reports/extra_runs.md, the extra runs read by the plan (issue #35).
+
+Reads params.extra.yaml (the plan and the blocks), the grid's episode summaries of the configurations
+the plan reads, each block's summary and machine record (data/extra/summary/<block>), data/plan.md and
+the findings written by hand (data/extra/findings.md);
+writes reports/extra_runs.md and reports/extra_counts.csv (every run's two counts, with its source).
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+import pandas as pd
+
+from maddpgx.atomic import write_text
+from maddpgx.cli import guarded, stage_args
+from maddpgx.config import load_params
+from maddpgx.errors import LogError
+from maddpgx.extra_report import pooled_counts, render
+from maddpgx.extra_runs import load_extra
+from maddpgx.report import read_upstream
+from maddpgx.summary import read_episodes
+
+
+def _episodes(path: Path, stage: str) -> pd.DataFrame:
+    if not path.is_file():
+        raise LogError(f"{path}: episode summary not found (dvc repro -s {stage} makes it)")
+    return read_episodes(path)
+
+
+@guarded
+def main() -> None:
+    args = stage_args(__doc__, extra="params.extra.yaml", blocks_dir="data/extra/summary", plan="data/plan.md",
+                      findings="data/extra/findings.md", out_dir="reports")  # fmt: skip
+    extra, _ = load_extra(args.extra)
+    spec = extra.grid_spec()
+    grid_params = load_params(spec.params_file)
+    # Everything is read and checked before anything is written.
+    planned = extra.plan.configs() if extra.plan is not None else []
+    grid = {c: _episodes(Path(f"{spec.episodes_dir}/{c}.parquet"), f"summary{spec.stage_suffix}@{c}") for c in planned}
+    blocks, machines = {}, {}
+    for name, block in extra.blocks.items():
+        folder = Path(args.blocks_dir) / name
+        blocks[name] = (
+            block.config,
+            _episodes(folder / "episodes" / f"{block.config}.parquet", f"summary_extra@{name}"),
+        )
+        try:
+            machines[name] = json.loads((folder / "machine.json").read_text())
+        except (OSError, json.JSONDecodeError) as exc:
+            raise LogError(f"{folder / 'machine.json'}: no machine record ({exc}); train the block: "
+                           f"dvc repro -s train_extra@{name}") from None  # fmt: skip
+    try:
+        counts = pooled_counts(grid, blocks)
+    except ValueError as exc:
+        raise LogError(str(exc)) from None
+    # A copy with no plan reads neither page (scripts/pipeline_copy.sh).
+    plan_text, findings = (read_upstream(args.plan), read_upstream(args.findings)) if planned else ("", "")
+    page = render(extra, counts, machines, plan_text, findings, grid_params.train.seeds)
+    write_text(f"{args.out_dir}/extra_counts.csv", counts.to_csv(index=False))
+    write_text(f"{args.out_dir}/extra_runs.md", page)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

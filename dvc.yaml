@@ -503,6 +503,59 @@ stages:
       - reports/grids_crossplay.png:
           cache: false
 
+  # Why MADDPGX does not beat MADDPG (#36): does the approximator predict, does the actor use it?
+  approximator:
+    cmd: python stages/approximator.py
+    deps:
+      - stages/approximator.py
+      - src/maddpgx/__init__.py
+      - src/maddpgx/approximator.py
+      - src/maddpgx/atomic.py
+      - src/maddpgx/backends.py
+      - src/maddpgx/cli.py
+      - src/maddpgx/config.py
+      - src/maddpgx/crossplay.py
+      - src/maddpgx/env.py
+      - src/maddpgx/errors.py
+      - src/maddpgx/grids.py
+      - src/maddpgx/learner.py
+      - src/maddpgx/logs.py
+      - src/maddpgx/metrics.py
+      - src/maddpgx/networks.py
+      - src/maddpgx/plots.py
+      - src/maddpgx/probe.py
+      - src/maddpgx/probe_report.py
+      - src/maddpgx/replay.py
+      - src/maddpgx/report.py
+      - src/maddpgx/rng.py
+      - src/maddpgx/rollout.py
+      - src/maddpgx/summary.py
+      - src/maddpgx/tables.py
+      - src/maddpgx/vector_env.py
+      - data/approximator/findings.md
+      - data/summary/policies
+      - data/maddpg/summary/policies
+    params:
+      - crossplay
+      - report.bootstrap_resamples
+      - report.bootstrap_seed
+      - env
+      - train
+      - configs
+      - params.maddpg.yaml:
+          - env
+          - train
+          - configs
+    outs:
+      - reports/approximator.md:
+          cache: false
+      - reports/approximator.png:
+          cache: false
+      - reports/approximator_quality.csv:
+          cache: false
+      - reports/approximator_use.csv:
+          cache: false
+
   report:
     cmd: python stages/report.py
     deps:

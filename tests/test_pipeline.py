@@ -131,3 +131,25 @@ def test_extra_blocks_train_beside_the_grid_and_are_read_by_the_plan(pipeline):
     page = (pipeline / "reports/extra_runs.md").read_text()
     assert "| `prey_online` | 3 | 3 | 0–2 |" in page and "3 runs: mean [95 %]" in page and "Holm p" in page
     assert "| block `normal_02` | `normal` | 2 |" in page and "## The plan, as committed before the runs" in page
+
+
+def test_the_approximator_probe_reads_both_grids_and_its_unchanged_play_is_cross_play(pipeline):
+    """Stage approximator (#36): every MADDPGX configuration of both grids, both links, one figure; its
+    unchanged greedy episodes are cross-play's same-seed pairings of the same teams."""
+    reports = pipeline / "reports"
+    use = pd.read_csv(reports / "approximator_use.csv")
+    assert set(use.grid) == {"port", "maddpg"} and "normal" not in set(use.config) and use.config.nunique() == 9
+    across = pd.read_csv(reports / "grids_crossplay.csv")
+    same = across[(across.predator_config == across.prey_config) & (across.predator_seed == across.prey_seed)]
+    same = same.assign(grid=same.prey_config.str.split("/").str[0], config=same.prey_config.str.split("/").str[1])
+    unchanged = use[use.condition == "unchanged"].merge(same, on=["grid", "config"], suffixes=("", "_crossplay"))
+    unchanged = unchanged[unchanged.seed == unchanged.prey_seed]
+    assert len(unchanged) == 2 * 9 * 2  # grids x configurations x seeds
+    for column in ("touches", "prey_above_zero", "prey_above_predator_sum"):
+        assert unchanged[column].to_numpy() == pytest.approx(unchanged[f"{column}_crossplay"].to_numpy())
+    quality = pd.read_csv(reports / "approximator_quality.csv")
+    assert set(quality["mode"]) == {"greedy", "explore"} and set(quality.relation) == {"enemy", "ally"}
+    page = (reports / "approximator.md").read_text()
+    assert "## Link 1" in page and "## Link 2" in page and "## The variants' mechanisms: C4 and C5" in page
+    assert (reports / "approximator.png").read_bytes()[:4] == b"\x89PNG"
+    assert "## Findings" in page

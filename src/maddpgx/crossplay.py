@@ -158,7 +158,7 @@ def ranking(results: pd.DataFrame, side: str, metric: str, resamples: int, rng_s
     rows = []
     for name, values in per_seed.groupby(level=0):
         x = values.to_numpy()
-        low, high = _bootstrap((x,), np.mean, resamples, np.random.default_rng(rng_seed))
+        low, high = bootstrap_interval((x,), np.mean, resamples, np.random.default_rng(rng_seed))
         rows.append({"config": name, "mean": float(x.mean()), "low": low, "high": high, "seeds": len(x)})
     table = pd.DataFrame(rows)
     # Predators are better with more touches, the prey with fewer.
@@ -209,14 +209,14 @@ def grid_blocks(results: pd.DataFrame, resamples: int, rng_seed: int) -> pd.Data
         for predator_grid in grids:
             block = per_team.loc[(predator_grid, prey_grid)]
             x = block["touches"].to_numpy()
-            low, high = _bootstrap((x,), np.mean, resamples, rng)
+            low, high = bootstrap_interval((x,), np.mean, resamples, rng)
             row = {"predator_grid": predator_grid, "prey_grid": prey_grid, "predator_teams": len(x),
                    "touches": float(x.mean()), "touches_low": low, "touches_high": high,
                    "prey_above_zero": float(block["prey_above_zero"].mean())}  # fmt: skip
             if len(grids) == 2:
                 other = next(g for g in grids if g != predator_grid)
                 y = per_team.loc[(other, prey_grid), "touches"].to_numpy()
-                low, high = _bootstrap((x, y), _mean_difference, resamples, rng)
+                low, high = bootstrap_interval((x, y), _mean_difference, resamples, rng)
                 row |= {"vs_other": float(x.mean() - y.mean()), "vs_other_low": low, "vs_other_high": high}
             rows.append(row)
     return pd.DataFrame(rows)
@@ -226,7 +226,7 @@ def _mean_difference(a: np.ndarray, b: np.ndarray, axis: int = -1) -> np.ndarray
     return np.mean(a, axis=axis) - np.mean(b, axis=axis)  # vectorised: scipy passes axis
 
 
-def _bootstrap(
+def bootstrap_interval(
     samples: tuple[np.ndarray, ...], statistic: Callable[..., Any], resamples: int, rng: np.random.Generator
 ) -> tuple[float, float]:
     """Percentile-bootstrap 95 % interval of ``statistic``; the point itself where no sample varies."""

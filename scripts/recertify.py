@@ -39,8 +39,11 @@ CERTIFY = ROOT / "scripts" / "certify_logs.py"
 
 
 def stage_prefixes() -> tuple[str, ...]:
-    """The addresses' prefixes of every grid's train and summary stages (their lock entries are certified)."""
-    return tuple(f"{kind}{g.stage_suffix}@" for g in GRIDS for kind in ("train", "summary"))
+    """The addresses' prefixes of every grid's train and summary stages, and of the extra blocks' (their
+    lock entries are certified). A block runs the same scripts on its grid's params with other seeds
+    (src/maddpgx/extra_runs.py), so the grid's short runs certify it too."""
+    grids = tuple(f"{kind}{g.stage_suffix}@" for g in GRIDS for kind in ("train", "summary"))
+    return (*grids, "train_extra@", "summary_extra@")
 
 
 def certified(addresses: Iterable[str], locked: Iterable[str]) -> list[str]:

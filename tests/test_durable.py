@@ -84,7 +84,8 @@ def test_editing_one_configuration_in_a_clone_without_the_store_retrains_it_alon
     # tables and claims rightly would not rerun, and the diffs below would check nothing).
     edit_params(clone / "params.yaml", lambda d: d["configs"]["pred"]["prey"].update(algo="random"))
     downstream = {"summary@pred", "counts", "tables", "claims", "plots", "crossplay", "report", "reproduction",
-                  "crossplay_grids", "grid_params", "summary_maddpg@pred", "counts_maddpg", "grids"}  # fmt: skip
+                  "crossplay_grids", "grid_params", "summary_maddpg@pred", "counts_maddpg", "grids", "approximator",
+                  "extra_params", "extra_runs"}  # fmt: skip
     dry = stages_run(sh(["dvc", "repro", "--dry", "--allow-missing"], cwd=clone).stdout)
     # --dry cannot know that counts.csv will change, so it may leave out tables and claims, nor see
     # through grid_params to the maddpg grid's stage: that one shows in what ran.

@@ -99,9 +99,9 @@ def test_crossplay_params_rerun_crossplay_only(mini, tmp_path):
         dry = stages_run(sh(["dvc", "repro", "--dry"], cwd=mini).stdout)
         # No train stage; --dry cannot know that crossplay.md will change, so it may leave out report
         # (nor that grids_crossplay.csv will, for grids); grid_params rewrites params.maddpg.yaml from any
-        # params.yaml edit (no train_maddpg@ key changes).
-        assert {"crossplay", "crossplay_grids"} <= dry <= {"crossplay", "crossplay_grids", "report", "grids",
-                                                          "grid_params"}  # fmt: skip
+        # params.yaml edit (no train_maddpg@ key changes); the approximator probe plays crossplay.episodes.
+        assert {"crossplay", "crossplay_grids", "approximator"} <= dry <= {
+            "crossplay", "crossplay_grids", "approximator", "report", "grids", "grid_params"}  # fmt: skip
     finally:
         params.write_text(before)
 

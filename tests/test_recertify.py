@@ -14,13 +14,14 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "scripts"))
 from certify_logs import hashes  # noqa: E402
 from recertify import certified, certify_warmup, stage_prefixes  # noqa: E402
+from sync_stage_deps import stage_scripts  # noqa: E402
 
 
 def test_every_grids_train_and_summary_stages_are_certified():
     stages = yaml.safe_load((ROOT / "dvc.yaml").read_text())["stages"]
-    scripts = {name: s.get("do", s)["cmd"].split()[1] for name, s in stages.items()}
-    trained = {name for name, script in scripts.items() if script in {"stages/train.py", "stages/summary.py"}}
-    assert trained == {"train", "summary", "train_maddpg", "summary_maddpg"}
+    scripts = {name: stage_scripts(s.get("do", s)) for name, s in stages.items()}
+    trained = {name for name, used in scripts.items() if {"stages/train.py", "stages/summary.py"} & set(used)}
+    assert trained == {"train", "summary", "train_maddpg", "summary_maddpg", "train_extra", "summary_extra"}
     assert set(stage_prefixes()) == {f"{name}@" for name in trained}
 
 

@@ -123,7 +123,7 @@ def test_extra_params_writes_a_file_per_block_and_removes_stale_ones(tmp_path):
     proc = run_stage("extra_params", tmp_path)
     assert proc.returncode == 0, proc.stderr
     written = sorted(p.name for p in (tmp_path / "data/extra/params").iterdir())
-    assert written == ["normal_08_11.yaml", "prey_08_11.yaml"]
+    assert written == ["README.md", "normal_08_11.yaml", "prey_08_11.yaml"]  # the note: git keeps the folder
     block = read_yaml(tmp_path / "data/extra/params/normal_08_11.yaml")
     assert block["train"]["seeds"] == [8, 9, 10, 11] and block["configs"] == BASE["configs"]
     before = (tmp_path / "data/extra/params/normal_08_11.yaml").stat().st_mtime_ns

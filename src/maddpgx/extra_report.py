@@ -212,7 +212,7 @@ def render(extra: ExtraRuns, counts: pd.DataFrame, machines: Mapping[str, Mappin
                      f"{_num(r.u)} | {_p(r.p)} | {differs} |")  # fmt: skip
     table = readings(counts, plan, grid_seeds)
     lines += ["", "## The target comparisons", "",
-              "Paired by seed, treated − baseline, in episodes of 25,000; 95 % t intervals. The verdicts are "
+              "Paired by seed, treated − baseline, in episodes; 95 % t intervals. The verdicts are "
               f"the plan's: *holds*, *reversed*, *no effect larger than δ* (δ = {plan.delta:,.0f}, TOST at "
               f"α = {plan.alpha}: the 90 % interval inside [−δ, +δ]) or *undecided*."]  # fmt: skip
     if not full:

@@ -59,7 +59,8 @@ def test_the_committed_file_plans_32_runs_of_three_configurations():
     assert extra.plan is not None and extra.plan.runs == 32
     assert extra.plan.configs() == ["prey_online", "prey", "normal"]
     for config in extra.plan.configs():
-        assert sorted(extra.seeds_of(config)) <= list(range(8, 32))  # no seed twice, none of the grid's
+        seeds = extra.seeds_of(config)
+        assert len(set(seeds)) == len(seeds) and set(seeds) <= set(range(8, 32))  # no seed twice, none of the grid's
 
 
 @pytest.mark.parametrize(

@@ -148,9 +148,5 @@ def block_raw(base: dict[str, Any], block: Block) -> dict[str, Any]:
     return raw
 
 
-def block_dir(name: str, root: str = EXTRA_DIR) -> str:
-    return f"{root}/{name}"
-
-
 def block_params_file(name: str, root: str = EXTRA_DIR) -> str:
     return f"{root}/params/{name}.yaml"

@@ -43,7 +43,6 @@ from maddpgx.rollout import load_learner
 
 REPLACEMENTS = ("oracle", "neutral", "shuffled")
 CONDITIONS = ("unchanged", *REPLACEMENTS)
-MODES = ("greedy", "explore")
 # A stream of its own for the shuffle's permutation, beside crossplay's (101).
 PROBE_STREAM = 102
 

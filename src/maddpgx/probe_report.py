@@ -23,11 +23,6 @@ from maddpgx.probe import REPLACEMENTS, maddpgx_side
 from maddpgx.report import nested
 
 OUTCOMES = ("touches", "prey_above_zero", "prey_above_predator_sum")
-OUTCOME_NAMES = {
-    "touches": "touches per episode",
-    "prey_above_zero": "prey reward > 0",
-    "prey_above_predator_sum": "prey reward > predators'",
-}
 
 
 def _interval(d: np.ndarray, resamples: int, seed: int) -> tuple[float, float]:

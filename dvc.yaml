@@ -260,18 +260,29 @@ stages:
     deps:
       - stages/extra_runs.py
       - src/maddpgx/__init__.py
+      - src/maddpgx/approximator.py
       - src/maddpgx/atomic.py
+      - src/maddpgx/backends.py
       - src/maddpgx/cli.py
       - src/maddpgx/config.py
+      - src/maddpgx/env.py
       - src/maddpgx/errors.py
       - src/maddpgx/extra_report.py
       - src/maddpgx/extra_runs.py
       - src/maddpgx/grids.py
+      - src/maddpgx/learner.py
       - src/maddpgx/logs.py
       - src/maddpgx/metrics.py
+      - src/maddpgx/networks.py
+      - src/maddpgx/plots.py
       - src/maddpgx/power.py
+      - src/maddpgx/replay.py
       - src/maddpgx/report.py
+      - src/maddpgx/rng.py
+      - src/maddpgx/rollout.py
       - src/maddpgx/summary.py
+      - src/maddpgx/tables.py
+      - src/maddpgx/vector_env.py
       - params.extra.yaml
       - params.maddpg.yaml
       - data/plan.md
@@ -282,6 +293,10 @@ stages:
       - reports/extra_runs.md:
           cache: false
       - reports/extra_counts.csv:
+          cache: false
+      - reports/extra_readings.csv:
+          cache: false
+      - reports/extra_runs.png:
           cache: false
 
   counts:
@@ -626,11 +641,14 @@ stages:
       - src/maddpgx/crossplay.py
       - src/maddpgx/env.py
       - src/maddpgx/errors.py
+      - src/maddpgx/extra_report.py
+      - src/maddpgx/extra_runs.py
       - src/maddpgx/grids.py
       - src/maddpgx/learner.py
       - src/maddpgx/logs.py
       - src/maddpgx/metrics.py
       - src/maddpgx/networks.py
+      - src/maddpgx/power.py
       - src/maddpgx/replay.py
       - src/maddpgx/report.py
       - src/maddpgx/reproduction.py
@@ -645,6 +663,7 @@ stages:
       - data/summary/episodes
       - data/maddpg/summary/episodes
       - reports/grids_crossplay.csv
+      - reports/extra_readings.csv
       - data/grids/findings.md
     params:
       - report

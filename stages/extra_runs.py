@@ -3,7 +3,9 @@
 Reads params.extra.yaml (the plan and the blocks), the grid's episode summaries of the configurations
 the plan reads, each block's summary and machine record (data/extra/summary/<block>), data/plan.md and
 the findings written by hand (data/extra/findings.md);
-writes reports/extra_runs.md and reports/extra_counts.csv (every run's two counts, with its source).
+writes reports/extra_runs.md, reports/extra_counts.csv (every run's two counts, with its source),
+reports/extra_readings.csv (the plan's readings, which stage grids reads into GRIDS.md) and
+reports/extra_runs.png (the per-seed differences behind them).
 """
 
 from __future__ import annotations
@@ -14,11 +16,12 @@ from pathlib import Path
 
 import pandas as pd
 
+from maddpgx import plots
 from maddpgx.atomic import write_text
 from maddpgx.cli import guarded, stage_args
 from maddpgx.config import load_params
 from maddpgx.errors import LogError
-from maddpgx.extra_report import pooled_counts, render
+from maddpgx.extra_report import plot_differences, pooled_counts, readings_frame, render
 from maddpgx.extra_runs import load_extra
 from maddpgx.report import read_upstream
 from maddpgx.summary import read_episodes
@@ -58,8 +61,11 @@ def main() -> None:
         raise LogError(str(exc)) from None
     # A copy with no plan reads neither page (scripts/pipeline_copy.sh).
     plan_text, findings = (read_upstream(args.plan), read_upstream(args.findings)) if planned else ("", "")
-    page = render(extra, counts, machines, plan_text, findings, grid_params.train.seeds)
+    grid_seeds = grid_params.train.seeds
+    page = render(extra, counts, machines, plan_text, findings, grid_seeds)
     write_text(f"{args.out_dir}/extra_counts.csv", counts.to_csv(index=False))
+    write_text(f"{args.out_dir}/extra_readings.csv", readings_frame(extra, counts, grid_seeds).to_csv(index=False))
+    plots.save(plot_differences(counts, extra.plan, grid_seeds), f"{args.out_dir}/extra_runs.png")
     write_text(f"{args.out_dir}/extra_runs.md", page)
 
 

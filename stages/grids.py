@@ -2,19 +2,25 @@
 
 Reads each grid's counts (reports/counts.csv, reports/maddpg/counts.csv) and episode summaries
 (data/summary/episodes, data/maddpg/summary/episodes; src/maddpgx/grids.py), the cross-play
-over both (reports/grids_crossplay.csv), the paper's tables and the hand-written findings
-(data/grids/findings.md); writes reports/GRIDS.md and reports/grids_claims.csv (one row per
-claim, table, comparison and source: the paper or a grid).
+over both (reports/grids_crossplay.csv), the extra runs' readings (reports/extra_readings.csv, stage
+extra_runs), the paper's tables and the hand-written findings (data/grids/findings.md); writes
+reports/GRIDS.md and reports/grids_claims.csv (one row per claim, table, comparison and source: the
+paper or a grid).
 """
 
 from __future__ import annotations
 
 import sys
 
+import pandas as pd
+
 from maddpgx import comparison, crossplay, reproduction
 from maddpgx.atomic import write_text
+from maddpgx.claims import CLAIMS
 from maddpgx.cli import guarded, stage_args
 from maddpgx.config import load_params
+from maddpgx.errors import LogError
+from maddpgx.extra_report import render_claims_at_n
 from maddpgx.grids import GRIDS
 from maddpgx.metrics import read_counts
 from maddpgx.report import read_upstream
@@ -25,14 +31,28 @@ from maddpgx.tables import our_table, paper_table, read_paper_tables
 RANDOM_PLAY_EPISODES = 100  # per seed: touches per episode to ±0.03
 
 
+def _extra_readings(path: str) -> pd.DataFrame:
+    """Stage extra_runs' readings: none without a plan; each read comparison's, the grid's name first."""
+    try:
+        table = pd.read_csv(path)
+    except (OSError, pd.errors.ParserError, pd.errors.EmptyDataError) as exc:
+        raise LogError(f"{path}: no readings of the extra runs ({exc}); dvc repro -s extra_runs") from None
+    missing = sorted({"grid", "comparison", "metric"} - set(table.columns))
+    if missing:
+        raise LogError(f"{path}: not the extra runs' readings, no column {', '.join(missing)}; dvc repro -s extra_runs")
+    return table
+
+
 @guarded
 def main() -> None:
-    args = stage_args(__doc__, out_dir="reports", findings="data/grids/findings.md")
+    args = stage_args(__doc__, out_dir="reports", findings="data/grids/findings.md",
+                      extra_readings="reports/extra_readings.csv")  # fmt: skip
     grids = {g.name: load_params(g.params_file) for g in GRIDS}
     first = grids[GRIDS[0].name]
     report = first.require_report()
     # Everything is read and checked before anything is written.
     paper = read_paper_tables(report.paper_tables)
+    extra_readings = _extra_readings(args.extra_readings)
     counts = {g.name: read_counts(f"{g.reports_dir}/counts.csv") for g in GRIDS}
     episodes = {
         g.name: {c: read_episodes(f"{g.episodes_dir}/{c}.parquet") for c in grids[g.name].configs} for g in GRIDS
@@ -48,8 +68,12 @@ def main() -> None:
     blocks = crossplay.grid_blocks(
         crossplay.read_results(f"{args.out_dir}/grids_crossplay.csv"), report.bootstrap_resamples, report.bootstrap_seed
     )
+    metric_of_table = {t.number: t.metric for t in report.tables}
+    more_runs = render_claims_at_n(claims, extra_readings, metric_of_table, {c.key: c.statement for c in CLAIMS})
     findings = read_upstream(args.findings)
-    page = comparison.render_markdown(grids, claims, modes, collapse, touches, random_touches, blocks, findings)
+    page = comparison.render_markdown(
+        grids, claims, modes, collapse, touches, random_touches, blocks, findings, more_runs
+    )
     write_text(f"{args.out_dir}/grids_claims.csv", claims.to_csv(index=False))
     write_text(f"{args.out_dir}/GRIDS.md", page)
 

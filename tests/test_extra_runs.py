@@ -12,17 +12,23 @@ import pandas as pd
 import pytest
 import torch
 import yaml
+from matplotlib.collections import PathCollection
+from matplotlib.figure import Figure
 
 from maddpgx.config import read_yaml
 from maddpgx.errors import ParamsError
 from maddpgx.extra_report import (
     NO_SPREAD,
+    claims_at_n,
     complete,
     holm,
     machine_check,
+    plot_differences,
     pooled_counts,
     readings,
+    readings_frame,
     render,
+    render_claims_at_n,
 )
 from maddpgx.extra_runs import block_raw, load_extra, parse_extra
 from maddpgx.power import EQUIVALENT, HOLDS, REVERSED
@@ -234,6 +240,71 @@ def test_the_machine_check_flags_blocks_that_differ_and_the_page_reads_them_alon
     )
     assert "the blocks' runs alone too" in page and "| `prey` | 8 |" in page and "| yes |" in page
     assert "## Findings\nby hand" in page and "### Plan\ntext" in page
+
+
+def grid_claims(decided: dict[tuple[str, int, str], bool]) -> pd.DataFrame:
+    """claims_by_source's shape for the maddpg grid and the paper: C1 on tables 1-2, C4 on tables 5-6,
+    each comparison's 8-run interval excluding zero where ``decided`` says so."""
+    rows = []
+    for (claim, table, comparison), excludes in decided.items():
+        for source in ("paper", "maddpg"):
+            rows.append({"claim": claim, "table": table, "comparison": comparison, "source": source, "n": 8,
+                         "excludes_zero": excludes and source == "maddpg",
+                         "text": f"{source}:{claim}/{table}"})  # fmt: skip
+    return pd.DataFrame(rows)
+
+
+METRIC_OF_TABLE = {1: "prey_above_zero", 2: "prey_above_predator_sum", 5: "prey_above_zero",
+                   6: "prey_above_predator_sum"}  # fmt: skip
+DECIDED_AT_8 = {("C1", 1, "pred vs normal"): False, ("C1", 1, "prey vs normal"): False,
+                ("C1", 2, "pred vs normal"): False, ("C1", 2, "prey vs normal"): True,
+                ("C4", 5, "pred_online vs pred"): False, ("C4", 5, "prey_online vs prey"): False,
+                ("C4", 6, "pred_online vs pred"): False, ("C4", 6, "prey_online vs prey"): False}  # fmt: skip
+
+
+def test_the_n_run_readings_replace_the_grids_in_its_claims_and_nothing_else():
+    extra = parse_extra(extra_raw(plan=PLAN | {"runs": 12, "delta": 5.0}, blocks={}), BASE)
+    table = readings_frame(extra, pooled({"prey_online": 10, "prey": 0, "normal": 0}, runs=12), range(8))
+    claims = grid_claims(DECIDED_AT_8)
+    at_n = claims_at_n(claims, table, METRIC_OF_TABLE).set_index(["claim", "table"])
+    # Only the plan's comparisons, each on its table's count; the predators' are not read.
+    assert set(at_n.comparison) == {"prey vs normal", "prey_online vs prey"} and len(at_n) == 4
+    assert at_n.loc[("C4", 5), "atN_verdict"] == HOLDS and at_n.loc[("C4", 5), "excludes_zero"]
+    assert at_n.loc[("C4", 6), "atN_verdict"] == NO_SPREAD and not at_n.loc[("C4", 6), "excludes_zero"]
+    assert at_n.loc[("C1", 2), "atN_verdict"] == NO_SPREAD  # decided at 8 runs, not at 12: the count drops
+    assert at_n.loc[("C4", 5), "text"] == "maddpg:C4/5"  # the grid's 8-run text, not the paper's
+    lines = render_claims_at_n(claims, table, METRIC_OF_TABLE, {"C1": "MADDPGX helps.", "C4": "Online helps."})
+    page = "\n".join(lines)
+    assert "| 5 | prey_online vs prey | maddpg:C4/5 | +11 [" in page and "| **holds** |" in page
+    assert "| C1. MADDPGX helps. | 1 of 4 | 0 of 4 |" in page and "| C4. Online helps. | 0 of 4 | 1 of 4 |" in page
+    assert "12 runs: mean [95 % t]" in page and "keep the 8-run comparisons as they are" in page
+
+
+def test_the_grids_page_waits_for_all_n_runs_and_says_nothing_without_a_plan():
+    extra = parse_extra(extra_raw(plan=PLAN | {"runs": 12}, blocks={}), BASE)
+    counts = pooled({"prey_online": 10, "prey": 0, "normal": 0}, runs=12)
+    partial = readings_frame(extra, counts[counts.seed < 10], range(8))
+    claims = grid_claims(DECIDED_AT_8)
+    assert claims_at_n(claims, partial, METRIC_OF_TABLE).empty
+    assert "are not all in yet, so nothing above changes" in "\n".join(
+        render_claims_at_n(claims, partial, METRIC_OF_TABLE, {})
+    )
+    none = readings_frame(extra.model_copy(update={"plan": None}), counts, range(8))
+    assert none.empty and list(none.columns) == ["grid", "comparison", "metric"]
+    assert render_claims_at_n(claims, none, METRIC_OF_TABLE, {}) == []
+
+
+def test_the_figure_has_a_panel_per_comparison_and_count_with_each_seeds_difference():
+    counts = pooled({"prey_online": 10, "prey": 0, "normal": 0}, runs=12)
+    full = plot_differences(counts, plan(12), range(8))
+    partial = plot_differences(counts[counts.seed < 10], plan(12), range(8))
+    assert len(full.axes) == 4 and len(partial.axes) == 4
+
+    def dots(fig: Figure) -> list[int]:
+        return [sum(len(c.get_offsets()) for c in ax.collections if isinstance(c, PathCollection)) for ax in fig.axes]
+
+    assert dots(full) == [8 + 12] * 4 and dots(partial) == [8] * 4  # the grid's 8, then all 12 once they are in
+    assert "12 runs: holds" in full.axes[0].get_title()
 
 
 def test_a_seed_in_two_sources_is_an_error():

@@ -131,6 +131,13 @@ def test_extra_blocks_train_beside_the_grid_and_are_read_by_the_plan(pipeline):
     page = (pipeline / "reports/extra_runs.md").read_text()
     assert "| `prey_online` | 3 | 3 | 0–2 |" in page and "3 runs: mean [95 %]" in page and "Holm p" in page
     assert "| block `normal_02` | `normal` | 2 |" in page and "## The plan, as committed before the runs" in page
+    assert (pipeline / "reports/extra_runs.png").read_bytes()[:4] == b"\x89PNG"
+    # The N-run readings, and GRIDS.md reading them into the claims beside the grid's 2-run comparisons.
+    readings = pd.read_csv(pipeline / "reports/extra_readings.csv")
+    assert set(readings.grid) == {"maddpg"} and set(readings.n) == {3} and len(readings) == 4
+    grids = (pipeline / "reports/GRIDS.md").read_text()
+    assert "## The prey's open comparisons with more runs (issue #35)" in grids
+    assert "| 3 runs: mean [95 % t] | plan's verdict |" in grids and "| C4. " in grids.split("(issue #35)")[1]
 
 
 def test_the_approximator_probe_reads_both_grids_and_its_unchanged_play_is_cross_play(pipeline):

@@ -139,12 +139,14 @@ def render_markdown(
     random_touches: float,
     crossplay_blocks: pd.DataFrame,
     findings_md: str,
+    more_runs: Sequence[str] = (),
 ) -> str:
     """reports/GRIDS.md. ``grids``: name -> params, in the report's order; ``claims``: claims_by_source
     with sources "paper" and each grid; ``modes``, ``collapse``, ``touches``: per grid, the tables of
     maddpgx.reproduction.mode_table, collapse_table and late_touches; ``crossplay_blocks``:
     maddpgx.crossplay.grid_blocks over both grids' teams; ``findings_md``: the hand-written findings
-    (data/grids/findings.md), included as they are."""
+    (data/grids/findings.md), included as they are; ``more_runs``: the lines of a section after the claims
+    table (maddpgx.extra_report.render_claims_at_n), none by default."""
     names = list(grids)
     sources = ["paper", *names]
     first = grids[names[0]]
@@ -187,7 +189,7 @@ def render_markdown(
             cells.append("—" if r is None else f"{r.supports} of {r.tables} tables; {r.decided} of {r.comparisons}")
         if any(c != "—" for c in cells):
             lines.append(f"| {claim.key}. {claim.statement} | " + " | ".join(cells) + " |")
-    lines += ["", "## Every comparison", ""]
+    lines += ["", *more_runs, "## Every comparison", ""] if more_runs else ["", "## Every comparison", ""]
     for claim in CLAIMS:
         mine = claims[claims.claim == claim.key]
         if mine.empty:

@@ -8,20 +8,28 @@ Pure functions from episode summaries to tables and a page:
 * :func:`readings`: per target comparison and count, the paired reading (maddpgx.power.read) on the
   grid's seeds alone and, once every configuration has the plan's N runs, on all N, with
   Holm-adjusted p-values over the N-run readings and the power the plan expected beside what the
-  N runs gave.
+  N runs gave;
+* :func:`plot_differences`: the per-seed differences behind each reading, with its intervals and δ;
+* :func:`claims_at_n`: what the N-run readings change in the grid's claims (reports/GRIDS.md).
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 
+import matplotlib
+
+matplotlib.use("Agg")  # files only; no display
+
+import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
+from matplotlib.figure import Figure
 from scipy import stats
 
 from maddpgx.extra_runs import ExtraRuns, Plan
 from maddpgx.metrics import METRICS, counts_per_seed
-from maddpgx.power import Reading, paired_power, read
+from maddpgx.power import HOLDS, REVERSED, Reading, paired_power, read
 from maddpgx.report import nested
 
 GRID_SOURCE = "grid"  # the `source` of the grid's own runs in pooled_counts
@@ -141,6 +149,114 @@ def readings(counts: pd.DataFrame, plan: Plan, grid_seeds: Sequence[int]) -> pd.
     return table
 
 
+def readings_frame(extra: ExtraRuns, counts: pd.DataFrame, grid_seeds: Sequence[int]) -> pd.DataFrame:
+    """reports/extra_readings.csv: :func:`readings` with the grid's name first; no rows without a plan."""
+    if extra.plan is None:
+        return pd.DataFrame(columns=["grid", "comparison", "metric"])
+    table = readings(counts, extra.plan, grid_seeds)
+    table.insert(0, "grid", extra.grid)
+    return table
+
+
+def plot_differences(counts: pd.DataFrame, plan: Plan | None, grid_seeds: Sequence[int]) -> Figure:
+    """A panel per comparison and count: each seed's difference (treated − baseline), the grid's seeds
+    and, once all N are in, every seed, coloured by who trained them; beside each sample its mean and
+    95 % t interval, and the plan's ±δ band. With no plan, one panel that says so."""
+    if plan is None:
+        fig, ax = plt.subplots(figsize=(5, 1))
+        ax.text(0.5, 0.5, "params.extra.yaml holds no plan: nothing is read", ha="center", va="center")
+        ax.set_axis_off()
+        return fig
+    full = complete(counts, plan)
+    metrics = list(METRICS)
+    fig, axes = plt.subplots(len(plan.comparisons), len(metrics), figsize=(5.2 * len(metrics),
+                             3.6 * len(plan.comparisons)), squeeze=False)  # fmt: skip
+    grid_set = set(grid_seeds)
+    for row, c in zip(axes, plan.comparisons, strict=True):
+        for ax, metric in zip(row, metrics, strict=True):
+            samples = [(f"{len(grid_seeds)} runs\n(the grid's)", list(grid_seeds))]
+            if full:
+                samples.append((f"{plan.runs} runs", list(range(plan.runs))))
+            verdicts = []
+            for x, (_, seeds) in enumerate(samples):
+                d = _differences(counts, c.treated, c.baseline, metric, seeds)
+                ours = np.array([s in grid_set for s in seeds])
+                jitter = np.linspace(-0.15, 0.15, len(seeds))  # by seed, no RNG: the same picture every time
+                ax.scatter(x + jitter[ours], d[ours], s=14, color="tab:blue", label="grid's seeds" if x == 0 else None)
+                if (~ours).any():
+                    ax.scatter(x + jitter[~ours], d[~ours], s=14, color="tab:orange", label="extra seeds")
+                r = _read(d, c.sign, plan)
+                if np.isfinite(r.low):
+                    ax.errorbar(x + 0.3, r.mean, yerr=[[r.mean - r.low], [r.high - r.mean]], fmt="o", color="black",
+                                capsize=3, label="mean, 95 % t" if x == 0 else None)  # fmt: skip
+                verdicts.append(f"{len(seeds)} runs: {r.verdict}")
+            ax.axhspan(-plan.delta, plan.delta, color="grey", alpha=0.15, label="±δ")
+            ax.axhline(0, color="black", lw=0.8)
+            ax.set_xticks(range(len(samples)), [name for name, _ in samples])
+            ax.set_xlim(-0.5, 1.7)
+            ax.set_title(f"{c.name}, {metric}\n" + " → ".join(verdicts), fontsize=9)
+            ax.set_ylabel("treated − baseline (episodes)", fontsize=8)
+            ax.grid(axis="y", alpha=0.3)
+    axes[0][0].legend(fontsize=7, loc="best")
+    fig.tight_layout()
+    return fig
+
+
+def claims_at_n(claims: pd.DataFrame, table: pd.DataFrame, metric_of_table: Mapping[int, str]) -> pd.DataFrame:
+    """The grid's comparisons in ``claims`` (maddpgx.comparison.claims_by_source, one row per claim, table,
+    comparison and source) that the plan read at N runs (``table``: :func:`readings_frame`), each with its
+    8-run text and N-run reading; no rows until the N-run readings exist."""
+    columns = ["claim", "table", "comparison", "metric", "text", "n", "atN_mean", "atN_low", "atN_high",
+               "atN_verdict", "excludes_zero"]  # fmt: skip
+    if table.empty or "atN_verdict" not in table:
+        return pd.DataFrame(columns=columns)
+    grid = claims[claims.source == table.grid.iloc[0]].copy()
+    grid["metric"] = grid.table.map(metric_of_table)
+    read_at_n = table[["comparison", "metric", "n", "atN_mean", "atN_low", "atN_high", "atN_verdict"]]
+    merged = grid.drop(columns=["n", "excludes_zero"]).merge(read_at_n, on=["comparison", "metric"])
+    merged["excludes_zero"] = merged.atN_verdict.isin([HOLDS, REVERSED])
+    return merged[columns].reset_index(drop=True)
+
+
+def render_claims_at_n(claims: pd.DataFrame, table: pd.DataFrame, metric_of_table: Mapping[int, str],
+                       statements: Mapping[str, str]) -> list[str]:  # fmt: skip
+    """GRIDS.md's section on the extra runs: the comparisons the plan read at N beside their 8-run
+    reading, and what that does to each claim's count of decided comparisons. ``statements``: claim
+    key -> its statement. No lines without a plan."""
+    if table.empty:
+        return []
+    grid = table.grid.iloc[0]
+    lines = ["## The prey's open comparisons with more runs (issue #35)", ""]
+    at_n = claims_at_n(claims, table, metric_of_table)
+    if at_n.empty:
+        return [*lines, f"The plan's extra `{grid}` runs are not all in yet, so nothing above changes; "
+                "reports/extra_runs.md gives the progress.", ""]  # fmt: skip
+    runs = int(at_n.n.iloc[0])
+    grid_claims = claims[claims.source == grid]
+    runs8 = int(grid_claims.n.iloc[0])
+    lines += [f"The `{grid}` grid's comparisons that the plan fixed before the extra runs trained (data/plan.md) "
+              f"read again at {runs} runs per configuration: paired by seed, 95 % t intervals, the plan's "
+              f"verdicts (reports/extra_runs.md). The sections above keep the {runs8}-run comparisons as they are.", "",
+              f"| claim | table | comparison | {runs8} runs: improvement [95 % CI]; P(better) | "
+              f"{runs} runs: mean [95 % t] | plan's verdict |", "|---|---|---|---|---|---|"]  # fmt: skip
+    for r in at_n.itertuples():
+        lines.append(f"| {r.claim} | {r.table} | {r.comparison} | {r.text} | {_fmt(r.atN_mean)} [{_fmt(r.atN_low)}, "
+                     f"{_fmt(r.atN_high)}] | **{r.atN_verdict}** |")  # fmt: skip
+    lines += ["", f"Comparisons with a 95 % interval that excludes zero, per claim, at {runs8} runs and with the "
+              f"{runs}-run readings in place of the {runs8}-run ones:", "",
+              f"| claim | {grid}, {runs8} runs: decided | with {runs} runs where read: decided |",
+              "|---|---|---|"]  # fmt: skip
+    for claim in dict.fromkeys(at_n.claim):
+        mine = grid_claims[grid_claims.claim == claim]
+        read_here = at_n[at_n.claim == claim]
+        keys = set(zip(read_here.table, read_here.comparison, strict=True))
+        others = mine[[(t, c) not in keys for t, c in zip(mine.table, mine.comparison, strict=True)]]
+        decided = int(others.excludes_zero.sum() + read_here.excludes_zero.sum())
+        lines.append(f"| {claim}. {statements[claim]} | {int(mine.excludes_zero.sum())} of {len(mine)} | "
+                     f"{decided} of {len(mine)} |")  # fmt: skip
+    return [*lines, ""]
+
+
 def _fmt(x: float) -> str:
     return "–" if np.isnan(x) else f"{x:+,.0f}".replace("-", "−")
 
@@ -239,6 +355,9 @@ def render(extra: ExtraRuns, counts: pd.DataFrame, machines: Mapping[str, Mappin
         for r in table.dropna(subset=["new_n"]).itertuples():
             lines.append(f"| `{r.comparison}` | {r.metric} | {r.new_n:.0f} | {_fmt(r.new_mean)} [{_fmt(r.new_low)}, "
                          f"{_fmt(r.new_high)}] | {r.new_verdict} |")  # fmt: skip
+    lines += ["", "Each seed's difference behind these readings (blue: the grid's seeds; orange: the extra seeds, "
+              "once all are in), with each sample's mean and 95 % t interval and the band ±δ:", "",
+              "![Per-seed differences of the target comparisons](extra_runs.png)"]  # fmt: skip
     lines += ["", "### Power: what the plan expected and what the runs gave", "",
               f"The plan's power is the paired t-test's at {plan.runs} runs for the grid's mean effect and its "
               "spread of differences (σ); beside it, the same effect's power with the spread the N runs show.", "",

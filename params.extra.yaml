@@ -20,18 +20,17 @@ blocks:
   prey_online_12_15: {config: prey_online, seeds: [12, 13, 14, 15]}
   prey_online_16_19: {config: prey_online, seeds: [16, 17, 18, 19]}
   prey_online_20_23: {config: prey_online, seeds: [20, 21, 22, 23]}
+  prey_online_24_27: {config: prey_online, seeds: [24, 25, 26, 27]}
+  prey_online_28_31: {config: prey_online, seeds: [28, 29, 30, 31]}
   prey_08_11: {config: prey, seeds: [8, 9, 10, 11]}
+  prey_12_15: {config: prey, seeds: [12, 13, 14, 15]}
+  prey_16_19: {config: prey, seeds: [16, 17, 18, 19]}
+  prey_20_23: {config: prey, seeds: [20, 21, 22, 23]}
+  prey_24_27: {config: prey, seeds: [24, 25, 26, 27]}
+  prey_28_31: {config: prey, seeds: [28, 29, 30, 31]}
   normal_08_11: {config: normal, seeds: [8, 9, 10, 11]}
   normal_12_15: {config: normal, seeds: [12, 13, 14, 15]}
-# The plan's other blocks, to train in later sessions (uncomment a block to train it: make repro):
-#   prey_online_24_27: {config: prey_online, seeds: [24, 25, 26, 27]}
-#   prey_online_28_31: {config: prey_online, seeds: [28, 29, 30, 31]}
-#   prey_12_15: {config: prey, seeds: [12, 13, 14, 15]}
-#   prey_16_19: {config: prey, seeds: [16, 17, 18, 19]}
-#   prey_20_23: {config: prey, seeds: [20, 21, 22, 23]}
-#   prey_24_27: {config: prey, seeds: [24, 25, 26, 27]}
-#   prey_28_31: {config: prey, seeds: [28, 29, 30, 31]}
-#   normal_16_19: {config: normal, seeds: [16, 17, 18, 19]}
-#   normal_20_23: {config: normal, seeds: [20, 21, 22, 23]}
-#   normal_24_27: {config: normal, seeds: [24, 25, 26, 27]}
-#   normal_28_31: {config: normal, seeds: [28, 29, 30, 31]}
+  normal_16_19: {config: normal, seeds: [16, 17, 18, 19]}
+  normal_20_23: {config: normal, seeds: [20, 21, 22, 23]}
+  normal_24_27: {config: normal, seeds: [24, 25, 26, 27]}
+  normal_28_31: {config: normal, seeds: [28, 29, 30, 31]}

@@ -66,7 +66,7 @@ def test_the_committed_file_plans_32_runs_of_three_configurations():
     assert extra.plan.configs() == ["prey_online", "prey", "normal"]
     for config in extra.plan.configs():
         seeds = extra.seeds_of(config)
-        assert len(set(seeds)) == len(seeds) and set(seeds) <= set(range(8, 32))  # no seed twice, none of the grid's
+        assert sorted(seeds) == list(range(8, 32))  # every seed the plan adds, once, none of the grid's
 
 
 @pytest.mark.parametrize(

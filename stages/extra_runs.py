@@ -62,9 +62,10 @@ def main() -> None:
     # A copy with no plan reads neither page (scripts/pipeline_copy.sh).
     plan_text, findings = (read_upstream(args.plan), read_upstream(args.findings)) if planned else ("", "")
     grid_seeds = grid_params.train.seeds
-    page = render(extra, counts, machines, plan_text, findings, grid_seeds)
+    table = readings_frame(extra, counts, grid_seeds)
+    page = render(extra, counts, table, machines, plan_text, findings, grid_seeds)
     write_text(f"{args.out_dir}/extra_counts.csv", counts.to_csv(index=False))
-    write_text(f"{args.out_dir}/extra_readings.csv", readings_frame(extra, counts, grid_seeds).to_csv(index=False))
+    write_text(f"{args.out_dir}/extra_readings.csv", table.to_csv(index=False))
     plots.save(plot_differences(counts, extra.plan, grid_seeds), f"{args.out_dir}/extra_runs.png")
     write_text(f"{args.out_dir}/extra_runs.md", page)
 

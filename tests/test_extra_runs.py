@@ -202,9 +202,8 @@ def test_the_reading_waits_for_all_n_runs():
     assert complete(counts, plan(12)) and not complete(partial, plan(12))
     table = readings(partial, plan(12), range(8))
     assert "atN_verdict" not in table and set(table.n8) == {8}
-    page = render(
-        parse_extra(extra_raw(plan=PLAN | {"runs": 12}, blocks={}), BASE), partial, {}, "# Plan", "# F", range(8)
-    )
+    extra = parse_extra(extra_raw(plan=PLAN | {"runs": 12}, blocks={}), BASE)
+    page = render(extra, partial, readings_frame(extra, partial, range(8)), {}, "# Plan", "# F", range(8))
     assert "**No verdict at N yet:**" in page and "12 runs: mean" not in page
 
 
@@ -236,7 +235,7 @@ def test_the_machine_check_flags_blocks_that_differ_and_the_page_reads_them_alon
     extra = parse_extra(extra_raw(plan=PLAN | {"runs": 16}, blocks={}), BASE)
     machines = {name: {"cpu": "AMD EPYC", "vector_capability": "AVX2"} for name in blocks}
     page = render(
-        extra.model_copy(update={"blocks": {}}), tidy, machines, "# Plan\ntext", "# Findings\nby hand", range(8)
+        extra.model_copy(update={"blocks": {}}), tidy, table, machines, "# Plan\ntext", "# Findings\nby hand", range(8)
     )
     assert "the blocks' runs alone too" in page and "| `prey` | 8 |" in page and "| yes |" in page
     assert "## Findings\nby hand" in page and "### Plan\ntext" in page

@@ -189,7 +189,7 @@ def render_markdown(
             cells.append("—" if r is None else f"{r.supports} of {r.tables} tables; {r.decided} of {r.comparisons}")
         if any(c != "—" for c in cells):
             lines.append(f"| {claim.key}. {claim.statement} | " + " | ".join(cells) + " |")
-    lines += ["", *more_runs, "## Every comparison", ""] if more_runs else ["", "## Every comparison", ""]
+    lines += ["", *more_runs, "## Every comparison", ""]
     for claim in CLAIMS:
         mine = claims[claims.claim == claim.key]
         if mine.empty:

@@ -295,10 +295,11 @@ def _machines(extra: ExtraRuns, machines: Mapping[str, Mapping[str, str]], confi
     return lines
 
 
-def render(extra: ExtraRuns, counts: pd.DataFrame, machines: Mapping[str, Mapping[str, str]], plan_text: str,
-           findings: str, grid_seeds: Sequence[int]) -> str:  # fmt: skip
-    """reports/extra_runs.md: progress, the machines and their check, the readings, the findings (by
-    hand) and the plan itself; with no plan in params.extra.yaml, the blocks and their machines only."""
+def render(extra: ExtraRuns, counts: pd.DataFrame, table: pd.DataFrame, machines: Mapping[str, Mapping[str, str]],
+           plan_text: str, findings: str, grid_seeds: Sequence[int]) -> str:  # fmt: skip
+    """reports/extra_runs.md: progress, the machines and their check, the readings (``table``:
+    :func:`readings_frame` of the same counts), the findings (by hand) and the plan itself; with no plan
+    in params.extra.yaml, the blocks and their machines only."""
     plan = extra.plan
     if plan is None:
         configs = list(dict.fromkeys(b.config for b in extra.blocks.values()))
@@ -326,7 +327,6 @@ def render(extra: ExtraRuns, counts: pd.DataFrame, machines: Mapping[str, Mappin
         differs = "–" if np.isnan(r.p) else "yes" if r.p < plan.alpha else "no"
         lines.append(f"| `{r.config}` | {r.grid_runs} | {_num(r.grid_median)} | {r.new_runs} | {_num(r.new_median)} | "
                      f"{_num(r.u)} | {_p(r.p)} | {differs} |")  # fmt: skip
-    table = readings(counts, plan, grid_seeds)
     lines += ["", "## The target comparisons", "",
               "Paired by seed, treated − baseline, in episodes; 95 % t intervals. The verdicts are "
               f"the plan's: *holds*, *reversed*, *no effect larger than δ* (δ = {plan.delta:,.0f}, TOST at "

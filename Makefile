@@ -2,14 +2,14 @@
 VENV ?= .venv
 PY := $(VENV)/bin/python
 DVC := $(abspath $(VENV))/bin/dvc
-# train@ stages side by side: one per core, as many as memory holds (one paper-scale configuration
+# Train stages side by side: one per core, as many as memory holds (one paper-scale configuration
 # peaks at ≈ 3.6 GB: 4 GB a job). `make repro JOBS=1` trains one at a time.
 JOBS ?= $(shell python3 -c "import os; print(max(1, min(os.cpu_count() or 1, os.sysconf('SC_PAGE_SIZE') * os.sysconf('SC_PHYS_PAGES') // (4 * 2**30))))")
 SMOKE_DIR ?= .smoke
 # The stages run `python stages/...`: the venv's python, whether or not the shell activated it.
 export PATH := $(abspath $(VENV))/bin:$(PATH)
 
-.PHONY: install test test-slow lint repro keep smoke worker assemble clean
+.PHONY: install test test-slow lint repro smoke worker assemble clean
 
 $(VENV)/.installed: pyproject.toml
 	python3 -m venv $(VENV)
@@ -28,36 +28,32 @@ test-slow: install
 lint: install
 	$(VENV)/bin/ruff check src stages tests benchmarks
 
-# Both grids (src/maddpgx/grids.py) and the extra blocks (params.extra.yaml): first params.maddpg.yaml from
-# params.yaml (grid_params) and the blocks' params files (extra_params). DVC has no `repro --jobs`:
-# scripts/repro_train.sh restores the train stages (train@, train_maddpg@, train_extra@) kept in
-# data/store, skips those whose only change is missing data (git has their summary), and trains the
-# rest JOBS at a time. Then the summary stages the same way, and last the
-# stages after them, each on its own (-s) and without --allow-missing (which would skip a missing
-# report), on what git keeps.
+# DVC itself: `dvc repro` trains nothing that git holds (every train stage's outputs are committed) and
+# brings every report up to date. First params.yaml is checked (one line and exit 2 if bad), then the
+# generated params files are brought up to date (so the dry run sees through them to the maddpg grid
+# and the extra blocks), then the train stages that must run go JOBS at a time (DVC has no
+# `repro --jobs`; scripts/train_jobs.sh), then `dvc repro` runs the rest.
 repro: install
+	$(PY) scripts/check_configs.py --all >/dev/null
 	$(DVC) repro -s grid_params extra_params
-	scripts/repro_train.sh $(JOBS)
-	$(DVC) repro --allow-missing --glob -s 'summary@*' 'summary_maddpg@*' 'summary_extra@*'
-	$(DVC) stage list --name-only | grep -v -E '^(train|summary)(_[a-z]+)?@|^(grid|extra)_params$$' | xargs $(DVC) repro -s
-
-# Finished train stages into the local DVC remote data/store (git-ignored); dvc.lock staged for a commit.
-# CONFIGS of both grids, or of one with GRID=port or GRID=maddpg.
-keep: install
-	scripts/keep.sh $(CONFIGS)
+	scripts/train_jobs.sh $(JOBS)
+	$(DVC) repro
 
 # The small profile: the same stages on params.smoke.yaml, in a scratch copy; reports in $(SMOKE_DIR)/reports.
 smoke: install
 	scripts/pipeline_copy.sh $(SMOKE_DIR) params.smoke.yaml params.extra.smoke.yaml
 	cd $(SMOKE_DIR) && $(MAKE) -f $(CURDIR)/Makefile repro VENV=$(abspath $(VENV)) JOBS=$(JOBS)
 
-# Several machines (docs/several-machines.md): a worker trains CONFIGS and pushes them
-# with the run cache; the assembler restores every trained stage from the remote and runs the rest.
+# Several machines (docs/several-machines.md): a worker trains CONFIGS and bundles each stage (its
+# git-kept outputs and lock entry) into $(BUNDLES)/; the assembler takes every bundle there that DVC
+# then sees as up to date, and runs the rest.
+BUNDLES ?= bundles
 worker: install
-	scripts/worker.sh $(CONFIGS)
+	BUNDLES=$(BUNDLES) scripts/worker.sh $(CONFIGS)
 
 assemble: install
-	$(DVC) repro --pull
+	$(PY) scripts/bundles.py assemble $(wildcard $(BUNDLES)/*)
+	$(DVC) repro
 
 clean:
 	rm -rf $(SMOKE_DIR)

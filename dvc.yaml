@@ -1,9 +1,11 @@
-# params -> train -> Parquet logs, models -> summary (git-kept) -> counts -> tables / claims / plots -> report;
-#                                            summary policies -> crossplay -> report.
+# params -> train (per-episode Parquet reward log, final policies: git-kept) -> counts -> tables / claims /
+#          plots -> report; policies -> crossplay -> report.
+# Every train stage's outputs are committed to git (cache: false), so a fresh clone's `dvc repro` and
+# `dvc status` see the trained grids as up to date (docs/durable-results.md).
 # Each stage lists its own script and exactly the library modules it imports
 # (tests/test_pipeline_deps.py checks this), so that editing a plot does not retrain.
 vars:
-  - params.extra.yaml  # its blocks: the train_extra@ and summary_extra@ stages
+  - params.extra.yaml  # its blocks: the train_extra@ stages
 stages:
   train:
     foreach: ${configs}
@@ -25,6 +27,7 @@ stages:
         - src/maddpgx/networks.py
         - src/maddpgx/replay.py
         - src/maddpgx/rng.py
+        - src/maddpgx/summary.py
         - src/maddpgx/train.py
         - src/maddpgx/vector_env.py
       params:
@@ -48,27 +51,6 @@ stages:
         - train.device
         - env
       outs:
-        - data/runs/${key}.parquet
-        - data/models/${key}.pt
-
-  # What git keeps of each configuration (docs/durable-results.md): every stage
-  # below reads these, so a clone without the logs and models rebuilds the reports.
-  summary:
-    foreach: ${configs}
-    do:
-      cmd: python stages/summary.py --config ${key}
-      deps:
-        - stages/summary.py
-        - src/maddpgx/__init__.py
-        - src/maddpgx/atomic.py
-        - src/maddpgx/cli.py
-        - src/maddpgx/config.py
-        - src/maddpgx/errors.py
-        - src/maddpgx/logs.py
-        - src/maddpgx/summary.py
-        - data/runs/${key}.parquet
-        - data/models/${key}.pt
-      outs:
         - data/summary/episodes/${key}.parquet:
             cache: false
         - data/summary/policies/${key}.pt:
@@ -90,11 +72,11 @@ stages:
       - params.maddpg.yaml:
           cache: false
 
-  # The maddpg grid (issue #20): the same stages and scripts on params.maddpg.yaml, in data/maddpg.
+  # The maddpg grid (issue #20): the same stage script on params.maddpg.yaml, into data/maddpg/summary.
   train_maddpg:
     foreach: ${configs}
     do:
-      cmd: python stages/train.py --params params.maddpg.yaml --config ${key} --runs-dir data/maddpg/runs --models-dir data/maddpg/models --checkpoints-dir data/maddpg/checkpoints
+      cmd: python stages/train.py --params params.maddpg.yaml --config ${key} --out-dir data/maddpg/summary --checkpoints-dir data/maddpg/checkpoints
       deps:
         - stages/train.py
         - src/maddpgx/__init__.py
@@ -111,6 +93,7 @@ stages:
         - src/maddpgx/networks.py
         - src/maddpgx/replay.py
         - src/maddpgx/rng.py
+        - src/maddpgx/summary.py
         - src/maddpgx/train.py
         - src/maddpgx/vector_env.py
       params:
@@ -135,34 +118,14 @@ stages:
             - train.device
             - env
       outs:
-        - data/maddpg/runs/${key}.parquet
-        - data/maddpg/models/${key}.pt
-
-  summary_maddpg:
-    foreach: ${configs}
-    do:
-      cmd: python stages/summary.py --params params.maddpg.yaml --config ${key} --runs-dir data/maddpg/runs --models-dir data/maddpg/models --out-dir data/maddpg/summary
-      deps:
-        - stages/summary.py
-        - src/maddpgx/__init__.py
-        - src/maddpgx/atomic.py
-        - src/maddpgx/cli.py
-        - src/maddpgx/config.py
-        - src/maddpgx/errors.py
-        - src/maddpgx/logs.py
-        - src/maddpgx/summary.py
-        - data/maddpg/runs/${key}.parquet
-        - data/maddpg/models/${key}.pt
-      outs:
         - data/maddpg/summary/episodes/${key}.parquet:
             cache: false
         - data/maddpg/summary/policies/${key}.pt:
             cache: false
 
   # Extra seeds of a grid (issue #35; params.extra.yaml, src/maddpgx/extra_runs.py): one params file
-  # per block, the grid's with the block's seeds; each block trains and is summarized by the same stage
-  # scripts, into data/extra/<block> (logs, models) and data/extra/summary/<block> (what git keeps: its
-  # summary and which machine trained it).
+  # per block, the grid's with the block's seeds; each block trains with the same stage script, into
+  # data/extra/summary/<block> (what git keeps: its episodes, policies and which machine trained it).
   extra_params:
     cmd: python stages/extra_params.py
     deps:
@@ -184,7 +147,7 @@ stages:
     foreach: ${blocks}
     do:
       cmd:
-        - python stages/train.py --params data/extra/params/${key}.yaml --config ${item.config} --runs-dir data/extra/${key}/runs --models-dir data/extra/${key}/models --checkpoints-dir data/extra/${key}/checkpoints
+        - python stages/train.py --params data/extra/params/${key}.yaml --config ${item.config} --out-dir data/extra/summary/${key} --checkpoints-dir data/extra/${key}/checkpoints
         - python stages/record_machine.py --out data/extra/summary/${key}/machine.json
       deps:
         - stages/train.py
@@ -204,6 +167,7 @@ stages:
         - src/maddpgx/networks.py
         - src/maddpgx/replay.py
         - src/maddpgx/rng.py
+        - src/maddpgx/summary.py
         - src/maddpgx/train.py
         - src/maddpgx/vector_env.py
       params:
@@ -228,30 +192,11 @@ stages:
             - train.device
             - env
       outs:
-        - data/extra/${key}/runs/${item.config}.parquet
-        - data/extra/${key}/models/${item.config}.pt
-        - data/extra/summary/${key}/machine.json:
-            cache: false
-
-  summary_extra:
-    foreach: ${blocks}
-    do:
-      cmd: python stages/summary.py --params data/extra/params/${key}.yaml --config ${item.config} --runs-dir data/extra/${key}/runs --models-dir data/extra/${key}/models --out-dir data/extra/summary/${key}
-      deps:
-        - stages/summary.py
-        - src/maddpgx/__init__.py
-        - src/maddpgx/atomic.py
-        - src/maddpgx/cli.py
-        - src/maddpgx/config.py
-        - src/maddpgx/errors.py
-        - src/maddpgx/logs.py
-        - src/maddpgx/summary.py
-        - data/extra/${key}/runs/${item.config}.parquet
-        - data/extra/${key}/models/${item.config}.pt
-      outs:
         - data/extra/summary/${key}/episodes/${item.config}.parquet:
             cache: false
         - data/extra/summary/${key}/policies/${item.config}.pt:
+            cache: false
+        - data/extra/summary/${key}/machine.json:
             cache: false
 
   # The extra runs read by the plan fixed before they trained (issue #35; data/plan.md).
@@ -320,7 +265,7 @@ stages:
       - reports/outcomes.md:
           cache: false
     metrics:
-      - reports/metrics.json:
+      - reports/metrics:
           cache: false
 
   counts_maddpg:
@@ -345,7 +290,7 @@ stages:
       - reports/maddpg/outcomes.md:
           cache: false
     metrics:
-      - reports/maddpg/metrics.json:
+      - reports/maddpg/metrics:
           cache: false
 
   tables:

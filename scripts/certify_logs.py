@@ -6,11 +6,12 @@
 
 Each configuration of params.yaml (or ``--params``) trains ``--episodes`` episodes over ``--seeds``
 at its settings (long enough that update rounds run: params.yaml's warm-up is 1,024 transitions;
-``--warmup-steps`` shortens a longer one, as the maddpg grid's 25,600), and what the
-train@ and summary@ stages would write is hashed: the reward log's Parquet bytes, and the summary's
-episode table and policies (the models file itself is not byte-deterministic: torch.save names its
-zip folder after the file). Equal hashes for every configuration are the evidence that a committed
-grid's lock entries stay true after a change of their code dependencies.
+``--warmup-steps`` shortens a longer one, as the maddpg grid's 25,600), and what the train stage
+writes is hashed -- its episode table and policies -- with the trainer's full reward log (every
+agent's float64 reward) as Parquet bytes, a stricter check than the episodes alone. The functions
+used exist in every commit since the grids were trained, so one script hashes old and new trees.
+Equal hashes for every configuration are the evidence that a committed grid's lock entries stay
+true after a change of their code dependencies.
 """
 
 from __future__ import annotations

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Lay out a scratch copy of this repository that runs the pipeline with another params file:
 #   scripts/pipeline_copy.sh DIR PARAMS_FILE [EXTRA_FILE]
-# The copy holds the working tree's tracked and untracked-but-not-ignored files except the kept
-# results (data/store, data/summary, data/maddpg/summary, data/extra/summary: another params file's runs), PARAMS_FILE
+# The copy holds the working tree's tracked and untracked-but-not-ignored files except the trained
+# results (data/summary, data/maddpg/summary, data/extra/summary: another params file's runs), PARAMS_FILE
 # as its params.yaml and params.maddpg.yaml written from it, EXTRA_FILE as its params.extra.yaml (without
 # it, no extra blocks) and their params files, no dvc.lock, and a git repository of
 # its own (DVC needs one). Used by `make smoke` and by the end-to-end tests, so that both run
@@ -14,7 +14,7 @@ extra=${3:-}
 root=$(git rev-parse --show-toplevel)
 rm -rf "$dir"
 mkdir -p "$dir"
-(cd "$root" && git ls-files -co --exclude-standard -z -- . ':!data/store' ':!data/summary' ':!data/maddpg/summary' ':!data/extra/summary' | tar --null -T - -cf -) | tar -xf - -C "$dir"
+(cd "$root" && git ls-files -co --exclude-standard -z -- . ':!data/summary' ':!data/maddpg/summary' ':!data/extra/summary' | tar --null -T - -cf -) | tar -xf - -C "$dir"
 cp "$params" "$dir/params.yaml"
 if [ -n "$extra" ]; then
   cp "$extra" "$dir/params.extra.yaml"

@@ -1,22 +1,21 @@
-"""Re-certify the committed grids after a change to their train / summary stages' code dependencies.
+"""Re-certify the committed grids after a change to their train stages' code dependencies.
 
     python scripts/recertify.py --before 412d6da          # the last commit the lock was true for
 
-A committed grid's raw logs and models live only in the data/store of the machine that trained
-them, so on another machine `dvc commit` cannot re-hash them, and a dependency edit would make a
-fresh clone's `make repro` retrain the grids (hours). When the edit keeps the defaults'
-behaviour, the lock's outputs are still what the new code produces. This script shows that and
-only then records it, for every grid of src/maddpgx/grids.py (port: params.yaml, train@ and
-summary@; maddpg: params.maddpg.yaml, train_maddpg@ and summary_maddpg@):
+A train stage's outputs (its episodes and policies) are in git, but an edit to a module it imports
+makes its lock entry stale, and a fresh clone's `dvc repro` would retrain the grids (a day). A plain
+`dvc commit` would record the new code beside the old outputs without evidence that the code still
+produces them. When the edit keeps the defaults' behaviour, this script shows that and only then
+records it, for every grid of src/maddpgx/grids.py (port: params.yaml, train@; maddpg:
+params.maddpg.yaml, train_maddpg@) and the extra blocks (train_extra@):
 
 1. hashes short runs of every configuration of each grid (scripts/certify_logs.py: the reward log,
    the episode summary and the policies each stage would write) in a worktree of ``--before`` and
    in this tree, each at its own params file; the warm-up is at most one minibatch, so that the
    short runs update (the maddpg grid's own warm-up is 1,024 episodes);
 2. if any file differs, stops with exit status 1 and leaves dvc.lock alone;
-3. if all are byte-identical, records the new dependency and params hashes of every grid's train
-   and summary stages in dvc.lock, keeping their output hashes -- what `dvc commit` would write were
-   the outputs here (DVC's own save with allow_missing, without the run cache, which needs the files).
+3. if all are byte-identical, records the new dependency and params hashes of every train stage
+   that dvc.lock holds, with its committed outputs' hashes (DVC's own save: what `dvc commit` writes).
 """
 
 from __future__ import annotations
@@ -39,17 +38,15 @@ CERTIFY = ROOT / "scripts" / "certify_logs.py"
 
 
 def stage_prefixes() -> tuple[str, ...]:
-    """The addresses' prefixes of every grid's train and summary stages, and of the extra blocks' (their
-    lock entries are certified). A block runs the same scripts on its grid's params with other seeds
+    """The addresses' prefixes of every grid's train stages, and of the extra blocks' (their lock entries
+    are certified). A block runs the same script on its grid's params with other seeds
     (src/maddpgx/extra_runs.py), so the grid's short runs certify it too."""
-    grids = tuple(f"{kind}{g.stage_suffix}@" for g in GRIDS for kind in ("train", "summary"))
-    return (*grids, "train_extra@", "summary_extra@")
+    return (*(f"train{g.stage_suffix}@" for g in GRIDS), "train_extra@")
 
 
 def certified(addresses: Iterable[str], locked: Iterable[str]) -> list[str]:
-    """The stages whose lock entries a certification renews: every grid's train and summary stages that
-    dvc.lock already holds. A configuration not yet trained has no entry, and must not get one here:
-    with its outputs missing, a fresh clone's `make repro --allow-missing` would then never train it."""
+    """The stages whose lock entries a certification renews: every train stage that dvc.lock already
+    holds. A configuration not yet trained has no entry, and must not get one here."""
     locked = set(locked)
     return [a for a in addresses if a.startswith(stage_prefixes()) and a in locked]
 
@@ -96,7 +93,7 @@ def recertified_stages(before: str, episodes: int, seeds: list[str]) -> list[str
 
 
 def commit_lock_entries() -> list[str]:
-    """Record every grid's train and summary stages' current dependency and params hashes in dvc.lock."""
+    """Record every locked train stage's current dependency, params and output hashes in dvc.lock."""
     from dvc.repo import Repo
 
     repo = Repo(str(ROOT))

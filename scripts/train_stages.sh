@@ -1,4 +1,4 @@
-# Sourced by worker.sh and keep.sh with their CONFIG arguments: checks them and GRID (a usage line or
+# Sourced by worker.sh with its CONFIG arguments: checks them and GRID (a usage line or
 # one error line, exit 2) and sets `stages` to their train stages: train@<config> for the port grid,
 # train_maddpg@<config> for the maddpg grid, both unless GRID names one (src/maddpgx/grids.py).
 if [ $# -eq 0 ]; then

@@ -1,8 +1,9 @@
 """DVC stage counts: the paper's two counts per configuration and seed.
 
 Reads data/summary/episodes/<config>.parquet for every configuration in params.yaml; writes
-reports/metrics.json (for dvc metrics), reports/counts.csv (tidy) and reports/outcomes.md
-(the share of runs whose prey escaped, per configuration).
+reports/counts.csv (tidy: per seed), reports/metrics/<config>.json (the headline for dvc metrics:
+runs, each count's median and mean, the share of runs whose prey escaped) and reports/outcomes.md
+(that share per configuration, with its interval).
 """
 
 from __future__ import annotations
@@ -10,10 +11,10 @@ from __future__ import annotations
 import json
 import sys
 
-from maddpgx.atomic import write_text
+from maddpgx.atomic import write_folder, write_text
 from maddpgx.cli import guarded, stage_args
 from maddpgx.config import load_params
-from maddpgx.metrics import metrics_json, outcome_markdown, outcome_shares, tidy_counts
+from maddpgx.metrics import headline_metrics, outcome_markdown, outcome_shares, tidy_counts
 from maddpgx.summary import read_episodes
 
 
@@ -26,7 +27,8 @@ def main() -> None:
     episodes = {name: read_episodes(f"{args.episodes_dir}/{name}.parquet") for name in params.configs}
     tidy = tidy_counts(episodes)
     write_text(f"{args.out_dir}/counts.csv", tidy.to_csv(index=False))
-    write_text(f"{args.out_dir}/metrics.json", json.dumps(metrics_json(tidy), indent=2) + "\n")
+    metrics = {f"{config}.json": json.dumps(m, indent=2) + "\n" for config, m in headline_metrics(tidy).items()}
+    write_folder(f"{args.out_dir}/metrics", metrics)
     write_text(f"{args.out_dir}/outcomes.md", outcome_markdown(outcome_shares(tidy)))
 
 

@@ -264,7 +264,7 @@ def built_once(tmp_path_factory: pytest.TempPathFactory, name: str, build: Calla
 
 class Pipeline(NamedTuple):
     pristine: Path  # the repository right after `make repro`, shared: copy it before changing it
-    metrics: str  # its reports/metrics.json
+    metrics: dict[str, str]  # its metrics files (reports/metrics/, reports/maddpg/metrics/), by path
     repro_output: str  # what `make repro` printed
 
 
@@ -316,7 +316,12 @@ def mini_pipeline(_mini_pipeline_started, tmp_path_factory) -> Pipeline:
     rc = (folder / "rc").read_text().strip() if (folder / "rc").is_file() else "timed out"
     assert rc == "0", f"the mini pipeline's build failed ({rc}):\n{(folder / 'log').read_text()[-4000:]}"
     repo = folder / "repo"
-    return Pipeline(repo, (repo / "reports/metrics.json").read_text(), (folder / "log").read_text())
+    return Pipeline(repo, metrics_files(repo), (folder / "log").read_text())
+
+
+def metrics_files(repo: Path) -> dict[str, str]:
+    """The metrics files DVC tracks (one per configuration and grid), by path, with their text."""
+    return {p.relative_to(repo).as_posix(): p.read_text() for p in sorted((repo / "reports").rglob("metrics/*.json"))}
 
 
 def run_pipeline_in_process(repo: Path) -> list[str]:

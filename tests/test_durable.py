@@ -1,10 +1,11 @@
-"""Results that outlive a machine (docs/durable-results.md).
+"""Results that outlive a machine (docs/durable-results.md): git keeps every train stage's outputs.
 
-git keeps each configuration's summary (data/summary) and the reports; the logs and models live in
-the DVC cache and data/store, the repository's own DVC remote (git-ignored), which `make keep`
-fills. A clone with the store restores them and trains nothing; a clone without it trains nothing
-either and rebuilds the reports from git alone; editing one configuration retrains that one.
-On the mini profile (tests/conftest.py): two configurations show each of these as ten would.
+A train stage writes its configuration's per-episode reward log and final policies, committed to
+git (`cache: false`), so DVC itself sees a fresh clone's trained grids as up to date: `dvc status`
+names nothing, `dvc repro` trains nothing and rebuilds a missing report from git alone, and
+`dvc exp run -S` of one configuration's param retrains that configuration only, with `dvc metrics
+diff` / `dvc params diff` naming it alone. On the mini profile (tests/conftest.py): two
+configurations of both grids show each of these as ten would.
 """
 
 from __future__ import annotations
@@ -16,7 +17,9 @@ from pathlib import Path
 import pytest
 import yaml
 
-from .conftest import GIT, ROOT, built_once, copy_repo, edit_params, make, pipeline_copy, sh, stages_run
+from .conftest import GIT, ROOT, built_once, copy_repo, edit_params, make, sh, stages_run
+
+UP_TO_DATE = "Data and pipelines are up to date."
 
 
 def _trained(out: str) -> list[str]:
@@ -26,24 +29,23 @@ def _trained(out: str) -> list[str]:
 
 @pytest.fixture(scope="module")
 def origin(tmp_path_factory, mini_pipeline) -> tuple[Path, dict[Path, bytes]]:
-    """A repository whose whole grid was trained (`make repro`), kept in data/store and committed as
-    the project commits it: dvc.lock, data/summary and reports; with the committed reports' bytes.
-    Built once for the run (tests clone it)."""
+    """A repository whose whole grid was trained (`make repro`) and committed as the project commits it
+    (dvc.lock, every train stage's outputs, the reports); with the committed reports' bytes. Built once
+    for the run (tests clone it)."""
 
     def build(folder: Path) -> None:
         origin = copy_repo(mini_pipeline.pristine, folder / "origin")
         configs = list(yaml.safe_load((origin / "params.yaml").read_text())["configs"])
-        trained = _trained(mini_pipeline.repro_output)
-        assert trained == sorted(f"train{g}@{c}" for g in ("", "_maddpg") for c in configs)
-        out = make("keep", origin, f"CONFIGS={' '.join(configs)}")
-        assert "kept" in out and any((origin / "data/store/runs").rglob("*"))
-        sh(["git", "add", "data/summary", "data/maddpg/summary", "reports"], cwd=origin)
-        sh([*GIT, "commit", "-qm", "the grid, kept"], cwd=origin)
+        assert _trained(mini_pipeline.repro_output) == sorted(f"train{g}@{c}" for g in ("", "_maddpg") for c in configs)
+        sh(["git", "add", "-A"], cwd=origin)
+        sh([*GIT, "commit", "-qm", "the grid, trained"], cwd=origin)
         assert not sh(["git", "status", "--porcelain"], cwd=origin).stdout.strip()
+        tracked = sh(["git", "ls-files", "data"], cwd=origin).stdout.split()
+        assert "data/summary/episodes/pred.parquet" in tracked and "data/maddpg/summary/policies/normal.pt" in tracked
 
     origin = built_once(tmp_path_factory, "durable_origin", build) / "origin"
     reports = {p.relative_to(origin): p.read_bytes() for p in (origin / "reports").rglob("*") if p.is_file()}
-    assert Path("reports/metrics.json") in reports
+    assert Path("reports/metrics/pred.json") in reports and Path("reports/maddpg/metrics/normal.json") in reports
     return origin, reports
 
 
@@ -52,76 +54,67 @@ def _clone(origin: Path, dest: Path) -> Path:
     return dest
 
 
-def test_a_clone_with_the_store_restores_the_runs_and_trains_nothing(origin, tmp_path):
-    origin, reports = origin
+def test_a_fresh_clone_is_up_to_date_for_dvc_itself(origin, tmp_path):
+    """No cache, no remote, no wrapper: DVC's own commands see the committed grid as it is."""
+    origin, _ = origin
     clone = _clone(origin, tmp_path / "clone")
-    shutil.copytree(origin / "data/store", clone / "data/store")  # the store is this machine's, not git's
-    out = make("repro", clone)
-    assert _trained(out) == [] and not stages_run(out)  # restored: every stage after it is up to date too
-    assert {p: (clone / p).read_bytes() for p in reports} == reports
-    assert (clone / "data/runs/normal.parquet").is_file() and (clone / "data/maddpg/models/pred.pt").is_file()
-    assert "up to date" in sh(["dvc", "status"], cwd=clone).stdout
+    assert sh(["dvc", "status"], cwd=clone).stdout.strip() == UP_TO_DATE
+    assert stages_run(sh(["dvc", "repro", "--dry"], cwd=clone).stdout) == set()
+    out = sh(["dvc", "repro"], cwd=clone).stdout
+    assert not stages_run(out) and not sh(["git", "status", "--porcelain"], cwd=clone).stdout.strip()
 
 
-def test_a_clone_without_the_store_rebuilds_the_reports_from_git_alone(origin, tmp_path):
+def test_a_fresh_clone_rebuilds_missing_reports_from_git_alone(origin, tmp_path):
     origin, reports = origin
     clone = _clone(origin, tmp_path / "clone")
     shutil.rmtree(clone / "reports")  # rebuilt, not taken from git
-    assert _trained(make("repro", clone)) == []
+    out = make("repro", clone)
+    assert _trained(out) == [] and "counts" in stages_run(out)
     assert {p: (clone / p).read_bytes() for p in reports} == reports
-    assert not any((clone / "data/runs").glob("*.parquet"))
-    status = sh(["dvc", "status"], cwd=clone).stdout  # what docs/durable-results.md says to expect
-    assert "not in cache:       data/runs/normal.parquet" in status and "summary@normal" in status
+    assert not sh(["git", "status", "--porcelain"], cwd=clone).stdout.strip()
 
 
-def test_editing_one_configuration_in_a_clone_without_the_store_retrains_it_alone(origin, tmp_path):
-    """That configuration trains again (both grids), its summary and the reports follow, the others'
-    missing logs stay missing, and `dvc params diff` / `dvc metrics diff` (what CI writes into its
-    job summary) name that configuration only."""
+def test_exp_run_of_one_configurations_param_retrains_it_alone(origin, tmp_path, monkeypatch):
+    """`dvc exp run -S` of one configuration's param trains that configuration (of both grids: the maddpg
+    grid's params are written from params.yaml), its reports follow, and `dvc params diff` / `dvc metrics
+    diff` / `dvc exp show` against the committed grid name that configuration only."""
     origin, _ = origin
     clone = _clone(origin, tmp_path / "clone")
-    # An edit that changes the counts at the mini profile's 4 episodes (a smaller one may not; then
-    # tables and claims rightly would not rerun, and the diffs below would check nothing).
-    edit_params(clone / "params.yaml", lambda d: d["configs"]["pred"]["prey"].update(algo="random"))
-    downstream = {"summary@pred", "counts", "tables", "claims", "plots", "crossplay", "report", "reproduction",
-                  "crossplay_grids", "grid_params", "summary_maddpg@pred", "counts_maddpg", "grids", "approximator",
-                  "extra_params", "extra_runs"}  # fmt: skip
-    dry = stages_run(sh(["dvc", "repro", "--dry", "--allow-missing"], cwd=clone).stdout)
-    # --dry cannot know that counts.csv will change, so it may leave out tables and claims, nor see
-    # through grid_params to the maddpg grid's stage: that one shows in what ran.
-    assert {s for s in dry if s.startswith("train")} == {"train@pred"} and dry - {"train@pred"} <= downstream
-    assert {"counts", "grid_params"} <= dry
-    counts_before = (clone / "reports/counts.csv").read_bytes()
-    out = make("repro", clone)
+    for who in ("AUTHOR", "COMMITTER"):  # dvc exp run commits the experiment to a git ref
+        monkeypatch.setenv(f"GIT_{who}_NAME", "t")
+        monkeypatch.setenv(f"GIT_{who}_EMAIL", "t@localhost")
+    # An edit that changes the counts at the mini profile's 4 episodes (a smaller one may not; then the
+    # reports rightly would not change, and the diffs below would check nothing).
+    out = sh(["dvc", "exp", "run", "-n", "pred-random-prey", "-S", "configs.pred.prey.algo=random"], cwd=clone).stdout
     assert _trained(out) == ["train@pred", "train_maddpg@pred"]
-    assert not (clone / "data/runs/normal.parquet").exists()  # the others are not restored nor retrained
-    assert stages_run(out) == {"train@pred", "train_maddpg@pred"} | downstream
-    assert (clone / "reports/counts.csv").read_bytes() != counts_before, "the edit should change the counts"
-    changed = sh(["git", "status", "--porcelain"], cwd=clone).stdout
-    assert "data/summary/episodes/pred.parquet" in changed and "data/summary/episodes/normal" not in changed
-    assert "reports/counts.csv" in changed and "reports/tables/table1.csv" in changed
-    assert "reports/metrics.json" in changed
+    assert {"grid_params", "counts", "counts_maddpg", "tables", "report"} <= stages_run(out)
 
     params_diff = sh(["dvc", "params", "diff", "--md"], cwd=clone).stdout
-    assert "configs.pred.prey.algo" in params_diff
+    assert "configs.pred.prey.algo" in params_diff and "configs.normal" not in params_diff
     diff = sh(["dvc", "metrics", "diff", "--md"], cwd=clone).stdout
-    changed_metrics = [line for line in diff.splitlines() if line.startswith("| reports/")]
-    assert changed_metrics and all("| pred." in line for line in changed_metrics), diff
+    rows = [line for line in diff.splitlines() if line.startswith("| reports/")]
+    assert rows and all(line.startswith(("| reports/metrics/pred.json", "| reports/maddpg/metrics/pred.json"))
+                        for line in rows), diff  # fmt: skip
+    assert any("reports/maddpg/metrics/pred.json" in line for line in rows)
+    show = sh(["dvc", "exp", "show", "--md", "--only-changed"], cwd=clone).stdout
+    assert "pred-random-prey" in show and "configs.pred.prey.algo" in show
+    changed = sh(["git", "status", "--porcelain"], cwd=clone).stdout
+    assert "data/summary/episodes/pred.parquet" in changed and "data/summary/episodes/normal" not in changed
 
 
-def test_keep_refuses_a_stage_that_is_not_up_to_date(tmp_path, mini_params_file):
-    origin = pipeline_copy(tmp_path / "origin", mini_params_file)
-    proc = sh(["bash", "-c", "scripts/keep.sh normal; echo rc=$?"], cwd=origin)
-    assert "rc=2" in proc.stdout and proc.stderr.strip() == (
-        "error: train@normal, train_maddpg@normal are not up to date (train first: dvc repro -s train@normal); "
-        "nothing kept"
-    )
-    assert not (origin / "data/store").exists()
-    proc = sh(["bash", "-c", "scripts/keep.sh nope; echo rc=$?"], cwd=origin)
-    assert "rc=2" in proc.stdout and "'nope'" in proc.stderr and "Traceback" not in proc.stderr
+def test_a_param_every_configuration_reads_retrains_them_all(origin, tmp_path):
+    origin, _ = origin
+    clone = _clone(origin, tmp_path / "clone")
+    edit_params(clone / "params.yaml", lambda d: d["train"].update(lr=0.005))
+    sh(["dvc", "repro", "-s", "grid_params"], cwd=clone)  # so that the dry run sees the maddpg grid's params
+    configs = yaml.safe_load((clone / "params.yaml").read_text())["configs"]
+    planned = {s for s in stages_run(sh(["dvc", "repro", "--dry"], cwd=clone).stdout) if s.startswith("train")}
+    assert planned == {f"train{g}@{c}" for g in ("", "_maddpg") for c in configs}
 
 
-def test_the_store_is_the_default_remote_and_stays_out_of_git():
-    config = (ROOT / ".dvc/config").read_text()
-    assert "remote = results" in config and "url = ../data/store" in config
-    assert "/data/store/" in (ROOT / ".gitignore").read_text().splitlines()
+def test_no_train_stage_output_is_left_to_a_cache():
+    """Every output of a train stage is one git keeps: a fresh clone has them all."""
+    stages = yaml.safe_load((ROOT / "dvc.yaml").read_text())["stages"]
+    for name in ("train", "train_maddpg", "train_extra"):
+        outs = stages[name]["do"]["outs"]
+        assert all(isinstance(o, dict) and next(iter(o.values())) == {"cache": False} for o in outs), name

@@ -40,8 +40,8 @@ def test_params_maddpg_yaml_is_up_to_date():
 
 
 def test_the_maddpg_stages_are_the_port_stages_on_other_paths():
-    """Same scripts, modules and tracked keys: no train@ or summary@ dependency is the grid's own."""
-    for group in ("train", "summary"):
+    """Same script, modules and tracked keys: no train@ dependency is the grid's own."""
+    for group in ("train",):
         port, maddpg = STAGES[group]["do"], STAGES[f"{group}_maddpg"]["do"]
         assert port["cmd"].split()[:2] == maddpg["cmd"].split()[:2]
         assert "--params params.maddpg.yaml" in maddpg["cmd"]

@@ -14,7 +14,7 @@ from maddpgx.config import load_params
 from maddpgx.metrics import (
     counts_per_seed,
     escaped_per_seed,
-    metrics_json,
+    headline_metrics,
     mode_counts,
     outcome_markdown,
     outcome_shares,
@@ -49,17 +49,29 @@ def test_counts():
     assert c.loc[0].dtype.kind == "i"
 
 
-def test_metrics_json_layout():
-    logs = {"a": pd.concat([_log([(1.0, -1.0)] * 3, seed=0), _log([(-1.0, 1.0)] * 3, seed=4)])}
-    m = metrics_json(tidy_counts(logs))
+def test_headline_metrics_layout():
+    """What `dvc metrics show` lists per configuration: a few numbers, not one per seed (counts.csv has those)."""
+    logs = {
+        "a": pd.concat([_log([(1.0, -1.0)] * 3, seed=0), _log([(-1.0, 1.0)] * 3, seed=4),
+                        _log([(1.0, 2.0)] * 3, seed=5)]),
+        "b": _log([(-1.0, 1.0)] * 3, seed=0),
+    }  # fmt: skip
+    m = headline_metrics(tidy_counts(logs))
     assert m == {
         "a": {
-            "seed_0": {"prey_above_zero": 3, "prey_above_predator_sum": 3, "prey_escaped": 1},
-            "seed_4": {"prey_above_zero": 0, "prey_above_predator_sum": 0, "prey_escaped": 0},
-            "mean": {"prey_above_zero": 1.5, "prey_above_predator_sum": 1.5, "prey_escaped": 0.5},
-            "median": {"prey_above_zero": 1.5, "prey_above_predator_sum": 1.5, "prey_escaped": 0.5},
-        }
+            "runs": 3,
+            "prey_above_zero": {"median": 3.0, "mean": 2.0},
+            "prey_above_predator_sum": {"median": 0.0, "mean": 1.0},
+            "prey_escaped_share": 0.667,
+        },
+        "b": {
+            "runs": 1,
+            "prey_above_zero": {"median": 0.0, "mean": 0.0},
+            "prey_above_predator_sum": {"median": 0.0, "mean": 0.0},
+            "prey_escaped_share": 0.0,
+        },
     }
+    assert list(m) == ["a", "b"]  # params.yaml's order
 
 
 def test_modes_are_the_papers_count_cuts_at_any_run_length():

@@ -11,9 +11,8 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
-from maddpgx.logs import read_log
 from maddpgx.metrics import counts_per_seed, escaped_per_seed, read_counts
-from maddpgx.summary import episode_table
+from maddpgx.summary import read_episodes
 
 from .conftest import copy_repo, edit_params, sh, stages_run
 
@@ -36,11 +35,11 @@ def test_every_output_exists_and_is_well_formed(pipeline):
         assert md.startswith(f"### Table {n}") and "| No. |" in md
         assert (reports / "tables" / f"table{n}.csv").read_text().startswith("No.,config,ours,paper")
         assert (reports / "figures" / f"table{n}.png").read_bytes()[:4] == b"\x89PNG"
-    configs = json.loads((reports / "metrics.json").read_text())
+    configs = _metrics(reports / "metrics")
     assert len(configs) == 10
     # The maddpg grid's counts, from its own runs (other numbers than the port grid's).
-    maddpg = json.loads((reports / "maddpg/metrics.json").read_text())
-    assert list(maddpg) == list(configs) and maddpg != configs
+    maddpg = _metrics(reports / "maddpg/metrics")
+    assert sorted(maddpg) == sorted(configs) and maddpg != configs
     read_counts(reports / "maddpg/counts.csv")
     # Both grids beside the paper, one page (the grids stage).
     grids = (reports / "GRIDS.md").read_text()
@@ -75,14 +74,24 @@ def test_every_output_exists_and_is_well_formed(pipeline):
     assert "## Cross-play across the grids" in grids and "| `maddpg` | `port` | 20 | " in grids
 
 
-def test_metrics_equal_counts_recomputed_from_logs(pipeline):
-    metrics = json.loads((pipeline / "reports/metrics.json").read_text())
+def _metrics(folder: Path) -> dict[str, dict]:
+    return {p.stem: json.loads(p.read_text()) for p in sorted(folder.glob("*.json"))}
+
+
+def test_metrics_equal_counts_recomputed_from_the_episodes(pipeline):
+    """The headline metrics and counts.csv say what the committed episodes files say, per configuration."""
+    metrics, counts = _metrics(pipeline / "reports/metrics"), read_counts(pipeline / "reports/counts.csv")
     for name, entry in metrics.items():
-        episodes = episode_table(read_log(pipeline / "data/runs" / f"{name}.parquet"))  # from the raw log
+        episodes = read_episodes(pipeline / "data/summary/episodes" / f"{name}.parquet")
         recomputed = counts_per_seed(episodes).join(escaped_per_seed(episodes))
-        for seed, row in recomputed.iterrows():
-            assert entry[f"seed_{seed}"] == {k: int(v) for k, v in row.items()}
-        assert entry["mean"]["prey_above_zero"] == pytest.approx(recomputed["prey_above_zero"].mean(), abs=1e-3)
+        assert entry["runs"] == len(recomputed) == 2
+        for metric in ("prey_above_zero", "prey_above_predator_sum"):
+            assert entry[metric] == {"median": float(recomputed[metric].median()),
+                                     "mean": pytest.approx(recomputed[metric].mean(), abs=0.05)}  # fmt: skip
+        assert entry["prey_escaped_share"] == pytest.approx(recomputed["prey_escaped"].mean(), abs=1e-3)
+        ours = counts[counts.config == name].pivot(index="seed", columns="metric", values="value")
+        pd.testing.assert_frame_equal(ours[list(recomputed.columns)], recomputed, check_names=False,
+                                      check_dtype=False)  # fmt: skip
 
 
 def test_second_repro_runs_nothing(mini):
@@ -121,8 +130,8 @@ def test_extra_blocks_train_beside_the_grid_and_are_read_by_the_plan(pipeline):
         params = yaml.safe_load((pipeline / f"data/extra/params/{block}.yaml").read_text())
         grid = yaml.safe_load((pipeline / "params.maddpg.yaml").read_text())
         assert params["train"].pop("seeds") == [2] and grid["train"].pop("seeds") == [0, 1] and params == grid
-        log = read_log(pipeline / f"data/extra/{block}/runs/{config}.parquet")
-        assert set(log.seed) == {2}
+        episodes = read_episodes(pipeline / f"data/extra/summary/{block}/episodes/{config}.parquet")
+        assert set(episodes.seed) == {2}
         machine = json.loads((pipeline / f"data/extra/summary/{block}/machine.json").read_text())
         assert set(machine) >= {"cpu", "vector_capability"}
         assert (pipeline / f"data/extra/summary/{block}/policies/{config}.pt").is_file()

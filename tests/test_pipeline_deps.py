@@ -57,7 +57,8 @@ def test_make_repro_uses_the_cores_memory_allows():
     dry = subprocess.run(["make", "-n", "repro", f"VENV={venv}"], cwd=ROOT, capture_output=True, text=True, check=True)
     memory_jobs = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES") // (4 * 2**30)
     jobs = max(1, min(os.cpu_count() or 1, memory_jobs))
-    assert f"scripts/repro_train.sh {jobs}\n" in dry.stdout
+    assert f"scripts/train_jobs.sh {jobs}\n" in dry.stdout
+    assert dry.stdout.rstrip().endswith("/bin/dvc repro")  # then DVC itself runs the rest
     one = subprocess.run(["make", "-n", "repro", f"VENV={venv}", "JOBS=1"], cwd=ROOT, capture_output=True, text=True)
-    assert "scripts/repro_train.sh 1\n" in one.stdout
-    assert 'xargs -P "$jobs"' in (ROOT / "scripts/repro_train.sh").read_text()
+    assert "scripts/train_jobs.sh 1\n" in one.stdout
+    assert 'xargs -P "$jobs"' in (ROOT / "scripts/train_jobs.sh").read_text()

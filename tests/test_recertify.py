@@ -1,5 +1,5 @@
-"""scripts/recertify.py and certify_logs.py: every grid's train and summary stages are certified, on
-short runs that update."""
+"""scripts/recertify.py and certify_logs.py: every grid's train stages are certified, on short runs
+that update."""
 
 from __future__ import annotations
 
@@ -17,20 +17,20 @@ from recertify import certified, certify_warmup, stage_prefixes  # noqa: E402
 from sync_stage_deps import stage_scripts  # noqa: E402
 
 
-def test_every_grids_train_and_summary_stages_are_certified():
+def test_every_grids_train_stages_are_certified():
     stages = yaml.safe_load((ROOT / "dvc.yaml").read_text())["stages"]
     scripts = {name: stage_scripts(s.get("do", s)) for name, s in stages.items()}
-    trained = {name for name, used in scripts.items() if {"stages/train.py", "stages/summary.py"} & set(used)}
-    assert trained == {"train", "summary", "train_maddpg", "summary_maddpg", "train_extra", "summary_extra"}
+    trained = {name for name, used in scripts.items() if "stages/train.py" in used}
+    assert trained == {"train", "train_maddpg", "train_extra"}
     assert set(stage_prefixes()) == {f"{name}@" for name in trained}
 
 
 def test_only_stages_the_lock_holds_are_renewed():
-    addresses = ["grid_params", "train@normal", "summary@normal", "train_maddpg@normal", "train_maddpg@pred",
-                 "summary_maddpg@pred", "counts"]  # fmt: skip
-    locked = ["grid_params", "train@normal", "summary@normal", "train_maddpg@normal", "counts"]
-    # train_maddpg@pred is not trained yet: it gets no entry (a clone would otherwise skip training it).
-    assert certified(addresses, locked) == ["train@normal", "summary@normal", "train_maddpg@normal"]
+    addresses = ["grid_params", "train@normal", "train_maddpg@normal", "train_maddpg@pred", "train_extra@prey_08_11",
+                 "counts"]  # fmt: skip
+    locked = ["grid_params", "train@normal", "train_maddpg@normal", "train_extra@prey_08_11", "counts"]
+    # train_maddpg@pred is not trained yet: it gets no entry (its outputs would be recorded unproven).
+    assert certified(addresses, locked) == ["train@normal", "train_maddpg@normal", "train_extra@prey_08_11"]
 
 
 def test_the_certifying_warmup_is_one_minibatch_at_most():

@@ -58,13 +58,14 @@ def test_kill_and_resume_gives_the_uninterrupted_log(tmp_path):
     assert proc.poll() is None, "the run finished before it could be killed"
     os.kill(proc.pid, signal.SIGKILL)
     proc.wait()
-    assert not (crashed / "data/runs/pred.parquet").exists()
+    assert not (crashed / "data/summary").exists()
 
     proc = _train_stage(crashed)
     _, err = proc.communicate(timeout=300)
     assert proc.returncode == 0, err
     assert "resuming from" in err and "at episode 0" not in err
-    assert (crashed / "data/runs/pred.parquet").read_bytes() == (clean / "data/runs/pred.parquet").read_bytes()
+    for out in ("episodes/pred.parquet", "policies/pred.pt"):  # the log, and every actor's final weights
+        assert (crashed / "data/summary" / out).read_bytes() == (clean / "data/summary" / out).read_bytes()
     assert not ckpt.parent.exists()  # removed once the outputs are written
 
 

@@ -1,32 +1,21 @@
-"""Training the grid on several machines through a DVC remote and the run cache.
+"""Training the grid on several machines: workers bundle their stages, an assembler takes the bundles.
 
-Three clones of one repository stand in for machines, a local folder for the remote: clone A
-trains half the configurations, clone B the other half, at the same time; clone C assembles the
-report with `dvc repro --pull` and trains nothing, and its metrics equal one machine's. On the mini
-profile (tests/conftest.py): one configuration a worker, of both grids.
+Three clones of one repository stand in for machines, a shared folder for whatever carries the
+bundles: clone A trains half the configurations, clone B the other half, at the same time; clone C
+assembles (scripts/bundles.py), trains nothing, and its metrics equal one machine's. A bundle of
+other code or params, or with a damaged file, is refused in one line and leaves the checkout as it
+was. On the mini profile (tests/conftest.py): one configuration a worker, of both grids.
 """
 
 from __future__ import annotations
 
-import hashlib
 import os
-import shutil
-import signal
 import subprocess
-import time
 from pathlib import Path
 
 import yaml
 
-from .conftest import BIN, GIT, pipeline_copy, sh
-
-
-def _origin(tmp_path: Path, params_file: Path) -> tuple[Path, Path]:
-    origin = pipeline_copy(tmp_path / "origin", params_file)
-    remote = tmp_path / "remote"
-    sh(["dvc", "remote", "add", "-d", "shared", str(remote)], cwd=origin)
-    sh([*GIT, "commit", "-qam", "a shared remote"], cwd=origin)
-    return origin, remote
+from .conftest import BIN, GIT, edit_params, metrics_files, pipeline_copy, sh, stages_run
 
 
 def _clone(origin: Path, dest: Path) -> Path:
@@ -34,78 +23,76 @@ def _clone(origin: Path, dest: Path) -> Path:
     return dest
 
 
-def _worker(clone: Path, configs: list[str]) -> subprocess.Popen[str]:
-    env = {**os.environ, "PATH": f"{BIN}{os.pathsep}{os.environ['PATH']}", "DVC_NO_ANALYTICS": "1"}
+def _env(bundles: Path) -> dict[str, str]:
+    return {**os.environ, "PATH": f"{BIN}{os.pathsep}{os.environ['PATH']}", "DVC_NO_ANALYTICS": "1",
+            "BUNDLES": str(bundles)}  # fmt: skip
+
+
+def _worker(clone: Path, configs: list[str], bundles: Path) -> subprocess.Popen[str]:
     return subprocess.Popen(
-        ["bash", "scripts/worker.sh", *configs], cwd=clone, env=env,
+        ["bash", "scripts/worker.sh", *configs], cwd=clone, env=_env(bundles),
         stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
     )  # fmt: skip
 
 
-def _assert_remote_consistent(remote: Path) -> None:
-    """Every object's bytes hash to its name, no temporary files, no run entry without its outputs."""
-    objects = remote / "files" / "md5"
-    for path in objects.rglob("*"):
-        if path.is_file():
-            name = path.parent.name + path.name
-            assert len(name) == 32, f"stray file in the remote: {path}"
-            assert hashlib.md5(path.read_bytes()).hexdigest() == name, f"corrupt object {path}"
-    for entry in (remote / "runs").rglob("*") if (remote / "runs").exists() else []:
-        if entry.is_file():
-            for out in yaml.safe_load(entry.read_text()).get("outs", []):
-                md5 = out["md5"]
-                assert (objects / md5[:2] / md5[2:]).is_file(), f"run entry {entry} points at missing {out['path']}"
+def _assemble(clone: Path, *bundles: Path) -> subprocess.CompletedProcess[str]:
+    cmd = [str(BIN / "python"), "scripts/bundles.py", "assemble", *map(str, bundles)]
+    return subprocess.run(cmd, cwd=clone, env=_env(Path("unused")), capture_output=True, text=True, timeout=300)
 
 
 def test_two_workers_and_an_assembler(tmp_path, mini_params_file, mini_pipeline):
-    origin, remote = _origin(tmp_path, mini_params_file)
+    origin = pipeline_copy(tmp_path / "origin", mini_params_file)
     configs = list(yaml.safe_load((origin / "params.yaml").read_text())["configs"])
-    half = len(configs) // 2
+    half, shared = len(configs) // 2, tmp_path / "shared"
     a, b = (
-        _worker(_clone(origin, tmp_path / "A"), configs[:half]),
-        _worker(_clone(origin, tmp_path / "B"), configs[half:]),
+        _worker(_clone(origin, tmp_path / "A"), configs[:half], shared),
+        _worker(_clone(origin, tmp_path / "B"), configs[half:], shared),
     )
-    for proc in (a, b):  # both push into the same remote at once
+    for proc in (a, b):  # both write into the same folder at once
         out, _ = proc.communicate(timeout=900)
         assert proc.returncode == 0, out
-    _assert_remote_consistent(remote)
+    bundles = sorted(shared.iterdir())
+    assert [p.name for p in bundles] == sorted(f"train{g}+{c}" for g in ("", "_maddpg") for c in configs)
 
     c = _clone(origin, tmp_path / "C")
-    out = sh(["dvc", "repro", "--pull"], cwd=c, timeout=900).stdout
-    assert "Running stage 'train" not in out  # of neither grid
-    assert out.count("is cached - skipping run") == 2 * len(configs)  # train@ and train_maddpg@ of each
-    assert (c / "reports/metrics.json").read_text() == mini_pipeline.metrics
-    assert (c / "reports/README.md").is_file()
+    proc = _assemble(c, *bundles)
+    assert proc.returncode == 0, proc.stderr
+    out = sh(["dvc", "repro"], cwd=c, timeout=900).stdout
+    assert not any(s.startswith("train") for s in stages_run(out))  # of neither grid
+    assert metrics_files(c) == mini_pipeline.metrics and mini_pipeline.metrics
+    assert sh(["dvc", "status"], cwd=c).stdout.strip() == "Data and pipelines are up to date."
 
 
-def test_worker_killed_mid_push_leaves_the_remote_consistent(tmp_path, mini_params_file):
-    """Kill the worker's push (outputs, then run-cache entries) at spread-out moments, each time
-    into an empty remote: whatever it left must be whole objects and entries with their outputs."""
-    origin, remote = _origin(tmp_path, mini_params_file)
-    clone = _clone(origin, tmp_path / "A")
-    stages = ["train@normal", "train@pred"]
-    sh(["dvc", "repro", "-s", *stages], cwd=clone)  # as a worker's: a run cache of these stages only
-    env = {**os.environ, "PATH": f"{BIN}{os.pathsep}{os.environ['PATH']}", "DVC_NO_ANALYTICS": "1"}
-    push = f"dvc push {' '.join(stages)} && dvc push --run-cache {' '.join(stages)}"  # as scripts/worker.sh
-    left_something = False
-    for delay in (0.8, 1.2, 1.6, 2.0, 2.4, 2.8, 3.2):
-        shutil.rmtree(remote, ignore_errors=True)
-        proc = subprocess.Popen(["bash", "-c", push], cwd=clone, env=env, start_new_session=True,
-                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)  # fmt: skip
-        time.sleep(delay)
-        if proc.poll() is None:
-            os.killpg(proc.pid, signal.SIGKILL)
-        proc.wait()
-        left_something |= remote.exists() and any(remote.rglob("*"))
-        _assert_remote_consistent(remote)
-    assert left_something
-    sh(["bash", "-c", push], cwd=clone)  # pushed again, it completes
-    _assert_remote_consistent(remote)
-    assert any((remote / "runs").rglob("*"))
+def test_a_bundle_of_other_params_or_a_damaged_one_is_refused(tmp_path, mini_params_file):
+    origin = pipeline_copy(tmp_path / "origin", mini_params_file)
+    worker, shared = _clone(origin, tmp_path / "A"), tmp_path / "shared"
+    edit_params(worker / "params.yaml", lambda d: d["configs"]["normal"]["prey"].update(algo="random"))
+    sh(["dvc", "repro", "-s", "train@normal"], cwd=worker)
+    sh([str(BIN / "python"), "scripts/bundles.py", "make", "--out", str(shared), "train@normal"], cwd=worker)
+
+    c = _clone(origin, tmp_path / "C")
+    before = sh(["git", "status", "--porcelain", "--untracked-files=all"], cwd=c).stdout
+    proc = _assemble(c, shared / "train+normal")
+    assert proc.returncode == 2 and "Traceback" not in proc.stderr
+    assert proc.stderr.startswith("error: ") and len(proc.stderr.strip().splitlines()) == 1
+    assert "other code or params" in proc.stderr and "train@normal" in proc.stderr
+    assert sh(["git", "status", "--porcelain", "--untracked-files=all"], cwd=c).stdout == before  # as it was
+
+    (shared / "train+normal/files/data/summary/episodes/normal.parquet").write_bytes(b"PAR1 damaged")
+    proc = _assemble(c, shared / "train+normal")
+    assert proc.returncode == 2 and "normal.parquet is missing or not the file its lock entry names" in proc.stderr
+
+
+def test_a_worker_bundles_only_stages_that_are_up_to_date(tmp_path, mini_params_file):
+    origin = pipeline_copy(tmp_path / "origin", mini_params_file)
+    proc = sh(["bash", "-c", f"{BIN}/python scripts/bundles.py make --out b train@normal; echo rc=$?"], cwd=origin)
+    assert "rc=2" in proc.stdout and "train@normal: not trained or not up to date here" in proc.stderr
+    assert not (origin / "b").exists()
 
 
 def test_worker_rejects_unknown_configs(tmp_path, mini_params_file):
-    origin, _ = _origin(tmp_path, mini_params_file)
-    proc = _worker(origin, ["normal", "nope"])
+    origin = pipeline_copy(tmp_path / "origin", mini_params_file)
+    proc = _worker(origin, ["normal", "nope"], tmp_path / "shared")
     out, _ = proc.communicate(timeout=120)
     assert proc.returncode == 2 and "'nope'" in out and "Traceback" not in out
+    sh([*GIT, "status"], cwd=origin)

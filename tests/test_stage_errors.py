@@ -6,8 +6,6 @@ import subprocess
 from pathlib import Path
 
 import pandas as pd
-import pyarrow as pa
-import pyarrow.parquet as pq
 import pytest
 import torch
 import yaml
@@ -16,7 +14,7 @@ from maddpgx.logs import SCHEMA, write_log
 from maddpgx.metrics import tidy_counts
 from maddpgx.summary import episode_table, write_episodes
 
-from .conftest import run_stage, tiny_raw
+from .conftest import edit_params, run_stage, tiny_raw
 
 ROOT = Path(__file__).resolve().parents[1]
 AGENTS = [("adversary_0", "predator"), ("adversary_1", "predator"), ("adversary_2", "predator"), ("agent_0", "prey")]
@@ -40,7 +38,6 @@ def workdir(tmp_path) -> Path:
     raw["configs"] = yaml.safe_load((ROOT / "params.yaml").read_text())["configs"]
     (tmp_path / "params.yaml").write_text(yaml.safe_dump(raw))
     for name in raw["configs"]:
-        write_log(_fake_log(), tmp_path / "data/runs" / f"{name}.parquet")
         write_episodes(episode_table(_fake_log()), tmp_path / "data/summary/episodes" / f"{name}.parquet")
     return tmp_path
 
@@ -61,39 +58,21 @@ def _assert_user_error(proc: subprocess.CompletedProcess[str], *needles: str) ->
 def test_counts_succeeds_on_good_summaries(workdir):
     proc = _stage("counts", workdir)
     assert proc.returncode == 0, proc.stderr
-    assert (workdir / "reports/metrics.json").is_file()
+    assert sorted(p.name for p in (workdir / "reports/metrics").iterdir()) == sorted(
+        f"{name}.json" for name in yaml.safe_load((workdir / "params.yaml").read_text())["configs"]
+    )
 
 
-def _summary(config: str, cwd: Path) -> subprocess.CompletedProcess[str]:
-    return run_stage("summary", cwd, "--config", config)
-
-
-def test_summary_of_a_missing_log_or_models_file(workdir):
-    _assert_user_error(_summary("normal", workdir), "data/models/normal.pt", "not found")
-    (workdir / "data/runs/prey_online.parquet").unlink()
-    _assert_user_error(_summary("prey_online", workdir), "data/runs/prey_online.parquet", "not found")
-    _assert_user_error(_summary("nromal", workdir), "'nromal'")
-    assert not (workdir / "data/summary/policies").exists()
-
-
-def test_summary_of_a_foreign_models_file(workdir):
-    (workdir / "data/models").mkdir(parents=True)
-    torch.save({"actor": {}}, workdir / "data/models/pred.pt")
-    _assert_user_error(_summary("pred", workdir), "data/models/pred.pt", "not a train@ models file")
-    assert not (workdir / "data/summary/policies").exists()
-
-
-@pytest.mark.parametrize(
-    ("damage", "words"),
-    [
-        (lambda p: pq.write_table(pa.Table.from_pandas(_fake_log().drop(columns=["touches"])), p), "wrong schema"),
-        (lambda p: write_log(_fake_log().iloc[:0], p), "empty"),
-        (lambda p: p.write_text("hello"), "Parquet"),
-    ],
-)
-def test_summary_of_a_bad_log(workdir, damage, words):
-    damage(workdir / "data/runs/pred.parquet")
-    _assert_user_error(_summary("pred", workdir), "data/runs/pred.parquet", words)
+def test_a_downstream_stage_with_a_foreign_policies_file(workdir):
+    """Policies are read as data only (torch.load weights_only): a file of another shape is one line."""
+    edit_params(workdir / "params.yaml", lambda d: d.update(crossplay={"episodes": 2, "seed": 1000}))
+    (workdir / "data/summary/policies").mkdir(parents=True)
+    torch.save({"actor": {}}, workdir / "data/summary/policies/pred.pt")
+    for name in yaml.safe_load((workdir / "params.yaml").read_text())["configs"]:
+        if name != "pred":
+            torch.save({"seeds": [0, 1], "agents": {}}, workdir / f"data/summary/policies/{name}.pt")
+    _assert_user_error(_stage("crossplay", workdir), "data/summary/policies/pred.pt", "not a models file")
+    assert not (workdir / "reports").exists()
 
 
 def test_counts_with_a_missing_or_foreign_summary(workdir):
@@ -106,10 +85,10 @@ def test_counts_with_a_missing_or_foreign_summary(workdir):
 
 def test_failed_counts_keeps_previous_outputs(workdir):
     assert _stage("counts", workdir).returncode == 0
-    before = (workdir / "reports/metrics.json").read_bytes()
+    before = (workdir / "reports/metrics/pred.json").read_bytes()
     (workdir / "data/summary/episodes/pred.parquet").write_bytes(b"PAR1 truncated")
     _assert_user_error(_stage("counts", workdir), "data/summary/episodes/pred.parquet", "Parquet")
-    assert (workdir / "reports/metrics.json").read_bytes() == before
+    assert (workdir / "reports/metrics/pred.json").read_bytes() == before
 
 
 def test_tables_and_claims_without_counts(workdir):

@@ -1,4 +1,4 @@
-"""The summary@ stage's outputs: small enough for git, and exactly what the later stages need."""
+"""What the train stage keeps of a configuration (git): small enough for git, and exactly what the later stages need."""
 
 from __future__ import annotations
 
@@ -63,7 +63,7 @@ def test_policies_play_exactly_as_the_full_models(tmp_path):
 
 
 def test_policies_only_refuses_a_foreign_file():
-    with pytest.raises(LogError, match=r"m\.pt: not a train@ models file"):
+    with pytest.raises(LogError, match=r"m\.pt: not a models file"):
         policies_only({"actor": {}}, "m.pt")
 
 

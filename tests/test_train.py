@@ -10,6 +10,7 @@ import torch
 import yaml
 
 from maddpgx.logs import read_log, write_log
+from maddpgx.summary import read_episodes
 from maddpgx.train import run
 
 from .conftest import run_stage, tiny_params, tiny_raw
@@ -59,34 +60,60 @@ def test_continuous_actions_write_their_log(tmp_path):
     (tmp_path / "params.yaml").write_text(yaml.safe_dump(raw))
     proc = run_stage("train", tmp_path, "--config", "pred_online_all")
     assert proc.returncode == 0, proc.stderr
-    log = read_log(tmp_path / "data/runs/pred_online_all.parquet")
-    assert len(log) == 2 * 4 * 4 and log.reward.notna().all()
-    assert log[log.team == "predator"].policy_entropy.isna().all()
+    episodes = read_episodes(tmp_path / "data/summary/episodes/pred_online_all.parquet")
+    assert len(episodes) == 2 * 4 and episodes.prey.notna().all()
+    assert episodes.predator_entropy.isna().all()
 
 
 def test_unwritable_output_fails_before_training(tmp_path):
     (tmp_path / "params.yaml").write_text(yaml.safe_dump(tiny_raw(episodes=400)))  # minutes, were it to train
     (tmp_path / "data").mkdir()
-    (tmp_path / "data/models").write_text("a file where the models folder should be")
+    (tmp_path / "data/summary").mkdir(parents=True)
+    (tmp_path / "data/summary/policies").write_text("a file where the policies folder should be")
     proc = run_stage("train", tmp_path, "--config", "normal")
     assert proc.returncode == 2 and "Traceback" not in proc.stderr
     assert proc.stderr.strip().splitlines() == [proc.stderr.strip()]
-    assert "data/models" in proc.stderr and "cannot be written" in proc.stderr
-    assert not (tmp_path / "data/runs/normal.parquet").exists()
+    assert "data/summary/policies" in proc.stderr and "cannot be written" in proc.stderr
+    assert not (tmp_path / "data/summary/episodes/normal.parquet").exists()
 
 
-def test_stage_script_writes_log_and_models(tmp_path):
+def test_stage_script_writes_episodes_and_policies(tmp_path):
     (tmp_path / "params.yaml").write_text(yaml.safe_dump(tiny_raw(episodes=4)))
     proc = run_stage("train", tmp_path, "--config", "pred")
     assert proc.returncode == 0, proc.stderr
-    log = read_log(tmp_path / "data/runs/pred.parquet")
-    assert len(log) == 2 * 4 * 4
-    models = torch.load(tmp_path / "data/models/pred.pt", weights_only=True)
-    assert models["seeds"] == [0, 1]
-    actor = models["agents"]["adversary_0"]["actor"]
+    written = sorted(p.relative_to(tmp_path).as_posix() for p in (tmp_path / "data").rglob("*") if p.is_file())
+    # The two outputs, and no checkpoint left behind: the run finished.
+    assert written == ["data/summary/episodes/pred.parquet", "data/summary/policies/pred.pt"]
+    episodes = read_episodes(tmp_path / "data/summary/episodes/pred.parquet")
+    assert len(episodes) == 2 * 4 and list(episodes.seed.unique()) == [0, 1]
+    policies = torch.load(tmp_path / "data/summary/policies/pred.pt", weights_only=True)
+    assert policies["seeds"] == [0, 1]
+    actor = policies["agents"]["adversary_0"]["actor"]
     assert actor["weights.0"].shape == (2, 16 + 5, 16)  # own obs + the prey's approximated action
-    assert "approximator" in models["agents"]["adversary_0"]
-    assert models["agents"]["agent_0"]["actor"]["weights.0"].shape == (2, 14, 16)
+    assert set(policies["agents"]["adversary_0"]) == {"actor", "approximator"}  # no critics, no targets
+    assert policies["agents"]["agent_0"]["actor"]["weights.0"].shape == (2, 14, 16)
+
+
+def test_stage_writes_what_the_two_step_path_wrote(tmp_path):
+    """The committed grids were written by train@ (reward log, models) and then summary@ (episodes,
+    policies from those files); the train stage now writes the last two itself, from memory. Both
+    paths give the same bytes, on a configuration with every kind of network (dropout, online
+    approximators of all agents): what let the grids' lock entries be re-recorded without retraining."""
+    from maddpgx.summary import episode_table, load_models, policies_only, write_episodes, write_policies
+    from maddpgx.train import train_config
+
+    for name in ("pred_online_all", "prey_dropout_critic"):
+        params = tiny_params(episodes=6)
+        (tmp_path / "params.yaml").write_text(yaml.safe_dump(tiny_raw(episodes=6)))
+        assert run_stage("train", tmp_path, "--config", name).returncode == 0
+        result = train_config(params, name, progress=False)  # as the old train@ did, through its files
+        write_log(result.log, tmp_path / "log.parquet")
+        torch.save({"seeds": params.train.seeds, "agents": result.models}, tmp_path / "models.pt")
+        write_episodes(episode_table(read_log(tmp_path / "log.parquet")), tmp_path / "episodes.parquet")
+        write_policies(policies_only(load_models(tmp_path / "models.pt"), name), tmp_path / "policies.pt")
+        out = tmp_path / "data/summary"
+        assert (out / f"episodes/{name}.parquet").read_bytes() == (tmp_path / "episodes.parquet").read_bytes()
+        assert (out / f"policies/{name}.pt").read_bytes() == (tmp_path / "policies.pt").read_bytes()
 
 
 def test_stage_script_unknown_config(tmp_path):

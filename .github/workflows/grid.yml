@@ -1,11 +1,8 @@
-# Both grids across machines (src/maddpgx/grids.py): one job per train stage (train@, train_maddpg@) pushes its outputs and run-cache entry
-# to the DVC remote; one job assembles the report with `dvc repro --pull`, training nothing.
+# Both grids across machines (src/maddpgx/grids.py): one job per train stage (train@, train_maddpg@) trains it
+# and uploads its bundle (its git-kept outputs and dvc.lock entry, scripts/bundles.py) as an artefact; one job
+# downloads them all, assembles them (each only if DVC then sees its stage as up to date), runs the rest of
+# the pipeline, training nothing, and uploads the grid and the report. No secrets, no DVC remote.
 # The commands are those of scripts/worker.sh and `make assemble`, which tests/test_scale_out.py runs.
-#
-# Remote credentials come from repository secrets only (nothing secret is written to the repo):
-#   DVC_REMOTE_URL         e.g. s3://my-bucket/maddpgx
-#   AWS_ACCESS_KEY_ID      for an S3 remote
-#   AWS_SECRET_ACCESS_KEY
 name: grid
 
 on:
@@ -13,8 +10,6 @@ on:
 
 env:
   DVC_NO_ANALYTICS: "1"
-  AWS_ACCESS_KEY_ID: ${{ secrets.AWS_ACCESS_KEY_ID }}
-  AWS_SECRET_ACCESS_KEY: ${{ secrets.AWS_SECRET_ACCESS_KEY }}
 
 jobs:
   train:
@@ -44,12 +39,14 @@ jobs:
         run: |
           python -m venv .venv
           .venv/bin/pip install torch==2.13.0 --index-url https://download.pytorch.org/whl/cpu
-          .venv/bin/pip install -e '.[dev]' 'dvc[s3]'
+          .venv/bin/pip install -e '.[dev]'
           touch .venv/.installed
-      - name: Point DVC at the remote (local config, not committed)
-        run: .venv/bin/dvc remote add --local -d -f shared "${{ secrets.DVC_REMOTE_URL }}"
-      - name: Train ${{ matrix.config }} of the ${{ matrix.grid }} grid and push it with the run cache
+      - name: Train ${{ matrix.config }} of the ${{ matrix.grid }} grid and bundle it
         run: make worker GRID=${{ matrix.grid }} CONFIGS=${{ matrix.config }}
+      - uses: actions/upload-artifact@v4
+        with:
+          name: bundle-${{ matrix.grid }}-${{ matrix.config }}
+          path: bundles/
 
   assemble:
     needs: train
@@ -64,15 +61,21 @@ jobs:
         run: |
           python -m venv .venv
           .venv/bin/pip install torch==2.13.0 --index-url https://download.pytorch.org/whl/cpu
-          .venv/bin/pip install -e '.[dev]' 'dvc[s3]'
+          .venv/bin/pip install -e '.[dev]'
           touch .venv/.installed
-      - name: Point DVC at the remote
-        run: .venv/bin/dvc remote add --local -d -f shared "${{ secrets.DVC_REMOTE_URL }}"
-      - name: Assemble (restores every train stage from the run cache, runs the downstream stages)
+      - uses: actions/download-artifact@v4
+        with:
+          pattern: bundle-*
+          path: bundles/
+          merge-multiple: true
+      - name: Assemble (takes every train stage's bundle, runs the downstream stages)
         run: |
           make assemble 2>&1 | tee assemble.log
           if grep -q "Running stage 'train" assemble.log; then echo "a train stage ran" >&2; exit 1; fi
       - uses: actions/upload-artifact@v4
         with:
-          name: report
-          path: reports/
+          name: grid-and-report
+          path: |
+            dvc.lock
+            data/
+            reports/

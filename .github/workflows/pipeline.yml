@@ -44,7 +44,7 @@ jobs:
             echo "## Params changed against ${base}"
             .venv/bin/dvc params diff --md "$base"
             echo
-            echo "## Metrics changed against ${base} (reports/metrics.json as committed)"
+            echo "## Metrics changed against ${base} (reports/metrics/, as committed)"
             .venv/bin/dvc metrics diff --md "$base"
             echo
             echo "## Small profile: metrics"

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import contextlib
 import os
+import shutil
 import tempfile
 from collections.abc import Iterator
 from pathlib import Path
@@ -46,3 +47,24 @@ def check_writable(directory: str | Path) -> None:
         os.unlink(probe)
     except OSError as exc:
         raise OutputError(f"{directory}: outputs cannot be written there ({exc.strerror})") from None
+
+
+def write_folder(path: str | Path, files: dict[str, str]) -> None:
+    """Make ``path`` a folder holding exactly ``files`` (name -> text): written beside it, then swapped in,
+    so that a file of an earlier run (a configuration since removed) cannot linger there."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    new = Path(tempfile.mkdtemp(prefix=f".{path.name}.", dir=path.parent))
+    old = new.with_name(new.name + ".old")
+    try:
+        for name, text in files.items():
+            (new / name).write_text(text)
+        if path.exists():
+            os.replace(path, old)
+        os.replace(new, path)
+    except BaseException:
+        shutil.rmtree(new, ignore_errors=True)
+        if old.exists() and not path.exists():
+            os.replace(old, path)
+        raise
+    shutil.rmtree(old, ignore_errors=True)

@@ -52,7 +52,7 @@ def world_seeds(seed: int, n_configs: int, n_seeds: int) -> list[int]:
 
 
 class Team(NamedTuple):
-    """One configuration's final policies (a train@ models or summary@ policies file), with the
+    """One configuration's final policies (a trained learner's models or a policies file), with the
     params its grid trained them on: the networks a learner is built as come from those."""
 
     params: Params

@@ -1,9 +1,9 @@
 """Extra seeds of a grid's configurations, trained in blocks beside its committed runs (issue #35).
 
 params.extra.yaml names the grid and its blocks: each block is one configuration over seeds that
-the grid's own runs do not have. A block trains with the stage scripts the grids use, on its own
+the grid's own runs do not have. A block trains with the stage script the grids use, on its own
 params file (data/extra/params/<block>.yaml: the grid's params file with ``train.seeds`` set to the
-block's seeds and nothing else changed), so no train@ or summary@ dependency changes, and a block
+block's seeds and nothing else changed), so no train@ dependency changes, and a block
 that is trained stays trained while others are added. Blocks are the unit a session can finish:
 their size is chosen by wall time, not by the statistics (seed s's run does not depend on which
 seeds share its batch, :mod:`maddpgx.rng`).

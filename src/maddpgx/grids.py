@@ -1,14 +1,14 @@
 """The project's two grids of the paper's ten configurations (issue #20), side by side.
 
 * ``port``: params.yaml, the recipe #12 chose as the closest to the paper's regime (its policies
-  collapse). Stages train@ and summary@; data/runs, data/models, data/summary; reports/.
+  collapse). Stages train@; data/summary (in git); reports/.
 * ``maddpg``: the same params on original MADDPG's recipe (warm-up batch_size x max_cycles = 25,600,
   Gumbel sampling, logit penalty 1e-3, gradient clipping 0.5), a MADDPG that learns without collapsing. Its params file,
   params.maddpg.yaml, is written from params.yaml by the grid_params stage, so that the two
   grids differ in the recipe and nothing else. Stages
-  train_maddpg@ and summary_maddpg@; data/maddpg/...; reports/maddpg/.
+  train_maddpg@; data/maddpg/summary (in git); reports/maddpg/.
 
-Both run the same stage scripts with other paths: no train@ or summary@ dependency changes.
+Both run the same stage script with other paths: no train@ dependency is a grid's own.
 """
 
 from __future__ import annotations
@@ -24,8 +24,8 @@ from maddpgx.config import EnvParams, TrainParams
 class Grid:
     name: str
     params_file: str
-    stage_suffix: str  # train{suffix}@<config>, summary{suffix}@<config>
-    data_dir: str  # {data_dir}/runs, /models, /checkpoints; summaries in {data_dir}/summary
+    stage_suffix: str  # train{suffix}@<config>
+    data_dir: str  # {data_dir}/summary: the train stages' outputs (git); {data_dir}/checkpoints: scratch
     reports_dir: str
 
     @property

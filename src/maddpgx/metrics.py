@@ -107,18 +107,17 @@ def outcome_markdown(shares: pd.DataFrame) -> str:
     return "\n".join(lines) + "\n"
 
 
-def metrics_json(tidy: pd.DataFrame) -> dict[str, dict[str, dict[str, float]]]:
-    """``{config: {"seed_<s>": {metric: int}, "mean": {...}, "median": {...}}}`` for ``dvc metrics``."""
-    out: dict[str, dict[str, dict[str, float]]] = {}
+def headline_metrics(tidy: pd.DataFrame) -> dict[str, dict[str, float | int | dict[str, float]]]:
+    """Per configuration, what ``dvc metrics show`` / ``diff`` lists (one file a configuration): the runs,
+    each count's median and mean over them, and the share of runs whose prey escaped. The per-seed
+    figures stay in counts.csv."""
+    out: dict[str, dict[str, float | int | dict[str, float]]] = {}
     for config, group in tidy.groupby("config", sort=False):
-        present = set(group["metric"])
-        names = [m for m in (*METRICS, OUTCOME) if m in present]
-        wide = group.pivot(index="seed", columns="metric", values="value")[names]
-        entry: dict[str, dict[str, float]] = {
-            f"seed_{seed}": {m: int(row[m]) for m in names} for seed, row in wide.iterrows()
-        }
-        entry["mean"] = {m: round(float(wide[m].mean()), 3) for m in names}  # of prey_escaped: the share
-        entry["median"] = {m: float(wide[m].median()) for m in names}
+        wide = group.pivot(index="seed", columns="metric", values="value")
+        entry: dict[str, float | int | dict[str, float]] = {"runs": len(wide)}
+        for m in METRICS:
+            entry[m] = {"median": float(wide[m].median()), "mean": round(float(wide[m].mean()), 1)}
+        entry[f"{OUTCOME}_share"] = round(float(wide[OUTCOME].mean()), 3)
         out[str(config)] = entry
     return out
 

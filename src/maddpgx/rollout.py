@@ -28,7 +28,7 @@ class Trajectory:
 
 
 def load_learner(params: Params, config: str, models: dict[str, object], env: BatchedEnv) -> Learner:
-    """The final policies of ``models`` (a train@ models file or a summary@ policies file), for the
+    """The final policies of ``models`` (a trained learner's models or a policies file), for the
     worlds of ``env``."""
     seeds = list(models["seeds"])  # type: ignore[call-overload]
     spec = EnvSpec.of(env, params.env)

@@ -1,12 +1,13 @@
-"""A configuration's durable results: what every stage after train@ reads, small enough for git.
+"""What git keeps of a configuration's training, and every later stage reads.
 
-A train@ stage writes a 10 MB reward log (one row per agent and episode) and 4-6 MB of models
-(actors, critics, their targets, approximators). Those live in the DVC cache and data/store, not
-in git. The summary@ stage reduces them to what the reports need, and git keeps that:
+The train@ stage turns the trainer's reward log (one row per agent and episode, float64: 10 MB at
+the paper's scale) and models (actors, critics, their targets, approximators: 4-6 MB) into two
+small files, committed to git as its outputs (docs/durable-results.md):
 
-* ``episodes``: one row per (seed, episode): the prey's reward and the predators' sum (float32,
-  for curves), the paper's two per-episode tests taken on the log's float64 rewards (so the counts
-  are exactly the raw log's), touches, each team's mean action entropy -- 3 MB a configuration;
+* ``episodes``: the per-episode reward log, one row per (seed, episode): the prey's reward and the
+  predators' sum (float32, for curves), the paper's two per-episode tests taken on the float64
+  rewards (so the counts are exactly the trainer's), touches, each team's mean action entropy --
+  3 MB a configuration;
 * ``policies``: the final actors and approximators (what acts), without critics and target
   networks -- 0.7-2.4 MB a configuration.
 """
@@ -79,7 +80,7 @@ def write_episodes(episodes: pd.DataFrame, path: str | Path) -> None:
 
 def read_episodes(path: str | Path) -> pd.DataFrame:
     """An episodes file, checked; any problem is a LogError naming it."""
-    hint = f" (dvc repro summary@{Path(path).stem} makes it)"
+    hint = f" (its train stage makes it: dvc repro train@{Path(path).stem})"
     episodes = read_table(path, EPISODES_SCHEMA, "episode summary", hint).to_pandas()
     per_seed = episodes.groupby("seed")["episode"].agg(["size", "nunique"])
     if (per_seed["size"] != per_seed["nunique"]).any() or per_seed["size"].nunique() != 1:
@@ -88,21 +89,28 @@ def read_episodes(path: str | Path) -> pd.DataFrame:
 
 
 def load_models(path: str | Path) -> dict[str, object]:
-    """A train@ models file or a summary@ policies file, read as data only; a bad one is a LogError naming it."""
+    """A models or policies file (``{"seeds", "agents"}``), read as data only; a missing, corrupt or
+    foreign one is a LogError naming it."""
     try:
-        return torch.load(path, weights_only=True)
+        models = torch.load(path, weights_only=True)
     except FileNotFoundError:
         raise LogError(f"{path}: model file not found") from None
     except Exception as exc:  # a corrupt or foreign file: say which, not a traceback
         raise LogError(f"{path}: not a loadable model file ({type(exc).__name__})") from None
+    _check_models(models, str(path))
+    return models
+
+
+def _check_models(models: object, source: str) -> None:
+    agents = models.get("agents") if isinstance(models, dict) else None
+    if not isinstance(agents, dict) or "seeds" not in models or not all(isinstance(a, dict) for a in agents.values()):
+        raise LogError(f"{source}: not a models file; expected keys 'seeds' and 'agents'")
 
 
 def policies_only(models: dict[str, object], source: str) -> dict[str, object]:
-    """A train@ models file (``{"seeds", "agents"}``) without what acting never reads."""
-    agents = models.get("agents") if isinstance(models, dict) else None
-    if not isinstance(agents, dict) or "seeds" not in models or not all(isinstance(a, dict) for a in agents.values()):
-        raise LogError(f"{source}: not a train@ models file; expected keys 'seeds' and 'agents'")
-    kept = {name: {k: v for k, v in state.items() if k in ACTING_NETS} for name, state in agents.items()}
+    """Trained models (``{"seeds", "agents"}``, agents' state_dicts) without what acting never reads."""
+    _check_models(models, source)
+    kept = {name: {k: v for k, v in state.items() if k in ACTING_NETS} for name, state in models["agents"].items()}
     return {"seeds": models["seeds"], "agents": kept}
 
 
@@ -113,3 +121,11 @@ def write_policies(policies: dict[str, object], path: str | Path) -> None:
     torch.save(policies, buffer)
     with atomic_path(path) as tmp:
         tmp.write_bytes(buffer.getvalue())
+
+
+def write_summary(log: pd.DataFrame, models: dict[str, object], config: str, out_dir: str | Path) -> None:
+    """A trained configuration's durable results: ``{out_dir}/episodes/{config}.parquet`` from its reward
+    log and ``{out_dir}/policies/{config}.pt`` from its models, both reduced before either is written."""
+    episodes, policies = episode_table(log), policies_only(models, config)
+    write_episodes(episodes, Path(out_dir) / "episodes" / f"{config}.parquet")
+    write_policies(policies, Path(out_dir) / "policies" / f"{config}.pt")

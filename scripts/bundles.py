@@ -1,0 +1,162 @@
+"""Carry trained stages between machines as bundles: their git-kept outputs and their dvc.lock entries.
+
+    python scripts/bundles.py make --out bundles train@normal train_maddpg@normal   # on a worker
+    python scripts/bundles.py assemble bundles/*                                     # on the assembler
+
+A train stage's outputs are committed to git (`cache: false`), and DVC 3 keeps no run-cache entry for
+a stage with such outputs, so DVC's remote cannot carry them from a worker to an assembler. A bundle
+does: a folder ``<out>/<stage>`` (``@`` written as ``+``) holding ``lock.yaml`` (the stage's dvc.lock
+entry, as the worker's DVC recorded it) and ``files/`` (its outputs at their repository paths),
+written under a temporary name and renamed, so a killed worker leaves whole bundles only.
+
+``assemble`` takes each bundle only if DVC itself then sees the stage as up to date: its outputs'
+md5s match the entry, and the entry's command, dependencies and params match this checkout's (same
+code, same params). Otherwise it restores what it replaced and stops with one line and exit status 2.
+Then ``dvc repro`` runs the stages downstream, and git commits it all.
+"""
+
+from __future__ import annotations
+
+import argparse
+import hashlib
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+from ruamel.yaml import YAML
+
+from maddpgx.atomic import write_text
+from maddpgx.cli import guarded
+from maddpgx.errors import ParamsError
+
+LOCK = Path("dvc.lock")
+
+
+def _yaml() -> YAML:
+    yaml = YAML()
+    yaml.default_flow_style = False
+    return yaml
+
+
+def _read_lock() -> dict:
+    if not LOCK.is_file():
+        return {"schema": "2.0", "stages": {}}
+    return _yaml().load(LOCK.read_text())
+
+
+def _dump(data: object) -> str:
+    import io
+
+    buf = io.StringIO()
+    _yaml().dump(data, buf)
+    return buf.getvalue()
+
+
+def _md5(path: Path) -> str:
+    return hashlib.md5(path.read_bytes()).hexdigest()
+
+
+def bundle_name(stage: str) -> str:
+    return stage.replace("@", "+")
+
+
+def make(stages: list[str], out: Path) -> list[Path]:
+    """One bundle per stage, from this checkout's dvc.lock and outputs; each must be up to date."""
+    locked = _read_lock()["stages"]
+    status = json.loads(subprocess.run(["dvc", "status", "--json", *stages], capture_output=True, text=True,
+                                       check=True).stdout or "{}")  # fmt: skip
+    stale = [s for s in stages if s not in locked or s in status]
+    if stale:
+        raise ParamsError(f"{', '.join(stale)}: not trained or not up to date here (dvc repro -s {stale[0]} first)")
+    out.mkdir(parents=True, exist_ok=True)
+    made = []
+    for stage in stages:
+        entry = locked[stage]
+        tmp = Path(tempfile.mkdtemp(prefix=f".{bundle_name(stage)}.", dir=out))
+        for o in entry["outs"]:
+            dest = tmp / "files" / o["path"]
+            dest.parent.mkdir(parents=True, exist_ok=True)
+            shutil.copyfile(o["path"], dest)
+        (tmp / "lock.yaml").write_text(_dump({stage: entry}))
+        final = out / bundle_name(stage)
+        shutil.rmtree(final, ignore_errors=True)
+        os.replace(tmp, final)
+        made.append(final)
+    return made
+
+
+def _read_bundle(bundle: Path) -> tuple[str, dict]:
+    try:
+        (stage, entry), *more = _yaml().load((bundle / "lock.yaml").read_text()).items()
+    except (OSError, ValueError, AttributeError):
+        raise ParamsError(f"{bundle}: not a bundle (no readable lock.yaml with one stage)") from None
+    if more or not isinstance(entry, dict) or not entry.get("outs"):
+        raise ParamsError(f"{bundle}: not a bundle (lock.yaml must hold one stage's entry with its outputs)")
+    for o in entry["outs"]:
+        path = bundle / "files" / o["path"]
+        if not path.is_file() or _md5(path) != o.get("md5"):
+            raise ParamsError(f"{bundle}: {o['path']} is missing or not the file its lock entry names (md5)")
+    return stage, entry
+
+
+def assemble_one(bundle: Path) -> str:
+    """Put one bundle's outputs and lock entry in place if DVC then sees its stage as up to date."""
+    stage, entry = _read_bundle(bundle)
+    known = subprocess.run(["dvc", "stage", "list", "--name-only"], capture_output=True, text=True, check=True)
+    if stage not in known.stdout.split():
+        raise ParamsError(f"{bundle}: stage {stage} is not in this checkout's dvc.yaml")
+    lock_before = LOCK.read_text() if LOCK.is_file() else None
+    saved = {}
+    for o in entry["outs"]:
+        path = Path(o["path"])
+        saved[path] = path.read_bytes() if path.is_file() else None
+    try:
+        for o in entry["outs"]:
+            path = Path(o["path"])
+            path.parent.mkdir(parents=True, exist_ok=True)
+            shutil.copyfile(bundle / "files" / o["path"], path)
+        lock = _read_lock()
+        lock["stages"][stage] = entry
+        write_text(LOCK, _dump(lock))
+        status = subprocess.run(["dvc", "status", "--json", stage], capture_output=True, text=True, check=True)
+        changed = json.loads(status.stdout or "{}").get(stage)
+        if changed:
+            raise ParamsError(f"{bundle}: trained on other code or params than this checkout ({stage}: {changed})")
+    except BaseException:
+        for path, data in saved.items():
+            if data is None:
+                path.unlink(missing_ok=True)
+            else:
+                path.write_bytes(data)
+        if lock_before is None:
+            LOCK.unlink(missing_ok=True)
+        else:
+            write_text(LOCK, lock_before)
+        raise
+    return stage
+
+
+@guarded
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = parser.add_subparsers(dest="command", required=True)
+    mk = sub.add_parser("make", help="bundle trained, up-to-date stages of this checkout")
+    mk.add_argument("--out", type=Path, default=Path("bundles"))
+    mk.add_argument("stages", nargs="+")
+    asm = sub.add_parser("assemble", help="take bundles into this checkout")
+    asm.add_argument("bundles", nargs="+", type=Path)
+    args = parser.parse_args()
+    if args.command == "make":
+        for path in make(args.stages, args.out):
+            print(f"bundled {path}")
+    else:
+        for bundle in args.bundles:
+            print(f"assembled {assemble_one(bundle)} from {bundle}")
+
+
+if __name__ == "__main__":
+    sys.exit(main())

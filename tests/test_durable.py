@@ -65,11 +65,15 @@ def test_a_fresh_clone_is_up_to_date_for_dvc_itself(origin, tmp_path):
 
 
 def test_a_fresh_clone_rebuilds_missing_reports_from_git_alone(origin, tmp_path):
+    """`make repro` (install, then DVC) rebuilds what is missing, byte-identical, and trains nothing.
+    Reports of the first stages after training are deleted: the later ones read files whose content
+    does not change, so DVC rightly leaves them be (every stage's rebuild: tests/test_pipeline.py)."""
     origin, reports = origin
     clone = _clone(origin, tmp_path / "clone")
-    shutil.rmtree(clone / "reports")  # rebuilt, not taken from git
+    for gone in ("reports/metrics", "reports/maddpg/outcomes.md", "reports/tables"):  # rebuilt, not from git
+        shutil.rmtree(clone / gone) if (clone / gone).is_dir() else (clone / gone).unlink()
     out = make("repro", clone)
-    assert _trained(out) == [] and "counts" in stages_run(out)
+    assert _trained(out) == [] and stages_run(out) == {"counts", "counts_maddpg", "tables"}
     assert {p: (clone / p).read_bytes() for p in reports} == reports
     assert not sh(["git", "status", "--porcelain"], cwd=clone).stdout.strip()
 

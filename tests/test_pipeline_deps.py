@@ -57,8 +57,11 @@ def test_make_repro_uses_the_cores_memory_allows():
     dry = subprocess.run(["make", "-n", "repro", f"VENV={venv}"], cwd=ROOT, capture_output=True, text=True, check=True)
     memory_jobs = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES") // (4 * 2**30)
     jobs = max(1, min(os.cpu_count() or 1, memory_jobs))
-    assert f"scripts/train_jobs.sh {jobs}\n" in dry.stdout
-    assert dry.stdout.rstrip().endswith("/bin/dvc repro")  # then DVC itself runs the rest
+    lines = dry.stdout.splitlines()
+    assert f"scripts/train_jobs.sh {jobs}" in lines
+    # then DVC itself runs the rest (make -n may add "Entering directory" lines when run under make)
+    last_repro = max(i for i, line in enumerate(lines) if line.endswith("/bin/dvc repro"))
+    assert lines.index(f"scripts/train_jobs.sh {jobs}") < last_repro
     one = subprocess.run(["make", "-n", "repro", f"VENV={venv}", "JOBS=1"], cwd=ROOT, capture_output=True, text=True)
-    assert "scripts/train_jobs.sh 1\n" in one.stdout
+    assert "scripts/train_jobs.sh 1" in one.stdout.splitlines()
     assert 'xargs -P "$jobs"' in (ROOT / "scripts/train_jobs.sh").read_text()

@@ -58,7 +58,7 @@ def test_kill_and_resume_gives_the_uninterrupted_log(tmp_path):
     assert proc.poll() is None, "the run finished before it could be killed"
     os.kill(proc.pid, signal.SIGKILL)
     proc.wait()
-    assert not (crashed / "data/summary").exists()
+    assert not [p for p in (crashed / "data/summary").rglob("*") if p.is_file()]  # no output yet
 
     proc = _train_stage(crashed)
     _, err = proc.communicate(timeout=300)

@@ -9,6 +9,7 @@ was. On the mini profile (tests/conftest.py): one configuration a worker, of bot
 
 from __future__ import annotations
 
+import json
 import os
 import subprocess
 from pathlib import Path
@@ -57,10 +58,12 @@ def test_two_workers_and_an_assembler(tmp_path, mini_params_file, mini_pipeline)
     c = _clone(origin, tmp_path / "C")
     proc = _assemble(c, *bundles)
     assert proc.returncode == 0, proc.stderr
-    out = sh(["dvc", "repro"], cwd=c, timeout=900).stdout
-    assert not any(s.startswith("train") for s in stages_run(out))  # of neither grid
+    status = sh(["dvc", "status", "--json"], cwd=c).stdout
+    assert not any(s.startswith("train") for s in json.loads(status))  # every train stage up to date
+    # The counts from the assembled outputs (the stages after them: tests/test_pipeline.py).
+    out = sh(["dvc", "repro", "counts", "counts_maddpg"], cwd=c, timeout=900).stdout
+    assert stages_run(out) == {"grid_params", "counts", "counts_maddpg"}  # no train stage
     assert metrics_files(c) == mini_pipeline.metrics and mini_pipeline.metrics
-    assert sh(["dvc", "status"], cwd=c).stdout.strip() == "Data and pipelines are up to date."
 
 
 def test_a_bundle_of_other_params_or_a_damaged_one_is_refused(tmp_path, mini_params_file):

@@ -60,15 +60,15 @@ def test_headline_metrics_layout():
     assert m == {
         "a": {
             "runs": 3,
-            "prey_above_zero": {"median": 3.0, "mean": 2.0},
-            "prey_above_predator_sum": {"median": 0.0, "mean": 1.0},
-            "prey_escaped_share": 0.667,
+            "above_zero": {"median": 3.0, "mean": 2.0},
+            "above_predators": {"median": 0.0, "mean": 1.0},
+            "escaped_share": 0.667,
         },
         "b": {
             "runs": 1,
-            "prey_above_zero": {"median": 0.0, "mean": 0.0},
-            "prey_above_predator_sum": {"median": 0.0, "mean": 0.0},
-            "prey_escaped_share": 0.0,
+            "above_zero": {"median": 0.0, "mean": 0.0},
+            "above_predators": {"median": 0.0, "mean": 0.0},
+            "escaped_share": 0.0,
         },
     }
     assert list(m) == ["a", "b"]  # params.yaml's order

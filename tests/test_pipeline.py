@@ -11,7 +11,7 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
-from maddpgx.metrics import counts_per_seed, escaped_per_seed, read_counts
+from maddpgx.metrics import HEADLINE_NAMES, counts_per_seed, escaped_per_seed, read_counts
 from maddpgx.summary import read_episodes
 
 from .conftest import copy_repo, edit_params, sh, stages_run
@@ -85,10 +85,10 @@ def test_metrics_equal_counts_recomputed_from_the_episodes(pipeline):
         episodes = read_episodes(pipeline / "data/summary/episodes" / f"{name}.parquet")
         recomputed = counts_per_seed(episodes).join(escaped_per_seed(episodes))
         assert entry["runs"] == len(recomputed) == 2
-        for metric in ("prey_above_zero", "prey_above_predator_sum"):
-            assert entry[metric] == {"median": float(recomputed[metric].median()),
-                                     "mean": pytest.approx(recomputed[metric].mean(), abs=0.05)}  # fmt: skip
-        assert entry["prey_escaped_share"] == pytest.approx(recomputed["prey_escaped"].mean(), abs=1e-3)
+        for metric, key in HEADLINE_NAMES.items():
+            assert entry[key] == {"median": float(recomputed[metric].median()),
+                                  "mean": pytest.approx(recomputed[metric].mean(), abs=0.05)}  # fmt: skip
+        assert entry["escaped_share"] == pytest.approx(recomputed["prey_escaped"].mean(), abs=1e-3)
         ours = counts[counts.config == name].pivot(index="seed", columns="metric", values="value")
         pd.testing.assert_frame_equal(ours[list(recomputed.columns)], recomputed, check_names=False,
                                       check_dtype=False)  # fmt: skip

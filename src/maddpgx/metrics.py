@@ -107,17 +107,23 @@ def outcome_markdown(shares: pd.DataFrame) -> str:
     return "\n".join(lines) + "\n"
 
 
+# What the headline calls each count: the metric's own name less what every one of them says (the
+# prey's reward is above ...), so that `dvc metrics show --md` fits a screen.
+HEADLINE_NAMES = {"prey_above_zero": "above_zero", "prey_above_predator_sum": "above_predators"}
+
+
 def headline_metrics(tidy: pd.DataFrame) -> dict[str, dict[str, float | int | dict[str, float]]]:
     """Per configuration, what ``dvc metrics show`` / ``diff`` lists (one file a configuration): the runs,
-    each count's median and mean over them, and the share of runs whose prey escaped. The per-seed
-    figures stay in counts.csv."""
+    each count's median and mean over them (``above_zero``: episodes whose prey reward is above zero;
+    ``above_predators``: above the predators' sum), and the share of runs whose prey escaped. The
+    per-seed figures stay in counts.csv."""
     out: dict[str, dict[str, float | int | dict[str, float]]] = {}
     for config, group in tidy.groupby("config", sort=False):
         wide = group.pivot(index="seed", columns="metric", values="value")
         entry: dict[str, float | int | dict[str, float]] = {"runs": len(wide)}
         for m in METRICS:
-            entry[m] = {"median": float(wide[m].median()), "mean": round(float(wide[m].mean()), 1)}
-        entry[f"{OUTCOME}_share"] = round(float(wide[OUTCOME].mean()), 3)
+            entry[HEADLINE_NAMES[m]] = {"median": float(wide[m].median()), "mean": round(float(wide[m].mean()), 1)}
+        entry["escaped_share"] = round(float(wide[OUTCOME].mean()), 3)
         out[str(config)] = entry
     return out
 

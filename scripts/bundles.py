@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import argparse
 import hashlib
+import io
 import json
 import os
 import shutil
@@ -27,7 +28,7 @@ import sys
 import tempfile
 from pathlib import Path
 
-from ruamel.yaml import YAML
+from ruamel.yaml import YAML, YAMLError
 
 from maddpgx.atomic import write_text
 from maddpgx.cli import guarded
@@ -49,8 +50,6 @@ def _read_lock() -> dict:
 
 
 def _dump(data: object) -> str:
-    import io
-
     buf = io.StringIO()
     _yaml().dump(data, buf)
     return buf.getvalue()
@@ -64,8 +63,16 @@ def bundle_name(stage: str) -> str:
     return stage.replace("@", "+")
 
 
+def _known_stages() -> set[str]:
+    listed = subprocess.run(["dvc", "stage", "list", "--name-only"], capture_output=True, text=True, check=True)
+    return set(listed.stdout.split())
+
+
 def make(stages: list[str], out: Path) -> list[Path]:
     """One bundle per stage, from this checkout's dvc.lock and outputs; each must be up to date."""
+    unknown = sorted(set(stages) - _known_stages())
+    if unknown:
+        raise ParamsError(f"{', '.join(unknown)}: not a stage of this checkout's dvc.yaml (dvc stage list)")
     locked = _read_lock()["stages"]
     status = json.loads(subprocess.run(["dvc", "status", "--json", *stages], capture_output=True, text=True,
                                        check=True).stdout or "{}")  # fmt: skip
@@ -89,14 +96,23 @@ def make(stages: list[str], out: Path) -> list[Path]:
     return made
 
 
+def _is_out(out: object) -> bool:
+    """An output of a lock entry, with an md5 and a path inside the repository."""
+    if not isinstance(out, dict) or not isinstance(out.get("path"), str) or not isinstance(out.get("md5"), str):
+        return False
+    path = Path(out["path"])
+    return not path.is_absolute() and ".." not in path.parts
+
+
 def _read_bundle(bundle: Path) -> tuple[str, dict]:
     try:
         (stage, entry), *more = _yaml().load((bundle / "lock.yaml").read_text()).items()
-    except (OSError, ValueError, AttributeError):
+    except (OSError, ValueError, AttributeError, YAMLError):
         raise ParamsError(f"{bundle}: not a bundle (no readable lock.yaml with one stage)") from None
-    if more or not isinstance(entry, dict) or not entry.get("outs"):
+    outs = entry.get("outs") if isinstance(entry, dict) else None
+    if more or not isinstance(outs, list) or not outs or not all(_is_out(o) for o in outs):
         raise ParamsError(f"{bundle}: not a bundle (lock.yaml must hold one stage's entry with its outputs)")
-    for o in entry["outs"]:
+    for o in outs:
         path = bundle / "files" / o["path"]
         if not path.is_file() or _md5(path) != o.get("md5"):
             raise ParamsError(f"{bundle}: {o['path']} is missing or not the file its lock entry names (md5)")
@@ -106,8 +122,7 @@ def _read_bundle(bundle: Path) -> tuple[str, dict]:
 def assemble_one(bundle: Path) -> str:
     """Put one bundle's outputs and lock entry in place if DVC then sees its stage as up to date."""
     stage, entry = _read_bundle(bundle)
-    known = subprocess.run(["dvc", "stage", "list", "--name-only"], capture_output=True, text=True, check=True)
-    if stage not in known.stdout.split():
+    if stage not in _known_stages():
         raise ParamsError(f"{bundle}: stage {stage} is not in this checkout's dvc.yaml")
     lock_before = LOCK.read_text() if LOCK.is_file() else None
     saved = {}

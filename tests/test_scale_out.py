@@ -99,3 +99,25 @@ def test_worker_rejects_unknown_configs(tmp_path, mini_params_file):
     out, _ = proc.communicate(timeout=120)
     assert proc.returncode == 2 and "'nope'" in out and "Traceback" not in out
     sh([*GIT, "status"], cwd=origin)
+
+
+def test_what_is_not_a_bundle_is_named_in_one_line(tmp_path, mini_params_file):
+    origin = pipeline_copy(tmp_path / "origin", mini_params_file)
+    cases = {
+        "nothing": None,
+        "broken_yaml": "train@normal: [1\n",
+        "escaping_path": "train@normal:\n  outs:\n  - path: ../../x\n    md5: abc\n",
+        "unknown_stage": "train@nope:\n  outs:\n  - path: x\n    md5: d41d8cd98f00b204e9800998ecf8427e\n",
+    }
+    for name, lock in cases.items():
+        bundle = tmp_path / "bundles" / name
+        bundle.mkdir(parents=True)
+        if lock is not None:
+            (bundle / "lock.yaml").write_text(lock)
+            (bundle / "files").mkdir()
+            (bundle / "files/x").write_text("")
+        proc = _assemble(origin, bundle)
+        assert proc.returncode == 2 and "Traceback" not in proc.stderr, (name, proc.stderr)
+        assert len(proc.stderr.strip().splitlines()) == 1 and str(bundle) in proc.stderr, (name, proc.stderr)
+    assert "not a stage of this checkout" in proc.stderr or "is not in this checkout's dvc.yaml" in proc.stderr
+    assert not (origin / "x").exists() and not (tmp_path / "x").exists()

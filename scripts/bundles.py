@@ -19,7 +19,6 @@ from __future__ import annotations
 
 import argparse
 import hashlib
-import io
 import json
 import os
 import shutil
@@ -28,31 +27,13 @@ import sys
 import tempfile
 from pathlib import Path
 
-from ruamel.yaml import YAML, YAMLError
+from dvc.utils.serialize import YAMLFileCorruptedError, dump_yaml, load_yaml, modify_yaml
 
 from maddpgx.atomic import write_text
 from maddpgx.cli import guarded
 from maddpgx.errors import ParamsError
 
 LOCK = Path("dvc.lock")
-
-
-def _yaml() -> YAML:
-    yaml = YAML()
-    yaml.default_flow_style = False
-    return yaml
-
-
-def _read_lock() -> dict:
-    if not LOCK.is_file():
-        return {"schema": "2.0", "stages": {}}
-    return _yaml().load(LOCK.read_text())
-
-
-def _dump(data: object) -> str:
-    buf = io.StringIO()
-    _yaml().dump(data, buf)
-    return buf.getvalue()
 
 
 def _md5(path: Path) -> str:
@@ -73,7 +54,7 @@ def make(stages: list[str], out: Path) -> list[Path]:
     unknown = sorted(set(stages) - _known_stages())
     if unknown:
         raise ParamsError(f"{', '.join(unknown)}: not a stage of this checkout's dvc.yaml (dvc stage list)")
-    locked = _read_lock()["stages"]
+    locked = load_yaml(LOCK)["stages"] if LOCK.is_file() else {}
     status = json.loads(subprocess.run(["dvc", "status", "--json", *stages], capture_output=True, text=True,
                                        check=True).stdout or "{}")  # fmt: skip
     stale = [s for s in stages if s not in locked or s in status]
@@ -88,7 +69,7 @@ def make(stages: list[str], out: Path) -> list[Path]:
             dest = tmp / "files" / o["path"]
             dest.parent.mkdir(parents=True, exist_ok=True)
             shutil.copyfile(o["path"], dest)
-        (tmp / "lock.yaml").write_text(_dump({stage: entry}))
+        dump_yaml(tmp / "lock.yaml", {stage: entry})
         final = out / bundle_name(stage)
         shutil.rmtree(final, ignore_errors=True)
         os.replace(tmp, final)
@@ -106,8 +87,8 @@ def _is_out(out: object) -> bool:
 
 def _read_bundle(bundle: Path) -> tuple[str, dict]:
     try:
-        (stage, entry), *more = _yaml().load((bundle / "lock.yaml").read_text()).items()
-    except (OSError, ValueError, AttributeError, YAMLError):
+        (stage, entry), *more = load_yaml(bundle / "lock.yaml").items()
+    except (OSError, ValueError, AttributeError, YAMLFileCorruptedError):
         raise ParamsError(f"{bundle}: not a bundle (no readable lock.yaml with one stage)") from None
     outs = entry.get("outs") if isinstance(entry, dict) else None
     if more or not isinstance(outs, list) or not outs or not all(_is_out(o) for o in outs):
@@ -119,10 +100,11 @@ def _read_bundle(bundle: Path) -> tuple[str, dict]:
     return stage, entry
 
 
-def assemble_one(bundle: Path) -> str:
-    """Put one bundle's outputs and lock entry in place if DVC then sees its stage as up to date."""
+def assemble_one(bundle: Path, known: set[str]) -> str:
+    """Put one bundle's outputs and lock entry in place if DVC then sees its stage (one of ``known``, this
+    checkout's stages) as up to date."""
     stage, entry = _read_bundle(bundle)
-    if stage not in _known_stages():
+    if stage not in known:
         raise ParamsError(f"{bundle}: stage {stage} is not in this checkout's dvc.yaml")
     lock_before = LOCK.read_text() if LOCK.is_file() else None
     saved = {}
@@ -134,9 +116,9 @@ def assemble_one(bundle: Path) -> str:
             path = Path(o["path"])
             path.parent.mkdir(parents=True, exist_ok=True)
             shutil.copyfile(bundle / "files" / o["path"], path)
-        lock = _read_lock()
-        lock["stages"][stage] = entry
-        write_text(LOCK, _dump(lock))
+        with modify_yaml(LOCK) as lock:  # DVC's own reader and writer: the lock as DVC writes it
+            lock.setdefault("schema", "2.0")
+            lock.setdefault("stages", {})[stage] = entry
         status = subprocess.run(["dvc", "status", "--json", stage], capture_output=True, text=True, check=True)
         changed = json.loads(status.stdout or "{}").get(stage)
         if changed:
@@ -169,8 +151,9 @@ def main() -> None:
         for path in make(args.stages, args.out):
             print(f"bundled {path}")
     else:
+        known = _known_stages()
         for bundle in args.bundles:
-            print(f"assembled {assemble_one(bundle)} from {bundle}")
+            print(f"assembled {assemble_one(bundle, known)} from {bundle}")
 
 
 if __name__ == "__main__":

@@ -41,15 +41,14 @@ def test_params_maddpg_yaml_is_up_to_date():
 
 def test_the_maddpg_stages_are_the_port_stages_on_other_paths():
     """Same script, modules and tracked keys: no train@ dependency is the grid's own."""
-    for group in ("train",):
-        port, maddpg = STAGES[group]["do"], STAGES[f"{group}_maddpg"]["do"]
-        assert port["cmd"].split()[:2] == maddpg["cmd"].split()[:2]
-        assert "--params params.maddpg.yaml" in maddpg["cmd"]
-        assert [d for d in port["deps"] if d.startswith(("src/", "stages/"))] == [
-            d for d in maddpg["deps"] if d.startswith(("src/", "stages/"))
-        ]
-        outs = [next(iter(o)) if isinstance(o, dict) else o for o in maddpg["outs"]]
-        assert all(o.startswith("data/maddpg/") for o in outs)
+    port, maddpg = STAGES["train"]["do"], STAGES["train_maddpg"]["do"]
+    assert port["cmd"].split()[:2] == maddpg["cmd"].split()[:2]
+    assert "--params params.maddpg.yaml" in maddpg["cmd"]
+    assert [d for d in port["deps"] if d.startswith(("src/", "stages/"))] == [
+        d for d in maddpg["deps"] if d.startswith(("src/", "stages/"))
+    ]
+    outs = [next(iter(o)) if isinstance(o, dict) else o for o in maddpg["outs"]]
+    assert all(o.startswith("data/maddpg/") for o in outs)
     assert STAGES["train_maddpg"]["do"]["params"] == [{"params.maddpg.yaml": STAGES["train"]["do"]["params"]}]
     assert [g.name for g in GRIDS] == ["port", "maddpg"]
 

@@ -16,7 +16,7 @@ from pathlib import Path
 
 import yaml
 
-from .conftest import BIN, GIT, edit_params, metrics_files, pipeline_copy, sh, stages_run
+from .conftest import BIN, edit_params, metrics_files, pipeline_copy, sh, stages_run
 
 
 def _clone(origin: Path, dest: Path) -> Path:
@@ -98,18 +98,19 @@ def test_worker_rejects_unknown_configs(tmp_path, mini_params_file):
     proc = _worker(origin, ["normal", "nope"], tmp_path / "shared")
     out, _ = proc.communicate(timeout=120)
     assert proc.returncode == 2 and "'nope'" in out and "Traceback" not in out
-    sh([*GIT, "status"], cwd=origin)
+    assert not (tmp_path / "shared").exists()  # refused before anything trained or was bundled
 
 
 def test_what_is_not_a_bundle_is_named_in_one_line(tmp_path, mini_params_file):
     origin = pipeline_copy(tmp_path / "origin", mini_params_file)
+    empty_md5 = "d41d8cd98f00b204e9800998ecf8427e"  # of files/x below
     cases = {
-        "nothing": None,
-        "broken_yaml": "train@normal: [1\n",
-        "escaping_path": "train@normal:\n  outs:\n  - path: ../../x\n    md5: abc\n",
-        "unknown_stage": "train@nope:\n  outs:\n  - path: x\n    md5: d41d8cd98f00b204e9800998ecf8427e\n",
+        "nothing": (None, "no readable lock.yaml"),
+        "broken_yaml": ("train@normal: [1\n", "no readable lock.yaml"),
+        "escaping_path": ("train@normal:\n  outs:\n  - path: ../../x\n    md5: abc\n", "must hold one stage's entry"),
+        "unknown_stage": (f"train@nope:\n  outs:\n  - path: x\n    md5: {empty_md5}\n", "train@nope is not in"),
     }
-    for name, lock in cases.items():
+    for name, (lock, says) in cases.items():
         bundle = tmp_path / "bundles" / name
         bundle.mkdir(parents=True)
         if lock is not None:
@@ -119,5 +120,5 @@ def test_what_is_not_a_bundle_is_named_in_one_line(tmp_path, mini_params_file):
         proc = _assemble(origin, bundle)
         assert proc.returncode == 2 and "Traceback" not in proc.stderr, (name, proc.stderr)
         assert len(proc.stderr.strip().splitlines()) == 1 and str(bundle) in proc.stderr, (name, proc.stderr)
-    assert "not a stage of this checkout" in proc.stderr or "is not in this checkout's dvc.yaml" in proc.stderr
+        assert says in proc.stderr, (name, proc.stderr)
     assert not (origin / "x").exists() and not (tmp_path / "x").exists()

@@ -22,6 +22,7 @@ stages:
         - src/maddpgx/config.py
         - src/maddpgx/env.py
         - src/maddpgx/errors.py
+        - src/maddpgx/history.py
         - src/maddpgx/learner.py
         - src/maddpgx/logs.py
         - src/maddpgx/networks.py
@@ -88,6 +89,7 @@ stages:
         - src/maddpgx/config.py
         - src/maddpgx/env.py
         - src/maddpgx/errors.py
+        - src/maddpgx/history.py
         - src/maddpgx/learner.py
         - src/maddpgx/logs.py
         - src/maddpgx/networks.py
@@ -161,6 +163,7 @@ stages:
         - src/maddpgx/config.py
         - src/maddpgx/env.py
         - src/maddpgx/errors.py
+        - src/maddpgx/history.py
         - src/maddpgx/learner.py
         - src/maddpgx/logs.py
         - src/maddpgx/machine.py
@@ -215,6 +218,7 @@ stages:
       - src/maddpgx/extra_report.py
       - src/maddpgx/extra_runs.py
       - src/maddpgx/grids.py
+      - src/maddpgx/history.py
       - src/maddpgx/learner.py
       - src/maddpgx/logs.py
       - src/maddpgx/metrics.py
@@ -348,6 +352,7 @@ stages:
       - src/maddpgx/config.py
       - src/maddpgx/env.py
       - src/maddpgx/errors.py
+      - src/maddpgx/history.py
       - src/maddpgx/learner.py
       - src/maddpgx/logs.py
       - src/maddpgx/metrics.py
@@ -391,6 +396,7 @@ stages:
       - src/maddpgx/crossplay.py
       - src/maddpgx/env.py
       - src/maddpgx/errors.py
+      - src/maddpgx/history.py
       - src/maddpgx/learner.py
       - src/maddpgx/logs.py
       - src/maddpgx/metrics.py
@@ -432,6 +438,7 @@ stages:
       - src/maddpgx/env.py
       - src/maddpgx/errors.py
       - src/maddpgx/grids.py
+      - src/maddpgx/history.py
       - src/maddpgx/learner.py
       - src/maddpgx/logs.py
       - src/maddpgx/metrics.py
@@ -478,6 +485,7 @@ stages:
       - src/maddpgx/env.py
       - src/maddpgx/errors.py
       - src/maddpgx/grids.py
+      - src/maddpgx/history.py
       - src/maddpgx/learner.py
       - src/maddpgx/logs.py
       - src/maddpgx/metrics.py
@@ -589,6 +597,7 @@ stages:
       - src/maddpgx/extra_report.py
       - src/maddpgx/extra_runs.py
       - src/maddpgx/grids.py
+      - src/maddpgx/history.py
       - src/maddpgx/learner.py
       - src/maddpgx/logs.py
       - src/maddpgx/metrics.py

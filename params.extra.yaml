@@ -15,6 +15,37 @@ plan:
     - {treated: prey, baseline: normal, better: higher}  # C1 on the prey's side
   delta: 500  # the equivalence bound, in episodes of 25,000
   alpha: 0.05
+# Configurations beyond the grid's (issue #43), trained only as blocks; not `configs`, which dvc.yaml
+# also reads from params.yaml. MADDPGX whose approximator reads the agent's last 3 observations, on
+# either side, and the memory-only controls (plain MADDPG whose actor reads the same 3 observations).
+# Why 3 and what is read: data/history_plan.md, fixed before they trained.
+extra_configs:
+  prey_history:
+    predator: {algo: maddpg}
+    prey: {algo: maddpgx, approximator: {history: 3}}
+  pred_history:
+    predator: {algo: maddpgx, approximator: {history: 3}}
+    prey: {algo: maddpg}
+  prey_memory:
+    predator: {algo: maddpg}
+    prey: {algo: maddpg, actor_history: 3}
+  pred_memory:
+    predator: {algo: maddpg, actor_history: 3}
+    prey: {algo: maddpg}
+# Issue #43's reading (data/history_plan.md; stage history): better is the prey's counts' direction
+# for the variant's side (the prey's: higher; the predators': lower); touches the other way.
+history_plan:
+  runs: 32
+  comparisons:
+    - {treated: prey_history, baseline: prey, better: higher}
+    - {treated: prey_history, baseline: normal, better: higher}
+    - {treated: prey_history, baseline: prey_memory, better: higher}
+    - {treated: pred_history, baseline: pred, better: lower}
+    - {treated: pred_history, baseline: normal, better: lower}
+    - {treated: pred_history, baseline: pred_memory, better: lower}
+  delta: 500
+  touches_delta: 0.25
+  alpha: 0.05
 blocks:
   prey_online_08_11: {config: prey_online, seeds: [8, 9, 10, 11]}
   prey_online_12_15: {config: prey_online, seeds: [12, 13, 14, 15]}
@@ -34,3 +65,11 @@ blocks:
   normal_20_23: {config: normal, seeds: [20, 21, 22, 23]}
   normal_24_27: {config: normal, seeds: [24, 25, 26, 27]}
   normal_28_31: {config: normal, seeds: [28, 29, 30, 31]}
+  prey_history_00_03: {config: prey_history, seeds: [0, 1, 2, 3]}
+  prey_memory_00_03: {config: prey_memory, seeds: [0, 1, 2, 3]}
+  pred_history_00_03: {config: pred_history, seeds: [0, 1, 2, 3]}
+  pred_memory_00_03: {config: pred_memory, seeds: [0, 1, 2, 3]}
+  prey_history_04_07: {config: prey_history, seeds: [4, 5, 6, 7]}
+  prey_memory_04_07: {config: prey_memory, seeds: [4, 5, 6, 7]}
+  pred_history_04_07: {config: pred_history, seeds: [4, 5, 6, 7]}
+  pred_memory_04_07: {config: pred_memory, seeds: [4, 5, 6, 7]}

@@ -40,7 +40,7 @@ def main() -> None:
     written = set()
     for name, block in extra.blocks.items():
         buffer = io.StringIO()
-        yaml.dump(block_raw(base, block), buffer)
+        yaml.dump(block_raw(base, block, extra), buffer)
         header = HEADER.format(
             extra=args.extra, base=extra.grid_spec().params_file, name=name, config=block.config,
             seeds=", ".join(map(str, block.seeds)),

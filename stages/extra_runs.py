@@ -42,13 +42,13 @@ def main() -> None:
     grid_params = load_params(spec.params_file)
     # Everything is read and checked before anything is written.
     planned = extra.plan.configs() if extra.plan is not None else []
-    grid = {c: _episodes(Path(f"{spec.episodes_dir}/{c}.parquet"), f"summary{spec.stage_suffix}@{c}") for c in planned}
+    grid = {c: _episodes(Path(f"{spec.episodes_dir}/{c}.parquet"), f"train{spec.stage_suffix}@{c}") for c in planned}
     blocks, machines = {}, {}
     for name, block in extra.blocks.items():
         folder = Path(args.blocks_dir) / name
         blocks[name] = (
             block.config,
-            _episodes(folder / "episodes" / f"{block.config}.parquet", f"summary_extra@{name}"),
+            _episodes(folder / "episodes" / f"{block.config}.parquet", f"train_extra@{name}"),
         )
         try:
             machines[name] = json.loads((folder / "machine.json").read_text())

@@ -5,7 +5,8 @@ mapping an observation (agent i's own, or agent j's with ``input: tracked``) to
 agent j's action. It is trained with cross-entropy against the action j took
 (MSE for continuous actions). Its output, detached, is appended to i's actor input:
 for discrete actions the predicted action probabilities, for continuous the
-predicted action.
+predicted action. With ``history: k`` it reads that observation's history window, the agent's
+latest k observations (:mod:`maddpgx.history`).
 
 Vector actions (``env.action_input: force``): with ``explore: gumbel_soft`` the action taken is a
 soft sample, a point of the simplex; the loss stays the cross-entropy against it, whose minimiser
@@ -23,6 +24,7 @@ import torch
 import torch.nn.functional as F
 
 from maddpgx.config import ApproximatorParams
+from maddpgx.history import latest
 from maddpgx.networks import StackedMLP, adam, log_softmax, softmax, squash
 
 
@@ -64,7 +66,10 @@ class OpponentApproximator:
         self.signed = signed  # continuous actions in [-1, 1] (tanh), not [0, 1]
         self.act_dim = act_dim
         self.num_seeds = len(generators)
-        self.in_dims = [obs_dims[owner] if params.input == "own" else obs_dims[j] for j in tracked]
+        # Each network reads the history window of its input agent (maddpgx.history): k observations.
+        self.read = [owner if params.input == "own" else j for j in tracked]  # whose observations
+        self.obs_dims = list(obs_dims)
+        self.in_dims = [obs_dims[r] * params.history for r in self.read]
         # Built one after another from the same generators, as K separate networks would be.
         nets = [StackedMLP(generators, d, hidden, act_dim) for d in self.in_dims]
         self.net = StackedMLP.concat(nets, max(self.in_dims)).to(device)
@@ -78,10 +83,14 @@ class OpponentApproximator:
     def _input(self, obs: Sequence[torch.Tensor]) -> torch.Tensor:
         """``[K * S, B, in]``: each network's input, stacked along the leading dimension."""
         if self.params.input == "own":
-            own = obs[self.owner]
+            own = self.window(obs, self.owner)
             return own if len(self.tracked) == 1 else own.repeat(len(self.tracked), 1, 1)
         width = max(self.in_dims)
-        return torch.cat([F.pad(obs[j], (0, width - obs[j].shape[-1])) for j in self.tracked])
+        return torch.cat([F.pad(x, (0, width - x.shape[-1])) for x in (self.window(obs, j) for j in self.tracked)])
+
+    def window(self, obs: Sequence[torch.Tensor], agent: int) -> torch.Tensor:
+        """Agent ``agent``'s latest ``history`` observations from its window in ``obs``."""
+        return latest(obs[agent], self.obs_dims[agent], self.params.history)
 
     def raw(self, obs: Sequence[torch.Tensor]) -> torch.Tensor:
         """``[K, S, B, act_dim]``: logits (discrete) or the predicted action (continuous)."""
@@ -165,7 +174,7 @@ def _stacked_input(approximators: Sequence[OpponentApproximator], obs: Sequence[
     first = approximators[0]
     if any(a.params.input != "own" for a in approximators):
         return torch.cat([a._input(obs) for a in approximators])
-    own = torch.stack([obs[a.owner] for a in approximators])  # [G, S, B, in]
+    own = torch.stack([a.window(obs, a.owner) for a in approximators])  # [G, S, B, in]
     g, s, b, d = own.shape
     return own.unsqueeze(1).expand(g, len(first.tracked), s, b, d).reshape(-1, b, d)
 

@@ -137,6 +137,10 @@ class ApproximatorParams(_Strict):
     # own: the approximator reads the approximating agent's observation;
     # tracked: it reads the tracked agent's observation.
     input: Literal["own", "tracked"] = "own"
+    # How many of that agent's latest observations it reads (issue #43), newest first; 1: the
+    # current one only (the paper's approximator). Before an episode's k-th step the window repeats
+    # the episode's first observation (maddpgx.history).
+    history: PositiveInt = 1
 
 
 class SideParams(_Strict):
@@ -146,6 +150,18 @@ class SideParams(_Strict):
     dropout: Dropout = "none"
     dropout_p: Annotated[float, Field(ge=0.0, lt=1.0)] = 0.5
     approximator: ApproximatorParams = ApproximatorParams()
+    # How many of its own latest observations the actor reads (newest first; maddpgx.history). 1: the
+    # current one (MADDPG). Above 1 with algo maddpg: the memory-only control of a history
+    # approximator (issue #43), the same history without the approximator between it and the actor.
+    actor_history: PositiveInt = 1
+
+    @model_validator(mode="after")
+    def _history_needs_a_learner(self) -> SideParams:
+        if self.algo == "random" and self.actor_history > 1:
+            raise ValueError("actor_history is for a learning side: algo random has no actor")
+        if self.algo != "maddpgx" and self.approximator.history > 1:
+            raise ValueError(f"approximator.history is MADDPGX's: algo {self.algo} has no approximator")
+        return self
 
 
 class RunConfig(_Strict):

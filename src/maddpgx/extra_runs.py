@@ -17,7 +17,7 @@ from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
-from maddpgx.config import _phrase, parse_params, read_yaml
+from maddpgx.config import RunConfig, _phrase, parse_params, read_yaml
 from maddpgx.errors import ParamsError
 from maddpgx.grids import GRIDS, Grid, grid
 
@@ -62,6 +62,9 @@ class Plan(BaseModel):
     comparisons: Annotated[list[Comparison], Field(min_length=1)]
     delta: Annotated[float, Field(gt=0)]
     alpha: Annotated[float, Field(gt=0, lt=0.5)]
+    # Touches per episode read too, with this equivalence bound (touches per episode), in the
+    # direction opposite the prey's counts'; None: the counts only (issue #35's plan).
+    touches_delta: Annotated[float, Field(gt=0)] | None = None
 
     def configs(self) -> list[str]:
         """The configurations the plan reads, in the order its comparisons name them."""
@@ -74,6 +77,11 @@ class ExtraRuns(BaseModel):
     # Which machine trained the grid's own runs (the blocks record their own); None: not known.
     grid_machine: Machine | None = None
     plan: Plan | None = None  # None: blocks with no reading planned (a scratch copy's, scripts/pipeline_copy.sh)
+    # Configurations beyond the grid's (issue #43's history runs): trained only as blocks, on the grid's
+    # params with the configuration added; no seed of theirs is the grid's.
+    extra_configs: dict[str, RunConfig] = {}
+    # Issue #43's plan (data/history_plan.md), read by stage history; comparisons may name the configs above.
+    history_plan: Plan | None = None
     blocks: dict[str, Block]
 
     def grid_spec(self) -> Grid:
@@ -98,15 +106,21 @@ def parse_extra(raw: Any, base: dict[str, Any], source: str = EXTRA_FILE) -> Ext
     if extra.grid not in known_grids:
         raise ParamsError(f"{source}: grid {extra.grid!r} is not a grid; known: {', '.join(known_grids)}")
     params = parse_params(base, source=extra.grid_spec().params_file)
-    for k, comparison in enumerate(extra.plan.comparisons if extra.plan else []):
-        for role in ("treated", "baseline"):
-            name = getattr(comparison, role)
-            if name not in params.configs:
-                known = ", ".join(params.configs)
-                where = f"{source}: plan.comparisons[{k}].{role}"
-                raise ParamsError(f"{where} {name!r} is not a configuration; known: {known}")
-        if comparison.treated == comparison.baseline:
-            raise ParamsError(f"{source}: plan.comparisons[{k}] compares {comparison.treated} with itself")
+    for name in extra.extra_configs:
+        if name in params.configs:
+            raise ParamsError(
+                f"{source}: extra_configs.{name} is already a configuration of the grid; pick another name"
+            )
+    configs = [*params.configs, *extra.extra_configs]
+    for key, plan in (("plan", extra.plan), ("history_plan", extra.history_plan)):
+        for k, comparison in enumerate(plan.comparisons if plan else []):
+            for role in ("treated", "baseline"):
+                name = getattr(comparison, role)
+                if name not in configs:
+                    where = f"{source}: {key}.comparisons[{k}].{role}"
+                    raise ParamsError(f"{where} {name!r} is not a configuration; known: {', '.join(configs)}")
+            if comparison.treated == comparison.baseline:
+                raise ParamsError(f"{source}: {key}.comparisons[{k}] compares {comparison.treated} with itself")
     taken: dict[str, dict[int, str]] = {}  # config -> seed -> who has it
     for name, block in extra.blocks.items():
         if not name.replace("_", "").replace("-", "").isalnum():
@@ -114,21 +128,24 @@ def parse_extra(raw: Any, base: dict[str, Any], source: str = EXTRA_FILE) -> Ext
         if name in RESERVED:
             raise ParamsError(f"{source}: block name {name!r} is taken by {EXTRA_DIR}/{name}; pick another")
         where = f"{source}: blocks.{name}"
-        if block.config not in params.configs:
-            known = ", ".join(params.configs)
+        if block.config not in configs:
+            known = ", ".join(configs)
             raise ParamsError(f"{where}.config {block.config!r} is not a configuration of the grid; known: {known}")
-        owners = taken.setdefault(block.config, {s: "the grid's own runs" for s in params.train.seeds})
+        grid_seeds = params.train.seeds if block.config in params.configs else []
+        owners = taken.setdefault(block.config, {s: "the grid's own runs" for s in grid_seeds})
         for seed in block.seeds:
             if seed in owners:
                 raise ParamsError(f"{where}.seeds: seed {seed} of {block.config} is already in {owners[seed]}")
             owners[seed] = f"block {name}"
         if params.crossplay is not None and params.crossplay.seed in block.seeds:
             raise ParamsError(f"{where}.seeds: {params.crossplay.seed} is crossplay.seed, not a training seed")
-    for name in extra.plan.configs() if extra.plan else []:
-        have = len(params.train.seeds) + len(extra.seeds_of(name))
-        if have > extra.plan.runs:
-            runs = extra.plan.runs
-            raise ParamsError(f"{source}: {name} has {have} runs with its blocks, more than plan.runs ({runs})")
+    for key, plan in (("plan", extra.plan), ("history_plan", extra.history_plan)):
+        for name in plan.configs() if plan else []:
+            have = len(params.train.seeds if name in params.configs else []) + len(extra.seeds_of(name))
+            if have > plan.runs:
+                raise ParamsError(
+                    f"{source}: {name} has {have} runs with its blocks, more than {key}.runs ({plan.runs})"
+                )
     return extra
 
 
@@ -141,10 +158,14 @@ def load_extra(path: str | Path = EXTRA_FILE) -> tuple[ExtraRuns, dict[str, Any]
     return parse_extra(raw, base, source=str(path)), base
 
 
-def block_raw(base: dict[str, Any], block: Block) -> dict[str, Any]:
-    """A block's params file: the grid's, with train.seeds the block's."""
+def block_raw(base: dict[str, Any], block: Block, extra: ExtraRuns | None = None) -> dict[str, Any]:
+    """A block's params file: the grid's, with train.seeds the block's (and, for a configuration of
+    params.extra.yaml's ``extra_configs``, that configuration added as written there)."""
     raw = copy.deepcopy(base)
     raw["train"]["seeds"] = list(block.seeds)
+    if extra is not None and block.config in extra.extra_configs:
+        config = extra.extra_configs[block.config].model_dump(exclude_unset=True)
+        raw["configs"] = {**raw["configs"], block.config: config}
     return raw
 
 

@@ -34,6 +34,7 @@ import torch.nn.functional as F
 
 from maddpgx.approximator import OpponentApproximator, SharedApproximators, predict_stacked, tracked_agents
 from maddpgx.config import EnvParams, RunConfig, SideParams, TrainParams
+from maddpgx.history import ObsWindows, latest
 from maddpgx.networks import (
     StackedMLP,
     adam,
@@ -137,7 +138,8 @@ class Agent:
         p_actor = side.dropout_p if side.dropout in ("actor", "both") else 0.0
         p_critic = side.dropout_p if side.dropout in ("critic", "both") else 0.0
         critic_in = sum(spec.obs_dims) + n * spec.act_dim
-        self.actor = StackedMLP(gens(0), spec.obs_dims[index] + m_dim, train.hidden, spec.act_dim, p_actor).to(dev)
+        own_in = spec.obs_dims[index] * side.actor_history
+        self.actor = StackedMLP(gens(0), own_in + m_dim, train.hidden, spec.act_dim, p_actor).to(dev)
         self.critic = StackedMLP(gens(1), critic_in, train.hidden, 1, p_critic).to(dev)
         self.target_actor = self.actor.target_copy()
         self.target_critic = self.critic.target_copy()
@@ -146,10 +148,17 @@ class Agent:
 
     # -- policies -------------------------------------------------------------------
     def actor_input(self, obs: Sequence[torch.Tensor]) -> torch.Tensor:
-        """(o_i, m_i): the agent's observation and, for MADDPGX, the detached approximations."""
+        """(o_i, m_i): the agent's observation and, for MADDPGX, the detached approximations.
+
+        ``obs`` holds each agent's history window (maddpgx.history; the observation itself where no
+        reader needs a past); o_i is the latest ``actor_history`` observations of agent i's."""
         if self.approximator is None:
-            return obs[self.index]
-        return torch.cat([obs[self.index], self.approximator.predict(obs)], dim=-1)
+            return self.own_input(obs)
+        return torch.cat([self.own_input(obs), self.approximator.predict(obs)], dim=-1)
+
+    def own_input(self, obs: Sequence[torch.Tensor]) -> torch.Tensor:
+        """The actor's own part of its input: agent i's latest ``actor_history`` observations."""
+        return latest(obs[self.index], self.spec.obs_dims[self.index], self.side.actor_history)
 
     def random_action(self, shape: Sequence[int]) -> torch.Tensor:
         """Uniform random actions ``[S, *shape, act_dim]``; ``shape`` excludes the seed dimension."""
@@ -269,6 +278,8 @@ class Learner:
             if a.approximator is not None and a.approximator.params.update == "online":
                 online.setdefault(tuple(a.approximator.in_dims), []).append(a.approximator)
         self.online = [SharedApproximators(members) for members in online.values()]
+        self.windows = ObsWindows(window_lengths(self.agents), spec.obs_dims)
+        self._episode_start = True  # the next act() reads an episode's first observation
         self._one_hot = np.eye(spec.act_dim, dtype=np.float32)
         self._obs_total = sum(spec.obs_dims)
         self._acting: list[ActingTeam] | None = None  # see _acting_teams
@@ -284,11 +295,14 @@ class Learner:
         arithmetic), on draws keyed by (seed, agent). Discrete agents explore by ``train.explore``;
         random agents have zero logits, so under either rule their action is uniform.
         """
+        if self.windows.needed:  # each agent's history window in place of its observation
+            obs = self.windows.start(obs) if self._episode_start else self.windows.push(obs)
+        self._episode_start = False
         batched = [o.unsqueeze(1) for o in obs]
         s = obs[0].shape[0]
         out_t = torch.zeros(s, len(self.agents), self.spec.act_dim, device=obs[0].device)
         for team in self._acting_teams():
-            x = torch.cat([batched[m.index] for m in team.members])  # [G * S, 1, obs_dim]
+            x = torch.cat([m.own_input(batched) for m in team.members])  # [G * S, 1, obs_dim]
             approximators = [m.approximator for m in team.members if m.approximator is not None]
             if team.approximators is not None:
                 x = torch.cat([x, predict_stacked(team.approximators, approximators, batched)], dim=-1)
@@ -332,8 +346,10 @@ class Learner:
         return np.where(self._learns[:, None], action, uniform)
 
     def start_episode(self) -> None:
-        """Restart the exploration process (the OU noise starts at 0 in every episode)."""
+        """Restart the exploration process (the OU noise starts at 0 in every episode) and the history
+        windows (the next observation is the episode's first)."""
         self._ou_state = np.zeros_like(self._ou_state)
+        self._episode_start = True
 
     def _acting_teams(self) -> list[ActingTeam]:
         """The learning agents' actors (and approximators) stacked by shape (a team's, in practice).
@@ -363,7 +379,10 @@ class Learner:
         return self._acting
 
     def observe(self, obs: Sequence[torch.Tensor], actions: Sequence[torch.Tensor]) -> None:
-        """Online approximators (the paper's "V") take one step on the actions just taken."""
+        """Online approximators (the paper's "V") take one step on the actions just taken, reading the
+        history windows the last ``act`` made where any reader needs a past."""
+        if self.windows.needed:
+            obs = self.windows.windows  # type: ignore[assignment]
         batched_obs = [o.unsqueeze(1) for o in obs]
         batched_actions = [a.unsqueeze(1) for a in actions]
         for shared in self.online:
@@ -378,7 +397,8 @@ class Learner:
         learning = [a for a in self.agents if a.learns]
         for agent in learning:
             idx = agent.replay_rng.integers(buffer.size, self.train.batch_size)
-            stats.update(self._update_agent(agent, buffer.sample(idx)))
+            windows = self.windows.lengths if self.windows.needed else None
+            stats.update(self._update_agent(agent, buffer.sample(idx, windows)))
         for agent in learning:
             soft_update(agent.target_actor, agent.actor, self.train.tau)
             soft_update(agent.target_critic, agent.critic, self.train.tau)
@@ -469,3 +489,14 @@ class Learner:
         self.explore_rng.counter = int(state["explore"])  # type: ignore[call-overload]
         for shared, opt_state in zip(self.online, state["online_optimizers"], strict=True):  # type: ignore[call-overload]
             shared.optimizer.load_state_dict(opt_state)
+
+
+def window_lengths(agents: Sequence[Agent]) -> list[int]:
+    """How many of each agent's latest observations any reader needs: its own actor, and every
+    approximator that reads its observations (maddpgx.history). 1 everywhere: no windows."""
+    lengths = [a.side.actor_history if a.learns else 1 for a in agents]
+    for a in agents:
+        if a.approximator is not None:
+            for j in a.approximator.read:
+                lengths[j] = max(lengths[j], a.approximator.params.history)
+    return lengths

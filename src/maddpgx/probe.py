@@ -108,7 +108,7 @@ def _replace(
 @torch.no_grad()
 def _side_actions(side: _Side, obs: Sequence[torch.Tensor], m: Sequence[torch.Tensor]) -> list[torch.Tensor]:
     """Each side agent's greedy action index ``[S, B]`` on its observation and the given m."""
-    return [a.actor(torch.cat([obs[a.index], mi], dim=-1)).argmax(-1) for a, mi in zip(side.agents, m, strict=True)]
+    return [a.actor(torch.cat([a.own_input(obs), mi], dim=-1)).argmax(-1) for a, mi in zip(side.agents, m, strict=True)]
 
 
 def _truths(agent: Agent, actions: torch.Tensor, act_dim: int) -> torch.Tensor:

@@ -4,6 +4,10 @@ A transition is stored as one packed row ``(o_1..o_N, a_1..a_N, r_1..r_N, o'_1..
 writing a step is one copy, sampling a minibatch is one ``index_select`` (per-field
 ``gather`` calls cost ~18 % of an update round), and the first columns are already
 the centralised critic's input ``x = (o_1..o_N, a_1..a_N)``.
+
+History windows (:mod:`maddpgx.history`) are not stored: every episode has the same length and
+rows are added in step order, so the rows of a sampled row's past are found by index
+(:meth:`ReplayBuffer.sample` with ``windows``).
 """
 
 from __future__ import annotations
@@ -29,8 +33,17 @@ class Batch:
 class ReplayBuffer:
     """Ring buffer of (x, a, r, x') for S seeds; there is no done flag (episodes only truncate)."""
 
-    def __init__(self, num_seeds: int, capacity: int, obs_dims: Sequence[int], act_dim: int, device: str) -> None:
+    def __init__(
+        self,
+        num_seeds: int,
+        capacity: int,
+        obs_dims: Sequence[int],
+        act_dim: int,
+        device: str,
+        episode_length: int | None = None,
+    ) -> None:
         self.capacity = capacity
+        self.episode_length = episode_length  # needed only to rebuild history windows
         self.size = 0
         self.pos = 0
         self.added = 0  # rows ever added; beyond capacity the ring has overwritten old rows
@@ -86,10 +99,41 @@ class ReplayBuffer:
             next_obs_all=rows[..., self._next_slices[0].start :],  # the last columns
         )
 
-    def sample(self, idx: torch.Tensor) -> Batch:
-        """Gather rows ``idx`` ``[S, B]`` (each seed its own indices)."""
+    def sample(self, idx: torch.Tensor, windows: Sequence[int] | None = None) -> Batch:
+        """Gather rows ``idx`` ``[S, B]`` (each seed its own indices).
+
+        With ``windows`` (a length per agent), agent j's ``obs`` and ``next_obs`` are its history
+        windows of that length (``[S, B, K_j * d_j]``, newest first; its length 1 leaves them as they
+        are); ``critic_input`` and ``next_obs_all`` keep the current observations."""
         flat = self.rows.view(-1, self.row_dim).index_select(0, (idx + self._seed_offsets).view(-1))
-        return self.fields(flat.view(*idx.shape, self.row_dim))
+        batch = self.fields(flat.view(*idx.shape, self.row_dim))
+        if windows is None or all(k == 1 for k in windows):
+            return batch
+        longest = max(windows)
+        past = self._past(idx, longest - 1)  # [L, S, B] positions of lags 1..L, clamped
+        past_obs = self.rows.view(-1, self.row_dim).index_select(0, (past + self._seed_offsets).view(-1))
+        past_obs = past_obs.view(*past.shape, self.row_dim)
+        for j, k in enumerate(windows):
+            if k == 1:
+                continue
+            cols = self._obs_slices[j]
+            older = [past_obs[lag, ..., cols] for lag in range(k - 1)]  # o_{t-1}, ..., o_{t-k+1}
+            current, following = batch.obs[j], batch.next_obs[j]
+            batch.obs[j] = torch.cat([current, *older], dim=-1)
+            batch.next_obs[j] = torch.cat([following, current, *older[: k - 2]], dim=-1)
+        return batch
+
+    def _past(self, idx: torch.Tensor, lags: int) -> torch.Tensor:
+        """Positions of rows 1..``lags`` steps before ``idx``, each clamped to its episode's first row and
+        to the oldest row still stored: ``[lags, S, B]``."""
+        if self.episode_length is None:
+            raise ValueError("history windows need the buffer's episode_length")
+        newest = self.added - 1  # the global index (rows ever added) of the row at pos - 1
+        global_idx = newest - torch.remainder(self.pos - 1 - idx, self.capacity)
+        step = torch.remainder(global_idx, self.episode_length)  # the row's step within its episode
+        reach = torch.minimum(step, global_idx - (self.added - self.size))
+        lag = torch.arange(1, lags + 1, device=idx.device).view(-1, 1, 1)
+        return torch.remainder(idx - torch.minimum(lag, reach), self.capacity)
 
     def stored(self) -> Batch:
         """Views of everything stored so far ``[S, size, dim]``."""

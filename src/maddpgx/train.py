@@ -82,7 +82,7 @@ def train_config(
     spec = EnvSpec.of(env, ep)
     learner = Learner(config, tp, spec, seeds)
     capacity = min(tp.buffer_size, tp.episodes * ep.max_cycles)
-    buffer = ReplayBuffer(len(seeds), capacity, spec.obs_dims, spec.act_dim, dev)
+    buffer = ReplayBuffer(len(seeds), capacity, spec.obs_dims, spec.act_dim, dev, episode_length=ep.max_cycles)
 
     n_agents = len(spec.agents)
     rewards = np.zeros((tp.episodes, len(seeds), n_agents), dtype=np.float64)

@@ -1,0 +1,197 @@
+"""History windows (issue #43): the acting windows, the buffer's rebuilt ones, and training with them."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+import pytest
+import torch
+
+from maddpgx.config import parse_params
+from maddpgx.env import BatchedTagEnv, env_seeds
+from maddpgx.errors import ParamsError
+from maddpgx.history import ObsWindows, latest
+from maddpgx.learner import EnvSpec, Learner, window_lengths
+from maddpgx.replay import ReplayBuffer
+from maddpgx.train import run
+
+from .conftest import tiny_raw
+
+HISTORY_CONFIGS = {
+    "hist_prey": {"predator": {"algo": "maddpg"}, "prey": {"algo": "maddpgx", "approximator": {"history": 3}}},
+    "hist_pred_online": {
+        "predator": {"algo": "maddpgx", "approximator": {"history": 2, "update": "online"}},
+        "prey": {"algo": "maddpg"},
+    },
+    "mem_prey": {"predator": {"algo": "maddpg"}, "prey": {"algo": "maddpg", "actor_history": 3}},
+    "hist_tracked": {
+        "predator": {"algo": "maddpgx", "approximator": {"history": 2, "input": "tracked", "track": "all"}},
+        "prey": {"algo": "maddpg", "actor_history": 2},
+    },
+}
+
+
+def history_params(**train):
+    raw = tiny_raw(**train)
+    raw["configs"].update(HISTORY_CONFIGS)
+    return parse_params(raw)
+
+
+def test_window_is_newest_first_and_repeats_the_episodes_first_observation():
+    windows = ObsWindows([3, 1], [2, 1])
+    o = [[torch.tensor([[10.0 * t, 10.0 * t + 1]]), torch.tensor([[float(t)]])] for t in range(4)]
+    first = windows.start(o[0])
+    assert first[0].tolist() == [[0, 1, 0, 1, 0, 1]]  # the first observation, three times
+    assert first[1] is o[0][1]  # a window of 1 is the observation itself
+    windows.push(o[1])
+    w = windows.push(o[2])
+    assert w[0].tolist() == [[20, 21, 10, 11, 0, 1]]
+    w = windows.push(o[3])
+    assert w[0].tolist() == [[30, 31, 20, 21, 10, 11]]  # the oldest drops out
+    assert latest(w[0], 2, 2).tolist() == [[30, 31, 20, 21]]
+    assert windows.start(o[3])[0].tolist() == [[30, 31] * 3]  # a new episode forgets the last
+
+
+def test_windows_of_each_world_are_its_own():
+    windows = ObsWindows([2], [1])
+    windows.start([torch.tensor([[1.0], [5.0]])])
+    w = windows.push([torch.tensor([[2.0], [6.0]])])
+    assert w[0].tolist() == [[2, 1], [6, 5]]
+
+
+def test_push_before_start_is_an_error():
+    with pytest.raises(RuntimeError, match="before start"):
+        ObsWindows([2], [1]).push([torch.zeros(1, 1)])
+
+
+def _naive_window(episodes: np.ndarray, g: int, oldest: int, k: int, steps: int) -> np.ndarray:
+    """Row g's window from the list of every observation ever added (``episodes[g]``), oldest kept ``oldest``."""
+    first = max(g - g % steps, oldest)
+    return np.concatenate([episodes[max(g - lag, first)] for lag in range(k)], axis=-1)
+
+
+@pytest.mark.parametrize("added", [40, 95])  # the ring not yet full; wrapped mid-episode
+def test_buffer_rebuilds_the_windows_a_naive_reference_gives(added):
+    steps, capacity, seeds, dims, act = 10, 64, 2, [3, 2], 2
+    gen = torch.Generator().manual_seed(0)
+    obs = torch.randn(added + 1, seeds, sum(dims), generator=gen)  # obs[g + 1] is row g's next obs
+    buffer = ReplayBuffer(seeds, capacity, dims, act, "cpu", episode_length=steps)
+    next_of = torch.randn(added, seeds, sum(dims), generator=gen)  # an episode's last next obs: not o_{g+1}
+    for g in range(added):
+        # Within an episode the next observation is the following row's observation.
+        nxt = obs[g + 1] if (g + 1) % steps else next_of[g]
+        o, n = obs[g].split(dims, -1), nxt.split(dims, -1)
+        buffer.add(o, [torch.zeros(seeds, act)] * 2, torch.zeros(seeds, 2), n)
+    oldest = added - buffer.size
+    idx = torch.arange(buffer.size).repeat(seeds, 1)
+    k = [3, 2]
+    batch = buffer.sample(idx, k)
+    for s in range(seeds):
+        for p in range(buffer.size):
+            g = p if added <= capacity else added - 1 - (buffer.pos - 1 - p) % capacity
+            per_agent = obs[:, s].split(dims, -1)
+            for j in range(2):
+                want = _naive_window(per_agent[j].numpy(), g, oldest, k[j], steps)
+                assert np.array_equal(batch.obs[j][s, p].numpy(), want), (s, p, j)
+                nxt = (obs[g + 1] if (g + 1) % steps else next_of[g])[s].split(dims, -1)[j].numpy()
+                want_next = np.concatenate([nxt, want[: (k[j] - 1) * dims[j]]])
+                assert np.array_equal(batch.next_obs[j][s, p].numpy(), want_next), (s, p, j)
+    # The critic's input keeps the current observations.
+    assert torch.equal(batch.critic_input[..., : sum(dims)], buffer.rows[:, : buffer.size, : sum(dims)])
+
+
+def test_buffer_without_windows_is_untouched():
+    buffer = ReplayBuffer(1, 8, [2], 1, "cpu", episode_length=4)
+    for _ in range(5):
+        buffer.add([torch.randn(1, 2)], [torch.zeros(1, 1)], torch.zeros(1, 1), [torch.randn(1, 2)])
+    idx = torch.tensor([[0, 3, 4]])
+    plain, ones = buffer.sample(idx), buffer.sample(idx, [1])
+    assert torch.equal(plain.obs[0], ones.obs[0]) and torch.equal(plain.next_obs[0], ones.next_obs[0])
+
+
+def test_the_update_reads_the_windows_the_actors_acted_on():
+    """Acting windows, kept step by step, equal what the buffer rebuilds for the same rows."""
+    params = history_params(seeds=[0, 1])
+    seeds = params.train.seeds
+    env = BatchedTagEnv(params.env, len(seeds))
+    spec = EnvSpec(env.agents, env.teams, env.obs_dims, env.act_dim, False)
+    learner = Learner(params.config("hist_tracked"), params.train, spec, seeds)
+    assert learner.windows.lengths == [2, 2, 2, 2]  # the predators' approximators read every agent
+    buffer = ReplayBuffer(len(seeds), 200, spec.obs_dims, spec.act_dim, "cpu", episode_length=25)
+    acted = []
+    obs = [torch.from_numpy(o) for o in env.reset(env_seeds(seeds))]
+    for t in range(75):
+        if t and t % 25 == 0:
+            obs = [torch.from_numpy(o) for o in env.reset()]
+            learner.start_episode()
+        acting = learner.act(obs)
+        acted.append([w.clone() for w in learner.windows.windows])
+        nxt, rew, _ = env.step(acting.env_actions)
+        nxt = [torch.from_numpy(o) for o in nxt]
+        buffer.add(obs, list(torch.from_numpy(acting.actions).unbind(1)), torch.from_numpy(rew).float(), nxt)
+        obs = nxt
+    batch = buffer.sample(torch.arange(75).repeat(2, 1), learner.windows.lengths)
+    for t in range(75):
+        for j in range(4):
+            assert torch.equal(batch.obs[j][:, t], acted[t][j]), (t, j)
+            if (t + 1) % 25:
+                assert torch.equal(batch.next_obs[j][:, t], acted[t + 1][j]), (t, j)
+
+
+def test_who_reads_whose_history():
+    params = history_params()
+    spec = EnvSpec(["a0", "a1", "a2", "p"], ["predator"] * 3 + ["prey"], [16, 16, 16, 14], 5, False)
+    lengths = {
+        name: window_lengths(Learner(params.config(name), params.train, spec, [0]).agents) for name in HISTORY_CONFIGS
+    }
+    assert lengths == {
+        "hist_prey": [1, 1, 1, 3],
+        "hist_pred_online": [2, 2, 2, 1],
+        "mem_prey": [1, 1, 1, 3],
+        "hist_tracked": [2, 2, 2, 2],
+    }
+    learner = Learner(params.config("hist_prey"), params.train, spec, [0])
+    prey = learner.agents[3]
+    assert prey.approximator is not None and prey.approximator.in_dims == [42, 42, 42]
+    assert prey.actor.weights[0].shape[1] == 14 + 3 * 5  # the actor still reads its own observation
+    memory = Learner(params.config("mem_prey"), params.train, spec, [0]).agents[3]
+    assert memory.approximator is None and memory.actor.weights[0].shape[1] == 3 * 14
+
+
+@pytest.mark.parametrize("config", list(HISTORY_CONFIGS))
+def test_history_seed_independent_of_batch(config):
+    """With windows, seed 1 trained beside seed 0 gives seed 1's log alone (replay and online)."""
+    both = run(history_params(seeds=[0, 1]), config)
+    alone = run(history_params(seeds=[1]), config)
+    ours = both[both.seed == 1].reset_index(drop=True)
+    cols = ["seed", "episode", "agent", "team", "reward", "touches"]
+    pd.testing.assert_frame_equal(ours[cols], alone[cols], check_exact=True)
+    assert np.isfinite(both.reward).all()
+
+
+def test_history_one_is_todays_approximator():
+    """k = 1 written out trains exactly the default (the committed grids' stages were re-certified
+    from old and new code's byte-identical logs, scripts/recertify.py)."""
+    raw = tiny_raw()
+    raw["configs"]["explicit"] = {
+        "predator": {"algo": "maddpgx", "approximator": {"history": 1}, "actor_history": 1},
+        "prey": {"algo": "maddpg", "actor_history": 1},
+    }
+    params = parse_params(raw)
+    pd.testing.assert_frame_equal(run(params, "explicit"), run(params, "pred"), check_exact=True)
+
+
+@pytest.mark.parametrize(
+    ("side", "message"),
+    [
+        ({"algo": "random", "actor_history": 2}, "configs.bad.prey: actor_history is for a learning side"),
+        ({"algo": "maddpg", "approximator": {"history": 3}}, "approximator.history is MADDPGX's"),
+        ({"algo": "maddpgx", "approximator": {"history": 0}}, "configs.bad.prey.approximator.history"),
+    ],
+)
+def test_bad_history_is_a_one_line_error(side, message):
+    raw = tiny_raw()
+    raw["configs"]["bad"] = {"predator": {"algo": "maddpg"}, "prey": side}
+    with pytest.raises(ParamsError, match=message.replace(".", r"\.")) as err:
+        parse_params(raw)
+    assert "\n" not in str(err.value)

@@ -484,6 +484,7 @@ stages:
       - src/maddpgx/crossplay.py
       - src/maddpgx/env.py
       - src/maddpgx/errors.py
+      - src/maddpgx/extra_runs.py
       - src/maddpgx/grids.py
       - src/maddpgx/history.py
       - src/maddpgx/learner.py
@@ -503,6 +504,9 @@ stages:
       - data/approximator/findings.md
       - data/summary/policies
       - data/maddpg/summary/policies
+      - params.extra.yaml
+      - data/extra/params
+      - data/extra/summary
     params:
       - crossplay
       - report.bootstrap_resamples
@@ -524,6 +528,98 @@ stages:
       - reports/approximator_use.csv:
           cache: false
 
+  # Issue #43: before the history runs train, would a history approximator predict better?
+  history_probe:
+    cmd: python stages/history_probe.py
+    deps:
+      - stages/history_probe.py
+      - src/maddpgx/__init__.py
+      - src/maddpgx/approximator.py
+      - src/maddpgx/atomic.py
+      - src/maddpgx/backends.py
+      - src/maddpgx/cli.py
+      - src/maddpgx/config.py
+      - src/maddpgx/crossplay.py
+      - src/maddpgx/env.py
+      - src/maddpgx/errors.py
+      - src/maddpgx/extra_runs.py
+      - src/maddpgx/grids.py
+      - src/maddpgx/history.py
+      - src/maddpgx/history_probe.py
+      - src/maddpgx/learner.py
+      - src/maddpgx/logs.py
+      - src/maddpgx/metrics.py
+      - src/maddpgx/networks.py
+      - src/maddpgx/replay.py
+      - src/maddpgx/rng.py
+      - src/maddpgx/rollout.py
+      - src/maddpgx/summary.py
+      - src/maddpgx/vector_env.py
+      - data/maddpg/summary/policies
+    params:
+      - params.extra.yaml:
+          - grid
+          - history_probe
+      - params.maddpg.yaml:
+          - env
+          - train
+          - configs
+          - crossplay.seed
+    outs:
+      - reports/history_probe.csv:
+          cache: false
+
+  # Issue #43's plan read on its runs (data/history_plan.md, fixed before they trained).
+  history:
+    cmd: python stages/history.py
+    deps:
+      - stages/history.py
+      - src/maddpgx/__init__.py
+      - src/maddpgx/approximator.py
+      - src/maddpgx/atomic.py
+      - src/maddpgx/backends.py
+      - src/maddpgx/cli.py
+      - src/maddpgx/config.py
+      - src/maddpgx/crossplay.py
+      - src/maddpgx/env.py
+      - src/maddpgx/errors.py
+      - src/maddpgx/extra_runs.py
+      - src/maddpgx/grids.py
+      - src/maddpgx/history.py
+      - src/maddpgx/history_probe.py
+      - src/maddpgx/history_report.py
+      - src/maddpgx/learner.py
+      - src/maddpgx/logs.py
+      - src/maddpgx/metrics.py
+      - src/maddpgx/networks.py
+      - src/maddpgx/plots.py
+      - src/maddpgx/power.py
+      - src/maddpgx/replay.py
+      - src/maddpgx/report.py
+      - src/maddpgx/rng.py
+      - src/maddpgx/rollout.py
+      - src/maddpgx/summary.py
+      - src/maddpgx/tables.py
+      - src/maddpgx/vector_env.py
+      - params.extra.yaml
+      - params.maddpg.yaml
+      - data/history_plan.md
+      - data/history/findings.md
+      - data/maddpg/summary/episodes
+      - data/extra/summary
+      - reports/history_probe.csv
+      - reports/approximator_quality.csv
+      - reports/approximator_use.csv
+    outs:
+      - reports/history.md:
+          cache: false
+      - reports/history.png:
+          cache: false
+      - reports/history_measures.csv:
+          cache: false
+      - reports/history_readings.csv:
+          cache: false
+
   report:
     cmd: python stages/report.py
     deps:
@@ -533,7 +629,9 @@ stages:
       - src/maddpgx/cli.py
       - src/maddpgx/config.py
       - src/maddpgx/errors.py
+      - src/maddpgx/logs.py
       - src/maddpgx/report.py
+      - src/maddpgx/summary.py
       - reports/tables
       - reports/claims.md
       - reports/outcomes.md

@@ -8,6 +8,8 @@ plan:
     - {treated: prey, baseline: normal, better: higher}
   delta: 500
   alpha: 0.05
+# Stage history_probe on the small profile (params.extra.yaml's has the real settings).
+history_probe: {config: normal, episodes: 10, fit_steps: 50, histories: [1, 2]}
 blocks:
   prey_online_02_03: {config: prey_online, seeds: [2, 3]}
   prey_02_03: {config: prey, seeds: [2, 3]}

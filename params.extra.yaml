@@ -46,6 +46,9 @@ history_plan:
   delta: 500
   touches_delta: 0.25
   alpha: 0.05
+# Stage history_probe: before the history runs train, would a history approximator predict the enemies
+# better than the one-step one? Fresh approximators of each window fit on the final teams of `normal`.
+history_probe: {config: normal, episodes: 200, fit_steps: 2000, histories: [1, 2, 3, 4]}
 blocks:
   prey_online_08_11: {config: prey_online, seeds: [8, 9, 10, 11]}
   prey_online_12_15: {config: prey_online, seeds: [12, 13, 14, 15]}

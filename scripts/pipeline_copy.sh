@@ -19,7 +19,9 @@ cp "$params" "$dir/params.yaml"
 if [ -n "$extra" ]; then
   cp "$extra" "$dir/params.extra.yaml"
 else
-  printf '# No extra blocks in this copy (scripts/pipeline_copy.sh).\ngrid: maddpg\nblocks: {}\n' >"$dir/params.extra.yaml"
+  # history_probe: null -- stage history_probe tracks the key, so every params.extra.yaml has it
+  printf '# No extra blocks in this copy (scripts/pipeline_copy.sh).\ngrid: maddpg\nhistory_probe: null\nblocks: {}\n' \
+    >"$dir/params.extra.yaml"
 fi
 mkdir -p "$dir/data/extra/summary" && touch "$dir/data/extra/summary/.gitkeep"  # stage extra_runs reads the folder
 rm -f "$dir/dvc.lock"

@@ -12,7 +12,9 @@ params.maddpg.yaml, train_maddpg@) and the extra blocks (train_extra@):
 1. hashes short runs of every configuration of each grid (scripts/certify_logs.py: the reward log,
    the episode summary and the policies each stage would write) in a worktree of ``--before`` and
    in this tree, each at its own params file; the warm-up is at most one minibatch, so that the
-   short runs update (the maddpg grid's own warm-up is 1,024 episodes);
+   short runs update (the maddpg grid's own warm-up is 1,024 episodes); and the same for
+   params.extra.yaml's own configurations (``extra_configs``, #43's history runs), each on its
+   grid's params with the configuration added, as their blocks train;
 2. if any file differs, stops with exit status 1 and leaves dvc.lock alone;
 3. if all are byte-identical, records the new dependency and params hashes of every train stage
    that dvc.lock holds, with its committed outputs' hashes (DVC's own save: what `dvc commit` writes).
@@ -61,10 +63,33 @@ def _hash_tree(tree: Path, out: Path, grid: Grid, episodes: int, seeds: list[str
     params_file = tree / grid.params_file
     if not params_file.is_file():
         sys.exit(f"error: {params_file}: missing; --before must be a commit that has the {grid.name} grid")
+    _hash_file(tree, params_file, out, episodes, seeds)
+
+
+def _hash_file(tree: Path, params_file: Path, out: Path, episodes: int, seeds: list[str]) -> None:
+    """Hash short runs of every configuration of ``params_file`` with ``tree``'s code. (An extra
+    configuration whose keys the old code lacks fails there: --before must know them.)"""
     env = {**os.environ, "PYTHONPATH": str(tree / "src")}  # that tree's maddpgx, not the installed one
     cmd = [sys.executable, str(CERTIFY), "--params", str(params_file), "--out", str(out), "--episodes",
            str(episodes), "--seeds", *seeds, "--warmup-steps", str(certify_warmup(params_file))]  # fmt: skip
     subprocess.run(cmd, cwd=tree, env=env, check=True)
+
+
+def extra_configs_params(tree: Path, out: Path) -> Path | None:
+    """The grid's params file of ``tree`` with this tree's params.extra.yaml ``extra_configs`` as its
+    configurations (None when there are none): the params their blocks train on, seeds aside."""
+    extra = YAML(typ="safe").load((ROOT / "params.extra.yaml").read_text())
+    configs = extra.get("extra_configs") or {}
+    if not configs:
+        return None
+    grid = next(g for g in GRIDS if g.name == extra["grid"])
+    raw = YAML(typ="safe").load((tree / grid.params_file).read_text())
+    raw["configs"] = configs
+    raw.pop("report", None)  # its tables name the grid's configurations
+    yaml = YAML(typ="safe")
+    with out.open("w") as f:
+        yaml.dump(raw, f)
+    return out
 
 
 def recertified_stages(before: str, episodes: int, seeds: list[str]) -> list[str]:
@@ -75,16 +100,25 @@ def recertified_stages(before: str, episodes: int, seeds: list[str]) -> list[str
         try:
             for g in GRIDS:
                 _hash_tree(worktree, hashes / f"before.{g.name}.json", g, episodes, seeds)
+            extra_before = extra_configs_params(worktree, hashes / "extra.before.yaml")
+            if extra_before is not None:
+                _hash_file(worktree, extra_before, hashes / "before.extra.json", episodes, seeds)
         finally:
             subprocess.run(["git", "worktree", "remove", "--force", str(worktree)], cwd=ROOT, check=True)
         changed = []
+        names = [g.name for g in GRIDS]
         for g in GRIDS:
             _hash_tree(ROOT, hashes / f"after.{g.name}.json", g, episodes, seeds)
-            print(f"grid {g.name}: ", end="", flush=True)
-            compare = [sys.executable, str(CERTIFY), "--compare", *(str(hashes / f"{x}.{g.name}.json")
+        if extra_before is not None:
+            extra_after = extra_configs_params(ROOT, hashes / "extra.after.yaml")
+            _hash_file(ROOT, extra_after, hashes / "after.extra.json", episodes, seeds)  # type: ignore[arg-type]
+            names.append("extra")
+        for name in names:
+            print(f"grid {name}: ", end="", flush=True)
+            compare = [sys.executable, str(CERTIFY), "--compare", *(str(hashes / f"{x}.{name}.json")
                                                                        for x in ("before", "after"))]  # fmt: skip
             if subprocess.run(compare, cwd=ROOT).returncode != 0:
-                changed.append(g.name)
+                changed.append(name)
         if changed:
             print(f"error: the defaults' behaviour changed in grid {', '.join(changed)}: dvc.lock left as it was; "
                   "retrain instead", file=sys.stderr)  # fmt: skip

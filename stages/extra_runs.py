@@ -1,8 +1,8 @@
 """DVC stage extra_runs: reports/extra_runs.md, the extra runs read by the plan (issue #35).
 
-Reads params.extra.yaml (the plan and the blocks), the grid's episode summaries of the configurations
-the plan reads, each block's summary and machine record (data/extra/summary/<block>), data/plan.md and
-the findings written by hand (data/extra/findings.md);
+Reads params.extra.yaml (the plan, and the blocks of the grid's configurations), the grid's episode
+summaries of the configurations the plan reads, each block's summary and machine record
+(data/extra/summary/<block>), data/plan.md and the findings written by hand (data/extra/findings.md);
 writes reports/extra_runs.md, reports/extra_counts.csv (every run's two counts, with its source),
 reports/extra_readings.csv (the plan's readings, which stage grids reads into GRIDS.md) and
 reports/extra_runs.png (the per-seed differences behind them).
@@ -14,8 +14,6 @@ import json
 import sys
 from pathlib import Path
 
-import pandas as pd
-
 from maddpgx import plots
 from maddpgx.atomic import write_text
 from maddpgx.cli import guarded, stage_args
@@ -23,14 +21,7 @@ from maddpgx.config import load_params
 from maddpgx.errors import LogError
 from maddpgx.extra_report import plot_differences, pooled_counts, readings_frame, render
 from maddpgx.extra_runs import load_extra
-from maddpgx.report import read_upstream
-from maddpgx.summary import read_episodes
-
-
-def _episodes(path: Path, stage: str) -> pd.DataFrame:
-    if not path.is_file():
-        raise LogError(f"{path}: episode summary not found (dvc repro -s {stage} makes it)")
-    return read_episodes(path)
+from maddpgx.report import read_stage_episodes, read_upstream
 
 
 @guarded
@@ -38,17 +29,24 @@ def main() -> None:
     args = stage_args(__doc__, extra="params.extra.yaml", blocks_dir="data/extra/summary", plan="data/plan.md",
                       findings="data/extra/findings.md", out_dir="reports")  # fmt: skip
     extra, _ = load_extra(args.extra)
+    # The grid's configurations' extra seeds only: blocks of params.extra.yaml's own configurations are
+    # #43's (stage history).
+    own = {name: b for name, b in extra.blocks.items() if b.config not in extra.extra_configs}
+    extra = extra.model_copy(update={"blocks": own})
     spec = extra.grid_spec()
     grid_params = load_params(spec.params_file)
     # Everything is read and checked before anything is written.
     planned = extra.plan.configs() if extra.plan is not None else []
-    grid = {c: _episodes(Path(f"{spec.episodes_dir}/{c}.parquet"), f"train{spec.stage_suffix}@{c}") for c in planned}
+    grid = {
+        c: read_stage_episodes(Path(f"{spec.episodes_dir}/{c}.parquet"), f"train{spec.stage_suffix}@{c}")
+        for c in planned
+    }
     blocks, machines = {}, {}
     for name, block in extra.blocks.items():
         folder = Path(args.blocks_dir) / name
         blocks[name] = (
             block.config,
-            _episodes(folder / "episodes" / f"{block.config}.parquet", f"train_extra@{name}"),
+            read_stage_episodes(folder / "episodes" / f"{block.config}.parquet", f"train_extra@{name}"),
         )
         try:
             machines[name] = json.loads((folder / "machine.json").read_text())

@@ -19,11 +19,10 @@ from maddpgx.atomic import write_text
 from maddpgx.claims import CLAIMS
 from maddpgx.cli import guarded, stage_args
 from maddpgx.config import load_params
-from maddpgx.errors import LogError
 from maddpgx.extra_report import render_claims_at_n
 from maddpgx.grids import GRIDS
 from maddpgx.metrics import read_counts
-from maddpgx.report import read_upstream
+from maddpgx.report import read_upstream, read_upstream_csv
 from maddpgx.rollout import random_play
 from maddpgx.summary import read_episodes
 from maddpgx.tables import our_table, paper_table, read_paper_tables
@@ -33,14 +32,7 @@ RANDOM_PLAY_EPISODES = 100  # per seed: touches per episode to ±0.03
 
 def _extra_readings(path: str) -> pd.DataFrame:
     """Stage extra_runs' readings: none without a plan; each read comparison's, the grid's name first."""
-    try:
-        table = pd.read_csv(path)
-    except (OSError, pd.errors.ParserError, pd.errors.EmptyDataError) as exc:
-        raise LogError(f"{path}: no readings of the extra runs ({exc}); dvc repro -s extra_runs") from None
-    missing = sorted({"grid", "comparison", "metric"} - set(table.columns))
-    if missing:
-        raise LogError(f"{path}: not the extra runs' readings, no column {', '.join(missing)}; dvc repro -s extra_runs")
-    return table
+    return read_upstream_csv(path, ["grid", "comparison", "metric"], "extra_runs")
 
 
 @guarded

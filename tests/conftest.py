@@ -197,7 +197,8 @@ def tiny_params_file(tmp_path_factory) -> Path:
 
 
 # The tiny profile's extra blocks: params.extra.yaml's shape and plan on the tiny profile's seeds 0-1,
-# one more seed of each configuration the plan reads (its N is 3).
+# one more seed of each configuration the plan reads (its N is 3); and #43's: two configurations of
+# its own, its plan (one comparison complete at N = 3, one not) and its probe.
 TINY_EXTRA = """grid: maddpg
 grid_machine: {cpu: test, vector_capability: test}
 plan:
@@ -207,10 +208,28 @@ plan:
     - {treated: prey, baseline: normal, better: higher}
   delta: 500
   alpha: 0.05
+extra_configs:
+  prey_history:
+    predator: {algo: maddpg}
+    prey: {algo: maddpgx, approximator: {history: 2}}
+  pred_memory:
+    predator: {algo: maddpg, actor_history: 2}
+    prey: {algo: maddpg}
+history_plan:
+  runs: 3
+  comparisons:
+    - {treated: prey_history, baseline: prey, better: higher}
+    - {treated: pred_memory, baseline: pred, better: lower}
+  delta: 500
+  touches_delta: 0.25
+  alpha: 0.05
+history_probe: {config: normal, episodes: 10, fit_steps: 20, histories: [1, 2]}
 blocks:
   prey_online_02: {config: prey_online, seeds: [2]}
   prey_02: {config: prey, seeds: [2]}
   normal_02: {config: normal, seeds: [2]}
+  prey_history_00_02: {config: prey_history, seeds: [0, 1, 2]}
+  pred_memory_00_01: {config: pred_memory, seeds: [0, 1]}
 """
 
 
@@ -346,7 +365,7 @@ def full_pipeline(tiny_params_file, tiny_extra_file, tmp_path_factory) -> Path:
 
     def build(folder: Path) -> None:
         commands = run_pipeline_in_process(pipeline_copy(folder / "repo", tiny_params_file, tiny_extra_file))
-        # both grids, ten each, and the three extra blocks
-        assert sum(c.startswith("python stages/train.py") for c in commands) == 20 + 3
+        # both grids, ten each, and the five extra blocks (two of them #43's own configurations)
+        assert sum(c.startswith("python stages/train.py") for c in commands) == 20 + 5
 
     return built_once(tmp_path_factory, "full_pipeline", build) / "repo"

@@ -2,20 +2,26 @@
 
 from __future__ import annotations
 
+import copy
+
 import numpy as np
 import pandas as pd
 import pytest
 import torch
+import yaml
 
+from maddpgx import crossplay, history_probe, history_report
 from maddpgx.config import parse_params
 from maddpgx.env import BatchedTagEnv, env_seeds
 from maddpgx.errors import ParamsError
+from maddpgx.extra_runs import Comparison, Plan, parse_extra
 from maddpgx.history import ObsWindows, latest
 from maddpgx.learner import EnvSpec, Learner, window_lengths
+from maddpgx.probe import probe
 from maddpgx.replay import ReplayBuffer
-from maddpgx.train import run
+from maddpgx.train import run, train_config
 
-from .conftest import tiny_raw
+from .conftest import TINY_EXTRA, tiny_raw
 
 HISTORY_CONFIGS = {
     "hist_prey": {"predator": {"algo": "maddpg"}, "prey": {"algo": "maddpgx", "approximator": {"history": 3}}},
@@ -195,3 +201,152 @@ def test_bad_history_is_a_one_line_error(side, message):
     with pytest.raises(ParamsError, match=message.replace(".", r"\.")) as err:
         parse_params(raw)
     assert "\n" not in str(err.value)
+
+
+# -- the probes with history ---------------------------------------------------------------------
+
+
+def test_probe_windows_are_the_acting_windows():
+    obs = torch.randn(2, 3, 6, 4)  # [S, E, T, d]
+    for k in (1, 2, 4):
+        w = history_probe.windows(obs, k)
+        for e in range(3):
+            acting = ObsWindows([k], [4])
+            for t in range(6):
+                got = (acting.start if t == 0 else acting.push)([obs[:, e, t]])[0]
+                assert torch.equal(w[:, e, t], got), (k, e, t)
+
+
+def test_history_probe_finds_what_only_the_past_says():
+    """An enemy whose action is where the owner's first feature was a step ago: k = 2 predicts it,
+    k = 1 cannot (beyond frequencies)."""
+    seeds, episodes, steps = [0, 1], 60, 10
+    gen = torch.Generator().manual_seed(0)
+    obs = [torch.randn(2, episodes, steps, 3, generator=gen) for _ in range(2)]  # agents: owner, enemy
+    past = torch.cat([obs[0][:, :, :1, 0], obs[0][:, :, :-1, 0]], dim=2)  # o_{t-1}'s feature 0 (clamped)
+    enemy = torch.bucketize(past, torch.tensor([-0.84, -0.25, 0.25, 0.84]))  # five equally likely actions
+    actions = torch.stack([torch.zeros_like(enemy), enemy], dim=-1)
+    played = history_probe.Played(obs, actions)
+    gains = {}
+    for k in (1, 2):
+        rows = history_probe.fit_and_score(played, ["predator", "prey"], "predator", k, (42, 48), 1500, 128, 32,
+                                           1e-2, seeds)  # fmt: skip
+        gains[k] = np.mean([r["loglik"] - r["loglik_freq"] for r in rows])
+    assert gains[1] < 0.1 and gains[2] > 0.6, gains
+
+
+@pytest.fixture(scope="module")
+def trained_history():
+    raw = tiny_raw(episodes=12)
+    raw["env"]["backend"] = "vector"
+    raw["configs"] = {"hist_prey": HISTORY_CONFIGS["hist_prey"], "normal": tiny_raw()["configs"]["normal"]}
+    params = parse_params(raw)
+    models = {"seeds": params.train.seeds, "agents": train_config(params, "hist_prey", progress=False).models}
+    return params, models
+
+
+def test_the_probe_plays_history_teams_with_their_windows(trained_history):
+    params, models = trained_history
+    quality, use = probe(params, "hist_prey", models, 3, 1000)
+    assert set(quality.relation) == {"enemy"} and len(quality) == 2 * 2 * 3
+    assert (quality.loglik <= 0).all()
+    assert set(use.condition) == {"unchanged", "oracle", "neutral", "shuffled"}
+    # An actor whose weights on the predictions are zero ignores every replacement.
+    deaf = copy.deepcopy(models)
+    deaf["agents"]["agent_0"]["actor"]["weights.0"][:, 14:] = 0.0  # the rows after the prey's 14-dim o: m
+    _, deaf_use = probe(params, "hist_prey", deaf, 3, 1000)
+    assert (deaf_use.actions_changed == 0).all()
+
+
+def test_greedy_play_refuses_a_team_that_reads_a_history(trained_history):
+    params, models = trained_history
+    with pytest.raises(ParamsError, match="read a history of observations"):
+        crossplay.play({"h": crossplay.Team(params, "hist_prey", models)}, 2, 1000)
+
+
+# -- the stages, on the tiny profile (tests/conftest.py TINY_EXTRA) ---------------------------------
+
+
+def test_history_stages_read_the_plan_and_probe_the_trained_blocks(full_pipeline):
+    reports = full_pipeline / "reports"
+    probed = pd.read_csv(reports / "history_probe.csv")
+    assert set(probed.history) == {1, 2} and set(probed["mode"]) == {"explore", "greedy"}
+    assert set(probed.side) == {"predator", "prey"}
+    readings = pd.read_csv(reports / "history_readings.csv")
+    assert len(readings) == 2 * 3  # two comparisons x three measures
+    done = readings[readings.treated == "prey_history"]
+    assert (done.pairs == 3).all() and (done.verdict != "incomplete").all()  # tiny runs: often "no spread"
+    waiting = readings[readings.treated == "pred_memory"]
+    assert (waiting.pairs == 2).all() and (waiting.verdict == "incomplete").all()
+    measures = pd.read_csv(reports / "history_measures.csv")
+    assert sorted(set(measures[measures.config == "prey_history"].seed)) == [0, 1, 2]
+    page = (reports / "history.md").read_text()
+    assert "incomplete (2 of 3)" in page and "block `prey_history_00_02`" in page
+    assert (reports / "history.png").read_bytes()[:4] == b"\x89PNG"
+    # Stage approximator probed the trained history block beside the one-step configurations.
+    quality = pd.read_csv(reports / "approximator_quality.csv")
+    assert sorted(set(quality[quality.config == "prey_history"].seed)) == [0, 1, 2]
+    assert "history 2" in (reports / "approximator.md").read_text()
+
+
+HISTORY_CONFIGS_TINY = yaml.safe_load(TINY_EXTRA)["extra_configs"]
+
+
+def test_a_block_of_an_extra_configuration_trains_it_as_written(full_pipeline):
+    block = yaml.safe_load((full_pipeline / "data/extra/params/prey_history_00_02.yaml").read_text())
+    assert block["configs"]["prey_history"] == HISTORY_CONFIGS_TINY["prey_history"]
+    assert block["train"]["seeds"] == [0, 1, 2]
+
+
+@pytest.mark.parametrize(
+    ("edit", "message"),
+    [
+        (lambda d: d["extra_configs"].update(normal={"predator": {}, "prey": {}}), "extra_configs.normal is already"),
+        (lambda d: d["history_plan"]["comparisons"].append({"treated": "nope", "baseline": "prey", "better": "higher"}),
+         "history_plan.comparisons[2].treated 'nope' is not a configuration"),
+        (lambda d: d["history_probe"].update(config="prey_history"), "history_probe.config 'prey_history' is not"),
+        (lambda d: d["extra_configs"]["prey_history"]["prey"].update(actor_history=0),
+         "extra_configs.prey_history.prey.actor_history"),
+    ],
+)  # fmt: skip
+def test_bad_history_study_is_a_one_line_error(edit, message):
+    raw = yaml.safe_load(TINY_EXTRA)
+    edit(raw)
+    base = tiny_raw()
+    base["configs"]["prey_online"] = {"predator": {"algo": "maddpg"}, "prey": {"algo": "maddpgx"}}
+    base["configs"]["prey"] = base["configs"]["prey_online"]
+    with pytest.raises(ParamsError) as err:
+        parse_extra(raw, base)
+    assert message in str(err.value) and "\n" not in str(err.value)
+
+
+def _measures(values: dict[str, list[float]], measure: str = "prey_above_zero") -> pd.DataFrame:
+    rows = [
+        {"config": c, "seed": s, "measure": measure, "value": v} for c, vs in values.items() for s, v in enumerate(vs)
+    ]
+    return pd.DataFrame(rows)
+
+
+def test_readings_follow_the_plan_direction_and_wait_for_n():
+    plan = Plan(runs=4, comparisons=[Comparison(treated="t", baseline="b", better="lower")], delta=500, alpha=0.05)
+    base = [1000.0, 2000.0, 3000.0, 4000.0]
+    lower = _measures({"t": [b - 900 + 10 * i for i, b in enumerate(base)], "b": base})
+    row = history_report.readings(lower, plan).iloc[0]
+    assert row.verdict == "holds" and row.better == "lower" and row["mean"] < 0 and row.p_holm == row.p
+    early = _measures({"t": [0.0, 5.0, 9.0], "b": [1.0, 2.0, 3.0]})  # 3 of 4 runs: no verdict yet
+    assert history_report.readings(early, plan).iloc[0].verdict == "incomplete"
+    # Touches go the other way from the prey's counts, with their own delta.
+    touch_plan = plan.model_copy(update={"touches_delta": 0.25})
+    touches = _measures({"t": [1.0, 1.2, 1.1, 1.3], "b": [0.5, 0.6, 0.4, 0.5]}, "touches")
+    rows = history_report.readings(touches, touch_plan).set_index("measure")
+    assert rows.loc["touches"].better == "higher" and rows.loc["touches"].verdict == "holds"
+
+
+def test_holm_adjusts_step_down():
+    adjusted = history_report._holm(np.array([0.01, 0.04, 0.03]))
+    assert adjusted.tolist() == pytest.approx([0.03, 0.06, 0.06])
+
+
+def test_the_page_and_figure_without_a_plan_say_so():
+    assert "nothing is read here" in history_report.render(None, pd.DataFrame(), pd.DataFrame(), [], [], "", "h.png")
+    assert history_report.plot_curves({}, {}, 10).axes

@@ -154,7 +154,9 @@ def test_the_approximator_probe_reads_both_grids_and_its_unchanged_play_is_cross
     unchanged greedy episodes are cross-play's same-seed pairings of the same teams."""
     reports = pipeline / "reports"
     use = pd.read_csv(reports / "approximator_use.csv")
-    assert set(use.grid) == {"port", "maddpg"} and "normal" not in set(use.config) and use.config.nunique() == 9
+    # Nine MADDPGX configurations per grid, and #43's trained history block (tests/conftest.py TINY_EXTRA).
+    assert set(use.grid) == {"port", "maddpg"} and "normal" not in set(use.config) and use.config.nunique() == 10
+    assert set(use[use.config == "prey_history"].grid) == {"maddpg"}
     across = pd.read_csv(reports / "grids_crossplay.csv")
     same = across[(across.predator_config == across.prey_config) & (across.predator_seed == across.prey_seed)]
     same = same.assign(grid=same.prey_config.str.split("/").str[0], config=same.prey_config.str.split("/").str[1])

@@ -8,12 +8,14 @@ from pathlib import Path
 
 import yaml
 
+from maddpgx.config import load_params
+
 from .conftest import tiny_raw
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "scripts"))
 from certify_logs import hashes  # noqa: E402
-from recertify import certified, certify_warmup, stage_prefixes  # noqa: E402
+from recertify import certified, certify_warmup, extra_configs_params, stage_prefixes  # noqa: E402
 from sync_stage_deps import stage_scripts  # noqa: E402
 
 
@@ -49,3 +51,14 @@ def test_a_shorter_warmup_makes_the_short_run_update(tmp_path):
     assert frozen == again  # deterministic, so a difference below is the update rounds'
     assert updated["normal"]["policies"] != frozen["normal"]["policies"]
     assert updated["normal"]["log"] != frozen["normal"]["log"]
+
+
+def test_extra_configurations_are_certified_on_their_grids_params(tmp_path):
+    """#43's configurations train as blocks on the grid's params with the configuration added: the
+    short runs that certify them use the same (scripts/recertify.py, extra_configs_params)."""
+    path = extra_configs_params(ROOT, tmp_path / "extra.yaml")
+    extra = yaml.safe_load((ROOT / "params.extra.yaml").read_text())
+    params = load_params(path)
+    assert set(params.configs) == set(extra["extra_configs"])
+    grid = load_params(ROOT / "params.maddpg.yaml")
+    assert params.train == grid.train and params.env == grid.env

@@ -71,6 +71,17 @@ class Plan(BaseModel):
         return list(dict.fromkeys(n for c in self.comparisons for n in (c.treated, c.baseline)))
 
 
+class HistoryProbe(BaseModel):
+    """Stage history_probe (issue #43, maddpgx.history_probe): which trained runs it plays, how long, and
+    which windows it fits."""
+
+    model_config = ConfigDict(extra="forbid", strict=True, frozen=True)
+    config: str  # a configuration of the grid whose sides both read one observation (its final policies)
+    episodes: Annotated[int, Field(ge=5)]  # per seed and mode: 70 % fit, 10 % stop, 20 % score
+    fit_steps: Annotated[int, Field(gt=0)]
+    histories: Annotated[list[Annotated[int, Field(gt=0)]], Field(min_length=1)]
+
+
 class ExtraRuns(BaseModel):
     model_config = ConfigDict(extra="forbid", strict=True, frozen=True)
     grid: str
@@ -82,6 +93,9 @@ class ExtraRuns(BaseModel):
     extra_configs: dict[str, RunConfig] = {}
     # Issue #43's plan (data/history_plan.md), read by stage history; comparisons may name the configs above.
     history_plan: Plan | None = None
+    # None (written `history_probe: null`: DVC tracks the key, so every params.extra.yaml has it): stage
+    # history_probe writes its table's header alone.
+    history_probe: HistoryProbe | None = None
     blocks: dict[str, Block]
 
     def grid_spec(self) -> Grid:
@@ -139,6 +153,10 @@ def parse_extra(raw: Any, base: dict[str, Any], source: str = EXTRA_FILE) -> Ext
             owners[seed] = f"block {name}"
         if params.crossplay is not None and params.crossplay.seed in block.seeds:
             raise ParamsError(f"{where}.seeds: {params.crossplay.seed} is crossplay.seed, not a training seed")
+    if extra.history_probe is not None and extra.history_probe.config not in params.configs:
+        known = ", ".join(params.configs)
+        where = f"{source}: history_probe.config {extra.history_probe.config!r}"
+        raise ParamsError(f"{where} is not a configuration of the grid; known: {known}")
     for key, plan in (("plan", extra.plan), ("history_plan", extra.history_plan)):
         for name in plan.configs() if plan else []:
             have = len(params.train.seeds if name in params.configs else []) + len(extra.seeds_of(name))

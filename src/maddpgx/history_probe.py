@@ -33,6 +33,8 @@ from maddpgx.networks import init_generators, log_softmax
 from maddpgx.rollout import greedy_actions, load_learner
 
 MODES = ("explore", "greedy")
+COLUMNS = ["mode", "side", "history", "seed", "agent", "tracked", "loglik", "loglik_freq", "gain", "accuracy",
+           "accuracy_freq"]  # fmt: skip
 CHECK_EVERY = 250
 # The probe's approximators' initial weights: a stream no training network uses (those are 16 i + 0..2).
 INIT_STREAM = 10_000
@@ -53,13 +55,11 @@ def play(params: Params, config: str, models: dict[str, object], episodes: int, 
         raise ParamsError(f"{config}: the history probe reads action indices (env.action_input: mpe2, discrete)")
     seeds = list(models["seeds"])  # type: ignore[call-overload]
     env = make_batched_env(params.env, len(seeds))
-    learner = load_learner(params, config, models, env)
-    if learner.windows.needed:
-        raise ParamsError(f"{config}: the history probe plays teams whose actors read one observation")
+    learner = load_learner(params, config, models, env)  # teams that read one observation
     steps = params.env.max_cycles
     obs_log = [torch.zeros(len(seeds), episodes, steps, d) for d in env.obs_dims]
     actions = torch.zeros(len(seeds), episodes, steps, len(env.agents), dtype=torch.long)
-    obs_np = env.reset([pair_seed(seed, i, i) for i in range(len(seeds))])
+    obs_np = env.reset([pair_seed(seed, s, s) for s in seeds])
     for e in range(episodes):
         if e:
             obs_np = env.reset()

@@ -20,8 +20,10 @@ action probabilities of each tracked agent). The mechanism can break at either l
 
 Every other configuration's one MADDPGX side plays plain MADDPG opponents, whose greedy actions
 depend only on their own observations, so the true actions are computed before the side acts.
-Resets: seed index i's worlds start as cross-play's same-seed pairing (:func:`maddpgx.crossplay.pair_seed`),
-so the unchanged greedy episodes are the runs' cross-play self-play.
+Resets: run seed s's worlds start as cross-play's same-seed pairing (:func:`maddpgx.crossplay.pair_seed`
+of (s, s); a grid's seeds 0..7 are their own indices there), so the unchanged greedy episodes are the
+runs' cross-play self-play. A team whose actors or approximators read a history plays with the
+windows kept here (:mod:`maddpgx.history`).
 """
 
 from __future__ import annotations
@@ -37,6 +39,7 @@ from maddpgx.backends import make_batched_env
 from maddpgx.config import Params
 from maddpgx.crossplay import pair_seed
 from maddpgx.errors import ParamsError
+from maddpgx.history import ObsWindows
 from maddpgx.learner import Agent, Learner
 from maddpgx.networks import log_softmax
 from maddpgx.rollout import load_learner
@@ -197,13 +200,16 @@ def probe(
     seeds = list(models["seeds"])  # type: ignore[call-overload]
     s_n, steps = len(seeds), params.env.max_cycles
     env = make_batched_env(params.env, s_n)
-    learner = load_learner(params, config, models, env)
+    learner = load_learner(params, config, models, env, windows=True)
     side = _side(learner, env.teams, side_name)
     act_dim = learner.spec.act_dim
     prey = [i for i, t in enumerate(env.teams) if t == "prey"]
     predators = [i for i, t in enumerate(env.teams) if t != "prey"]
-    resets = [pair_seed(seed, i, i) for i in range(s_n)]
+    # Keyed by the run seed (a grid's seeds 0..7 are their own indices): a block's seeds get their own worlds.
+    resets = [pair_seed(seed, s, s) for s in seeds]
     perm = derangement(episodes, np.random.default_rng([seed, PROBE_STREAM]))
+    # Every reader's history windows (maddpgx.history; the observations themselves where none reads a past).
+    windows = ObsWindows(learner.windows.lengths, env.obs_dims)
 
     greedy_quality = _Quality.empty(side, s_n, act_dim)
     # The unchanged pass's states: [episode][step] -> (obs, per side agent m, truth, action).
@@ -221,7 +227,8 @@ def probe(
             if condition == "unchanged":
                 recorded.append([])
             for t in range(steps):
-                obs = [torch.from_numpy(o).unsqueeze(1) for o in obs_np]
+                current = [torch.from_numpy(o).unsqueeze(1) for o in obs_np]
+                obs = windows.start(current) if t == 0 else windows.push(current)
                 actions = torch.zeros(s_n, 1, len(env.teams), dtype=torch.long)
                 for o in side.others:
                     actions[..., o.index] = o.greedy(obs).argmax(-1)
@@ -295,6 +302,7 @@ def _explore_quality(
         for _ in range(steps):
             acting = learner.act([torch.from_numpy(o) for o in obs_np])
             actions = torch.from_numpy(acting.actions.argmax(-1)).unsqueeze(1)  # [S, 1, N]
-            quality.add(side, [torch.from_numpy(o).unsqueeze(1) for o in obs_np], actions, act_dim)
+            read = learner.windows.windows if learner.windows.needed else [torch.from_numpy(o) for o in obs_np]
+            quality.add(side, [o.unsqueeze(1) for o in read], actions, act_dim)  # type: ignore[union-attr]
             obs_np, _, _ = env.step(acting.env_actions)
     return quality

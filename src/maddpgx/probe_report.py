@@ -35,6 +35,7 @@ def variant(params: Params, config: str) -> str:
     side = maddpgx_side(params, config)
     run = getattr(params.config(config), side)  # type: ignore[arg-type]
     extras = f", dropout {run.dropout}" if run.dropout != "none" else ""
+    extras += f", history {run.approximator.history}" if run.approximator.history > 1 else ""
     track = "enemies" if run.approximator.track == "enemies" else "all"
     return f"{side}: {run.approximator.update}, {track}{extras}"
 

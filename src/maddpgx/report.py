@@ -5,8 +5,11 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 
+import pandas as pd
+
 from maddpgx.config import Params
 from maddpgx.errors import LogError
+from maddpgx.summary import read_episodes
 
 QUIRKS = (
     "Quirks of the paper's printed tables: Table 5–6 row 2 repeats numbers from the critic-dropout "
@@ -21,6 +24,26 @@ def read_upstream(path: str | Path) -> str:
     if not path.is_file():
         raise LogError(f"{path}: missing (run the upstream stage first)")
     return path.read_text()
+
+
+def read_upstream_csv(path: str | Path, columns: Sequence[str], stage: str) -> pd.DataFrame:
+    """A CSV an earlier stage (``stage``) writes, with at least ``columns``, or a LogError naming it."""
+    try:
+        table = pd.read_csv(path)
+    except (OSError, pd.errors.ParserError, pd.errors.EmptyDataError) as exc:
+        raise LogError(f"{path}: cannot be read ({exc}); dvc repro -s {stage} makes it") from None
+    missing = sorted(set(columns) - set(table.columns))
+    if missing:
+        raise LogError(f"{path}: not stage {stage}'s table, no column {', '.join(missing)}; dvc repro -s {stage}")
+    return table
+
+
+def read_stage_episodes(path: str | Path, stage: str) -> pd.DataFrame:
+    """A train stage's episode summary, or a LogError naming the stage that makes it."""
+    path = Path(path)
+    if not path.is_file():
+        raise LogError(f"{path}: episode summary not found (dvc repro -s {stage} makes it)")
+    return read_episodes(path)
 
 
 def nested(markdown: str) -> str:

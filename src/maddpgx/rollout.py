@@ -13,6 +13,7 @@ import torch
 from maddpgx.backends import BatchedEnv, make_batched_env
 from maddpgx.config import EnvParams, Params, parse_params
 from maddpgx.env import env_seeds
+from maddpgx.errors import ParamsError
 from maddpgx.learner import EnvSpec, Learner
 
 
@@ -27,12 +28,21 @@ class Trajectory:
     touches: int
 
 
-def load_learner(params: Params, config: str, models: dict[str, object], env: BatchedEnv) -> Learner:
+def load_learner(
+    params: Params, config: str, models: dict[str, object], env: BatchedEnv, windows: bool = False
+) -> Learner:
     """The final policies of ``models`` (a trained learner's models or a policies file), for the
-    worlds of ``env``."""
+    worlds of ``env``. Greedy play here feeds each agent its current observation, so a configuration
+    whose actors or approximators read a history (maddpgx.history) is an error unless the caller keeps
+    the windows itself (``windows``: the probe)."""
     seeds = list(models["seeds"])  # type: ignore[call-overload]
     spec = EnvSpec.of(env, params.env)
     learner = Learner(params.config(config), params.train, spec, seeds)
+    if learner.windows.needed and not windows:
+        raise ParamsError(
+            f"{config}: its actors or approximators read a history of observations (actor_history, "
+            "approximator.history); greedy play and cross-play feed one observation"
+        )
     saved: dict[str, dict[str, object]] = models["agents"]  # type: ignore[assignment]
     # A policies file (maddpgx.summary) keeps only the nets that act; the fresh learner's own
     # critics and targets fill the rest, and acting never reads them.

@@ -283,6 +283,11 @@ def render(
         "",
         *machines,
         "",
+        "Runs are exact per CPU vector capability (docs/determinism.md): a pair from two CPUs is a pair of two "
+        "samples of each procedure. The plan's check of seeds 0–7 against 8–31 (Mann–Whitney U, first count) "
+        "for `normal` and `prey` is #35's (reports/extra_runs.md); the other configurations have no seeds 8–31 yet, "
+        "so theirs is not computed yet.",
+        "",
         "## Findings",
         "",
         nested(findings),

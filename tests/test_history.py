@@ -229,7 +229,7 @@ def test_history_probe_finds_what_only_the_past_says():
     played = history_probe.Played(obs, actions)
     gains = {}
     for k in (1, 2):
-        rows = history_probe.fit_and_score(played, ["predator", "prey"], "predator", k, (42, 48), 1500, 128, 32,
+        rows = history_probe.fit_and_score(played, ["predator", "prey"], "predator", k, (42, 48), 700, 128, 32,
                                            1e-2, seeds)  # fmt: skip
         gains[k] = np.mean([r["loglik"] - r["loglik_freq"] for r in rows])
     assert gains[1] < 0.1 and gains[2] > 0.6, gains

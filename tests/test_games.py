@@ -8,7 +8,7 @@ import pytest
 from mpe2 import simple_adversary_v3, simple_crypto_v3, simple_push_v3
 from pettingzoo.test import api_test, parallel_api_test
 
-from maddpgx.games import GAMES, VectorAdversary, VectorCrypto, VectorPush
+from maddpgx.games import GAMES, VectorAdversary, VectorCrypto, VectorPush, physics, push
 
 MPE2 = {"simple_adversary": simple_adversary_v3, "simple_push": simple_push_v3, "simple_crypto": simple_crypto_v3}
 STEPS = 25
@@ -52,6 +52,45 @@ def test_the_twin_is_bit_identical_to_mpe2_over_episodes_of_random_actions(name)
             assert rewards.dtype == np.float64 and np.array_equal(rewards, want), (episode, step)
 
 
+def _chasing(twin) -> np.ndarray:
+    """Purposeful actions, the kind trained policies take: good agents step toward the goal, the adversary
+    toward the (first) good agent, so they meet and, in keep-away, collide; in covert communication
+    Alice says the goal, Bob and Eve repeat her."""
+    if isinstance(twin, VectorCrypto):
+        alice = twin.goal
+        heard = twin.said[:, 2].argmax(-1)
+        return np.stack([heard, heard, alice], axis=1)
+    goal = twin.goal_position()[:, None]  # [B, 1, 2]
+    target = np.repeat(goal, len(twin.agents), axis=1)
+    target[:, 0] = twin.pos[:, 1]  # the adversary chases the first good agent
+    gap = target - twin.pos
+    horizontal = np.abs(gap[..., 0]) >= np.abs(gap[..., 1])
+    return np.where(horizontal, np.where(gap[..., 0] < 0, 1, 2), np.where(gap[..., 1] < 0, 3, 4))
+
+
+@pytest.mark.parametrize("name", list(GAMES))
+def test_the_twin_is_bit_identical_to_mpe2_under_purposeful_play(name):
+    """States random actions rarely reach: agents on their goals, the two keep-away agents in contact."""
+    seeds = [8, 9, 10, 11]
+    envs, _ = _mpe2_worlds(name, seeds)
+    twin = GAMES[name](len(seeds))
+    twin.reset(seeds)
+    closest = np.inf
+    for step in range(STEPS):
+        actions = _chasing(twin)
+        ours, rewards = twin.step(actions)
+        results = [
+            env.step(dict(zip(twin.agents, a.tolist(), strict=True))) for env, a in zip(envs, actions, strict=True)
+        ]
+        for o, t in zip(ours, _stack([r[0] for r in results], twin.agents), strict=True):
+            assert np.array_equal(o, t), step
+        assert np.array_equal(rewards, np.array([[r[1][a] for a in twin.agents] for r in results])), step
+        if isinstance(twin, VectorPush):
+            closest = min(closest, float(physics.distance(twin.pos[:, 0], twin.pos[:, 1]).min()))
+    if isinstance(twin, VectorPush):
+        assert closest < 2 * push.AGENT_SIZE  # the contact force acted
+
+
 def test_push_collides_the_two_agents_as_mpe2_does():
     """Start the agents overlapping and push them together: the contact force holds them apart, as mpe2's."""
     env = simple_push_v3.parallel_env(max_cycles=STEPS)
@@ -78,10 +117,10 @@ def test_each_games_outcome_measures():
     adversary.pos[0, 0] = adversary.goal_position()[0] + 1.0
     good, adv = adversary.success()
     assert good.tolist() == [True] and adv.tolist() == [False]
-    push = VectorPush(1)
-    push.reset([0])
-    push.pos[0] = [push.goal_position()[0] + 0.01, push.goal_position()[0] + 0.5]
-    reached, pushed = push.outcome()
+    keep_away = VectorPush(1)
+    keep_away.reset([0])
+    keep_away.pos[0] = [keep_away.goal_position()[0] + 0.01, keep_away.goal_position()[0] + 0.5]
+    reached, pushed = keep_away.outcome()
     assert reached.tolist() == [False] and pushed.tolist() == [True]
     crypto = VectorCrypto(2)
     crypto.reset([0, 1])

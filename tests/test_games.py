@@ -4,11 +4,18 @@ PettingZoo's API tests."""
 from __future__ import annotations
 
 import numpy as np
+import pandas as pd
 import pytest
 from mpe2 import simple_adversary_v3, simple_crypto_v3, simple_push_v3
 from pettingzoo.test import api_test, parallel_api_test
 
 from maddpgx.games import GAMES, VectorAdversary, VectorCrypto, VectorPush, physics, push
+from maddpgx.games.measures import team_counts
+from maddpgx.metrics import counts_per_seed
+from maddpgx.summary import episode_table
+from maddpgx.train import run
+
+from .conftest import tiny_params
 
 MPE2 = {"simple_adversary": simple_adversary_v3, "simple_push": simple_push_v3, "simple_crypto": simple_crypto_v3}
 STEPS = 25
@@ -139,3 +146,24 @@ def test_mpe2s_env_for_each_game_passes_pettingzoos_api_tests(name):
 def test_reset_needs_a_seed_per_world():
     with pytest.raises(ValueError, match="needs 2 seeds"):
         VectorCrypto(2).reset([1])
+
+
+def test_the_two_counts_on_simple_tag_are_the_papers():
+    log = run(tiny_params(episodes=6), "normal")
+    ours = team_counts(log, "simple_tag")
+    paper = counts_per_seed(episode_table(log))
+    assert ours.to_numpy().tolist() == paper.to_numpy().tolist()
+
+
+def test_the_two_counts_per_game_and_bad_logs():
+    log = pd.DataFrame({
+        "seed": [0] * 6, "episode": [0, 0, 0, 1, 1, 1], "agent": ["adversary_0", "agent_0", "agent_1"] * 2,
+        "team": ["adversary", "good", "good"] * 2, "reward": [-3.0, 1.0, 1.0, -1.0, -0.4, -0.4],
+    })  # fmt: skip
+    counts = team_counts(log, "simple_adversary")
+    # episode 0: good 2 > 0 and > -3; episode 1: good -0.8 < 0 but > -1
+    assert counts.loc[0].tolist() == [1, 2]
+    with pytest.raises(ValueError, match="unknown game 'simple_tig'"):
+        team_counts(log, "simple_tig")
+    with pytest.raises(ValueError, match="not prey and predator"):
+        team_counts(log, "simple_tag")

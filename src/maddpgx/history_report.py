@@ -218,7 +218,7 @@ def plot_curves(episodes: Mapping[str, pd.DataFrame], sides: Mapping[str, Sequen
                 series = ep.pivot_table(index="episode", columns="seed", values=column).astype(float)
                 rolled = series.rolling(w, min_periods=1).mean().mean(axis=1)
                 axes[row, col].plot(rolled.index, rolled.to_numpy(), label=f"{config} ({runs} runs)", lw=1.2)
-        axes[0, col].set_title(f"the {side}'s variants")
+        axes[0, col].set_title(f"the {side}' variants" if side.endswith("s") else f"the {side}'s variants")
         axes[0, col].set_ylabel(f"touches per episode (rolling {window})")
         axes[1, col].set_ylabel(f"share of episodes with prey reward > 0 (rolling {window})")
         axes[1, col].set_xlabel("episode")

@@ -11,8 +11,9 @@ import pytest
 import torch
 
 from maddpgx import crossplay
-from maddpgx.config import parse_params
+from maddpgx.config import load_params, parse_params
 from maddpgx.errors import ParamsError
+from maddpgx.extra_runs import load_extra
 from maddpgx.probe import CONDITIONS, _replace, derangement, maddpgx_side, probe
 from maddpgx.probe_report import quality_table, render, use_table
 from maddpgx.train import train_config
@@ -161,6 +162,12 @@ def test_the_committed_page_is_the_committed_tables():
 
     use = pd.read_csv(ROOT / "reports/approximator_use.csv")
     assert set(use.grid) == {"port", "maddpg"} and set(use.condition) == set(CONDITIONS)
-    assert len(use) == 2 * 9 * 8 * len(CONDITIONS)  # grids x MADDPGX configurations x seeds x conditions
+    grids = use[use.config.isin(load_params(ROOT / "params.yaml").configs)]
+    assert len(grids) == 2 * 9 * 8 * len(CONDITIONS)  # grids x MADDPGX configurations x seeds x conditions
+    # and every trained block of params.extra.yaml's own configurations with a MADDPGX side (#43)
+    extra, _ = load_extra(ROOT / "params.extra.yaml")
+    sides = {name: (c.predator.algo, c.prey.algo) for name, c in extra.extra_configs.items()}
+    history = [b for b in extra.blocks.values() if "maddpgx" in sides.get(b.config, ())]
+    assert len(use) - len(grids) == sum(len(b.seeds) for b in history) * len(CONDITIONS)
     page = (ROOT / "reports/approximator.md").read_text()
     assert "## Findings" in page and "To be written" not in page

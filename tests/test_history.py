@@ -164,9 +164,10 @@ def test_who_reads_whose_history():
     assert memory.approximator is None and memory.actor.weights[0].shape[1] == 3 * 14
 
 
-@pytest.mark.parametrize("config", list(HISTORY_CONFIGS))
+@pytest.mark.parametrize("config", ["hist_pred_online", "hist_tracked"])
 def test_history_seed_independent_of_batch(config):
-    """With windows, seed 1 trained beside seed 0 gives seed 1's log alone (replay and online)."""
+    """With windows, seed 1 trained beside seed 0 gives seed 1's log alone: an online approximator's
+    windows, and replay-trained approximators' and an actor's (hist_tracked has both)."""
     both = run(history_params(seeds=[0, 1]), config)
     alone = run(history_params(seeds=[1]), config)
     ours = both[both.seed == 1].reset_index(drop=True)

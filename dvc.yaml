@@ -583,6 +583,7 @@ stages:
       - src/maddpgx/crossplay.py
       - src/maddpgx/env.py
       - src/maddpgx/errors.py
+      - src/maddpgx/extra_report.py
       - src/maddpgx/extra_runs.py
       - src/maddpgx/grids.py
       - src/maddpgx/history.py

@@ -22,6 +22,8 @@ import pandas as pd
 from scipy import stats
 
 from maddpgx.cli import guarded
+from maddpgx.extra_runs import load_extra
+from maddpgx.history_report import run_measures
 from maddpgx.power import runs_for_power
 from maddpgx.summary import read_episodes
 
@@ -30,16 +32,14 @@ DELTA = {"prey_above_zero": 500.0, "prey_above_predator_sum": 500.0, "touches": 
 
 
 def per_seed(config: str) -> pd.DataFrame:
-    """Every run of ``config`` (grid seeds and blocks): its two counts and mean touches, by seed."""
-    frames = [read_episodes(f"data/maddpg/summary/episodes/{config}.parquet")]
-    blocks = sorted(Path("data/extra/summary").glob(f"{config}_*/episodes/{config}.parquet"))
-    frames += [read_episodes(p) for p in blocks]
-    ep = pd.concat(frames)
-    return ep.groupby("seed").agg(
-        prey_above_zero=("prey_above_zero", "sum"),
-        prey_above_predator_sum=("prey_above_predator_sum", "sum"),
-        touches=("touches", "mean"),
-    )
+    """Every run of ``config`` (the maddpg grid's seeds and params.extra.yaml's blocks of it): index seed,
+    columns the two counts and mean touches (maddpgx.history_report.run_measures)."""
+    extra, _ = load_extra()
+    files = [Path(f"{extra.grid_spec().episodes_dir}/{config}.parquet")]
+    files += [Path(f"data/extra/summary/{name}/episodes/{config}.parquet")
+              for name, block in extra.blocks.items() if block.config == config]  # fmt: skip
+    measures = run_measures({config: [read_episodes(f) for f in files]})
+    return measures.pivot(index="seed", columns="measure", values="value")
 
 
 def tost_runs(sd: float, delta: float, alpha: float = 0.05, power: float = 0.8, cap: int = 64) -> int | None:

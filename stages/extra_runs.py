@@ -10,7 +10,6 @@ reports/extra_runs.png (the per-seed differences behind them).
 
 from __future__ import annotations
 
-import json
 import sys
 from pathlib import Path
 
@@ -21,7 +20,7 @@ from maddpgx.config import load_params
 from maddpgx.errors import LogError
 from maddpgx.extra_report import plot_differences, pooled_counts, readings_frame, render
 from maddpgx.extra_runs import load_extra
-from maddpgx.report import read_stage_episodes, read_upstream
+from maddpgx.report import read_block_machine, read_stage_episodes, read_upstream
 
 
 @guarded
@@ -48,11 +47,7 @@ def main() -> None:
             block.config,
             read_stage_episodes(folder / "episodes" / f"{block.config}.parquet", f"train_extra@{name}"),
         )
-        try:
-            machines[name] = json.loads((folder / "machine.json").read_text())
-        except (OSError, json.JSONDecodeError) as exc:
-            raise LogError(f"{folder / 'machine.json'}: no machine record ({exc}); train the block: "
-                           f"dvc repro -s train_extra@{name}") from None  # fmt: skip
+        machines[name] = read_block_machine(folder, name)
     try:
         counts = pooled_counts(grid, blocks)
     except ValueError as exc:

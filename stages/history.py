@@ -10,7 +10,6 @@ curves), reports/history_measures.csv (every run's three measures) and reports/h
 
 from __future__ import annotations
 
-import json
 import sys
 from pathlib import Path
 
@@ -24,7 +23,7 @@ from maddpgx.errors import LogError
 from maddpgx.extra_runs import load_extra
 from maddpgx.history_probe import COLUMNS
 from maddpgx.history_report import links_markdown, plot_curves, probe_table, readings, render, run_measures
-from maddpgx.report import read_stage_episodes, read_upstream, read_upstream_csv
+from maddpgx.report import read_block_machine, read_stage_episodes, read_upstream, read_upstream_csv
 
 
 @guarded
@@ -54,11 +53,7 @@ def main() -> None:
                 continue
             folder = Path(args.blocks_dir) / name
             frames.append(read_stage_episodes(folder / "episodes" / f"{config}.parquet", f"train_extra@{name}"))
-            try:
-                m = json.loads((folder / "machine.json").read_text())
-            except (OSError, json.JSONDecodeError) as exc:
-                raise LogError(f"{folder / 'machine.json'}: no machine record ({exc}); train the block: "
-                               f"dvc repro -s train_extra@{name}") from None  # fmt: skip
+            m = read_block_machine(folder, name)
             seeds = ", ".join(map(str, block.seeds))
             machines.append(f"| `{config}` | block `{name}` | {seeds} | {m['cpu']}, {m['vector_capability']} |")
         episodes[config] = frames
@@ -77,10 +72,9 @@ def main() -> None:
         side = "prey" if c.better == "higher" else "predators"
         sides.setdefault(side, [])
         sides[side] += [n for n in (c.baseline, c.treated) if n not in sides[side]]
-    treated = [n for group in sides.values() for n in group if n in (extra.extra_configs or {})]
-    one_step = [n for group in sides.values() for n in group if n in grid_params.configs]
-    grid_rows = (quality.grid == extra.grid).to_numpy(), (use.grid == extra.grid).to_numpy()
-    links = links_markdown(quality[grid_rows[0]], use[grid_rows[1]], [*one_step, *treated])
+    read = [n for group in sides.values() for n in group]
+    ordered = [n for n in read if n in grid_params.configs] + [n for n in read if n in extra.extra_configs]
+    links = links_markdown(quality[quality.grid == extra.grid], use[use.grid == extra.grid], ordered)
     machine_lines = ["| configuration | runs | seeds | CPU |", "|---|---|---|---|", *machines]
     page = render(plan, table, probed, links, machine_lines, findings, "history.png")
     write_text(f"{args.out_dir}/history_measures.csv", measures.to_csv(index=False))

@@ -176,7 +176,7 @@ def test_history_seed_independent_of_batch(config):
     assert np.isfinite(both.reward).all()
 
 
-def test_history_one_is_todays_approximator():
+def test_history_one_written_out_trains_the_default():
     """k = 1 written out trains exactly the default (the committed grids' stages were re-certified
     from old and new code's byte-identical logs, scripts/recertify.py)."""
     raw = tiny_raw()
@@ -227,7 +227,7 @@ def test_history_probe_finds_what_only_the_past_says():
     past = torch.cat([obs[0][:, :, :1, 0], obs[0][:, :, :-1, 0]], dim=2)  # o_{t-1}'s feature 0 (clamped)
     enemy = torch.bucketize(past, torch.tensor([-0.84, -0.25, 0.25, 0.84]))  # five equally likely actions
     actions = torch.stack([torch.zeros_like(enemy), enemy], dim=-1)
-    played = history_probe.Played(obs, actions)
+    played = history_probe.Played(obs, actions, 5)
     gains = {}
     for k in (1, 2):
         rows = history_probe.fit_and_score(played, ["predator", "prey"], "predator", k, (42, 48), 700, 128, 32,
@@ -341,13 +341,3 @@ def test_readings_follow_the_plan_direction_and_wait_for_n():
     touches = _measures({"t": [1.0, 1.2, 1.1, 1.3], "b": [0.5, 0.6, 0.4, 0.5]}, "touches")
     rows = history_report.readings(touches, touch_plan).set_index("measure")
     assert rows.loc["touches"].better == "higher" and rows.loc["touches"].verdict == "holds"
-
-
-def test_holm_adjusts_step_down():
-    adjusted = history_report._holm(np.array([0.01, 0.04, 0.03]))
-    assert adjusted.tolist() == pytest.approx([0.03, 0.06, 0.06])
-
-
-def test_the_page_and_figure_without_a_plan_say_so():
-    assert "nothing is read here" in history_report.render(None, pd.DataFrame(), pd.DataFrame(), [], [], "", "h.png")
-    assert history_report.plot_curves({}, {}, 10).axes

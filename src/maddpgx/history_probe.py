@@ -42,10 +42,11 @@ INIT_STREAM = 10_000
 
 @dataclass(frozen=True)
 class Played:
-    """Every agent's observations ``[S, E, T, d_j]`` and action indices ``[S, E, T, N]``."""
+    """Every agent's observations ``[S, E, T, d_j]`` and action indices ``[S, E, T, N]`` of ``act_dim``."""
 
     obs: list[torch.Tensor]
     actions: torch.Tensor
+    act_dim: int
 
 
 @torch.no_grad()
@@ -74,7 +75,7 @@ def play(params: Params, config: str, models: dict[str, object], episodes: int, 
                 index = env_actions = greedy_actions(learner, obs_np, vectors=False)
             actions[:, e, t] = torch.from_numpy(np.asarray(index))
             obs_np, _, _ = env.step(env_actions)
-    return Played(obs_log, actions)
+    return Played(obs_log, actions, env.act_dim)
 
 
 def windows(obs: torch.Tensor, k: int) -> torch.Tensor:
@@ -102,8 +103,7 @@ def fit_and_score(
     the weights with the best log-likelihood on the episodes from ``split[0]`` to ``split[1]``
     (checked every ``CHECK_EVERY`` steps; per seed); score them on the episodes after. One row per
     seed and enemy."""
-    act_dim = int(played.actions.max()) + 1 if played.actions.numel() else 1
-    act_dim = max(act_dim, 5)
+    act_dim = played.act_dim
     s_n, _, t_n = played.actions.shape[:3]
     obs_dims = [o.shape[-1] for o in played.obs]
     windowed = [windows(o, history).flatten(1, 2) for o in played.obs]  # [S, E * T, k * d]
@@ -162,8 +162,8 @@ def history_probe(
     models: dict[str, object],
     episodes: int,
     seed: int,
-    histories: Sequence[int] = (1, 2, 3, 4),
-    fit_steps: int = 2000,
+    histories: Sequence[int],
+    fit_steps: int,
     batch: int = 256,
     lr: float = 1e-3,
 ) -> pd.DataFrame:

@@ -21,6 +21,7 @@ import pandas as pd
 from matplotlib.figure import Figure
 
 from maddpgx.crossplay import bootstrap_interval
+from maddpgx.extra_report import holm
 from maddpgx.extra_runs import Plan
 from maddpgx.metrics import METRICS
 from maddpgx.power import read
@@ -56,17 +57,6 @@ def run_measures(episodes: Mapping[str, Sequence[pd.DataFrame]]) -> pd.DataFrame
         first = twice.iloc[0]
         raise ValueError(f"{first.config} seed {first.seed} has more than one run")
     return table
-
-
-def _holm(p: np.ndarray) -> np.ndarray:
-    """Holm's step-down adjusted p-values."""
-    order = np.argsort(p)
-    adjusted = np.empty_like(p)
-    running = 0.0
-    for rank, i in enumerate(order):
-        running = max(running, min(1.0, (len(p) - rank) * p[i]))
-        adjusted[i] = running
-    return adjusted
 
 
 def readings(measures: pd.DataFrame, plan: Plan) -> pd.DataFrame:
@@ -107,7 +97,7 @@ def readings(measures: pd.DataFrame, plan: Plan) -> pd.DataFrame:
     table["p_holm"] = np.nan
     done = table.p.notna() & (table.verdict != INCOMPLETE)
     if done.any():
-        table.loc[done, "p_holm"] = _holm(table.loc[done, "p"].to_numpy(dtype=float))
+        table.loc[done, "p_holm"] = holm(table.loc[done, "p"].to_numpy(dtype=float))
     return table
 
 

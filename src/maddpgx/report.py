@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 
@@ -36,6 +37,17 @@ def read_upstream_csv(path: str | Path, columns: Sequence[str], stage: str) -> p
     if missing:
         raise LogError(f"{path}: not stage {stage}'s table, no column {', '.join(missing)}; dvc repro -s {stage}")
     return table
+
+
+def read_block_machine(folder: str | Path, block: str) -> dict[str, str]:
+    """A trained block's machine record (stage record_machine), or a LogError naming the stage to run."""
+    path = Path(folder) / "machine.json"
+    try:
+        return json.loads(path.read_text())
+    except (OSError, json.JSONDecodeError) as exc:
+        raise LogError(
+            f"{path}: no machine record ({exc}); train the block: dvc repro -s train_extra@{block}"
+        ) from None
 
 
 def read_stage_episodes(path: str | Path, stage: str) -> pd.DataFrame:

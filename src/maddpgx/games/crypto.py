@@ -15,6 +15,7 @@ import numpy as np
 from maddpgx.games.base import VectorGame
 
 DIM_C = 4
+_ONE_HOT = np.eye(DIM_C)  # symbol index -> the c mpe2 sets
 
 
 class VectorCrypto(VectorGame):
@@ -40,7 +41,7 @@ class VectorCrypto(VectorGame):
         self.said[b] = 0.0
 
     def _one_hot(self, index: np.ndarray) -> np.ndarray:
-        return np.eye(DIM_C)[index]
+        return _ONE_HOT[index]
 
     def step(self, actions: np.ndarray) -> tuple[list[np.ndarray], np.ndarray]:
         self.said = self._one_hot(np.asarray(actions, dtype=np.int64))

@@ -74,3 +74,5 @@ blocks:
   pred_memory_00_03: {config: pred_memory, seeds: [0, 1, 2, 3]}
   prey_history_04_07: {config: prey_history, seeds: [4, 5, 6, 7]}
   prey_memory_04_07: {config: prey_memory, seeds: [4, 5, 6, 7]}
+  pred_history_04_07: {config: pred_history, seeds: [4, 5, 6, 7]}
+  pred_memory_04_07: {config: pred_memory, seeds: [4, 5, 6, 7]}

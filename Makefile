@@ -39,10 +39,12 @@ repro: install
 	scripts/train_jobs.sh $(JOBS)
 	$(DVC) repro
 
-# The small profile: the same stages on params.smoke.yaml, in a scratch copy; reports in $(SMOKE_DIR)/reports.
+# The small profile: the same stages on params.smoke.yaml, in a scratch copy; reports in $(SMOKE_DIR)/reports;
+# then every game's small profile (scripts/games_profile.py: each configuration of data/games/params).
 smoke: install
 	scripts/pipeline_copy.sh $(SMOKE_DIR) params.smoke.yaml params.extra.smoke.yaml
 	cd $(SMOKE_DIR) && $(MAKE) -f $(CURDIR)/Makefile repro VENV=$(abspath $(VENV)) JOBS=$(JOBS)
+	cd $(SMOKE_DIR) && $(abspath $(PY)) scripts/games_profile.py  # every game's small profile (#42)
 
 # Several machines (docs/several-machines.md): a worker trains CONFIGS and bundles each stage (its
 # git-kept outputs and lock entry) into $(BUNDLES)/; the assembler takes every bundle there that DVC

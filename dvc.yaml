@@ -22,6 +22,12 @@ stages:
         - src/maddpgx/config.py
         - src/maddpgx/env.py
         - src/maddpgx/errors.py
+        - src/maddpgx/games/__init__.py
+        - src/maddpgx/games/adversary.py
+        - src/maddpgx/games/base.py
+        - src/maddpgx/games/crypto.py
+        - src/maddpgx/games/physics.py
+        - src/maddpgx/games/push.py
         - src/maddpgx/history.py
         - src/maddpgx/learner.py
         - src/maddpgx/logs.py
@@ -89,6 +95,12 @@ stages:
         - src/maddpgx/config.py
         - src/maddpgx/env.py
         - src/maddpgx/errors.py
+        - src/maddpgx/games/__init__.py
+        - src/maddpgx/games/adversary.py
+        - src/maddpgx/games/base.py
+        - src/maddpgx/games/crypto.py
+        - src/maddpgx/games/physics.py
+        - src/maddpgx/games/push.py
         - src/maddpgx/history.py
         - src/maddpgx/learner.py
         - src/maddpgx/logs.py
@@ -145,6 +157,26 @@ stages:
       - data/extra/params:
           cache: false
 
+  # Issue #42: the grid's recipe on each MPE game of params.games.yaml, one params file per game
+  # (data/games/params/<game>.yaml), for `python stages/train.py --params ... --config ...`.
+  games_params:
+    cmd: python stages/games_params.py
+    deps:
+      - stages/games_params.py
+      - src/maddpgx/__init__.py
+      - src/maddpgx/atomic.py
+      - src/maddpgx/cli.py
+      - src/maddpgx/config.py
+      - src/maddpgx/errors.py
+      - src/maddpgx/games/__init__.py
+      - src/maddpgx/games/params.py
+      - src/maddpgx/grids.py
+      - params.games.yaml
+      - params.maddpg.yaml
+    outs:
+      - data/games/params:
+          cache: false
+
   train_extra:
     foreach: ${blocks}
     do:
@@ -163,6 +195,12 @@ stages:
         - src/maddpgx/config.py
         - src/maddpgx/env.py
         - src/maddpgx/errors.py
+        - src/maddpgx/games/__init__.py
+        - src/maddpgx/games/adversary.py
+        - src/maddpgx/games/base.py
+        - src/maddpgx/games/crypto.py
+        - src/maddpgx/games/physics.py
+        - src/maddpgx/games/push.py
         - src/maddpgx/history.py
         - src/maddpgx/learner.py
         - src/maddpgx/logs.py
@@ -217,6 +255,12 @@ stages:
       - src/maddpgx/errors.py
       - src/maddpgx/extra_report.py
       - src/maddpgx/extra_runs.py
+      - src/maddpgx/games/__init__.py
+      - src/maddpgx/games/adversary.py
+      - src/maddpgx/games/base.py
+      - src/maddpgx/games/crypto.py
+      - src/maddpgx/games/physics.py
+      - src/maddpgx/games/push.py
       - src/maddpgx/grids.py
       - src/maddpgx/history.py
       - src/maddpgx/learner.py
@@ -352,6 +396,12 @@ stages:
       - src/maddpgx/config.py
       - src/maddpgx/env.py
       - src/maddpgx/errors.py
+      - src/maddpgx/games/__init__.py
+      - src/maddpgx/games/adversary.py
+      - src/maddpgx/games/base.py
+      - src/maddpgx/games/crypto.py
+      - src/maddpgx/games/physics.py
+      - src/maddpgx/games/push.py
       - src/maddpgx/history.py
       - src/maddpgx/learner.py
       - src/maddpgx/logs.py
@@ -396,6 +446,12 @@ stages:
       - src/maddpgx/crossplay.py
       - src/maddpgx/env.py
       - src/maddpgx/errors.py
+      - src/maddpgx/games/__init__.py
+      - src/maddpgx/games/adversary.py
+      - src/maddpgx/games/base.py
+      - src/maddpgx/games/crypto.py
+      - src/maddpgx/games/physics.py
+      - src/maddpgx/games/push.py
       - src/maddpgx/history.py
       - src/maddpgx/learner.py
       - src/maddpgx/logs.py
@@ -437,6 +493,12 @@ stages:
       - src/maddpgx/crossplay.py
       - src/maddpgx/env.py
       - src/maddpgx/errors.py
+      - src/maddpgx/games/__init__.py
+      - src/maddpgx/games/adversary.py
+      - src/maddpgx/games/base.py
+      - src/maddpgx/games/crypto.py
+      - src/maddpgx/games/physics.py
+      - src/maddpgx/games/push.py
       - src/maddpgx/grids.py
       - src/maddpgx/history.py
       - src/maddpgx/learner.py
@@ -485,6 +547,12 @@ stages:
       - src/maddpgx/env.py
       - src/maddpgx/errors.py
       - src/maddpgx/extra_runs.py
+      - src/maddpgx/games/__init__.py
+      - src/maddpgx/games/adversary.py
+      - src/maddpgx/games/base.py
+      - src/maddpgx/games/crypto.py
+      - src/maddpgx/games/physics.py
+      - src/maddpgx/games/push.py
       - src/maddpgx/grids.py
       - src/maddpgx/history.py
       - src/maddpgx/learner.py
@@ -543,6 +611,12 @@ stages:
       - src/maddpgx/env.py
       - src/maddpgx/errors.py
       - src/maddpgx/extra_runs.py
+      - src/maddpgx/games/__init__.py
+      - src/maddpgx/games/adversary.py
+      - src/maddpgx/games/base.py
+      - src/maddpgx/games/crypto.py
+      - src/maddpgx/games/physics.py
+      - src/maddpgx/games/push.py
       - src/maddpgx/grids.py
       - src/maddpgx/history.py
       - src/maddpgx/history_probe.py
@@ -585,6 +659,12 @@ stages:
       - src/maddpgx/errors.py
       - src/maddpgx/extra_report.py
       - src/maddpgx/extra_runs.py
+      - src/maddpgx/games/__init__.py
+      - src/maddpgx/games/adversary.py
+      - src/maddpgx/games/base.py
+      - src/maddpgx/games/crypto.py
+      - src/maddpgx/games/physics.py
+      - src/maddpgx/games/push.py
       - src/maddpgx/grids.py
       - src/maddpgx/history.py
       - src/maddpgx/history_probe.py
@@ -695,6 +775,12 @@ stages:
       - src/maddpgx/errors.py
       - src/maddpgx/extra_report.py
       - src/maddpgx/extra_runs.py
+      - src/maddpgx/games/__init__.py
+      - src/maddpgx/games/adversary.py
+      - src/maddpgx/games/base.py
+      - src/maddpgx/games/crypto.py
+      - src/maddpgx/games/physics.py
+      - src/maddpgx/games/push.py
       - src/maddpgx/grids.py
       - src/maddpgx/history.py
       - src/maddpgx/learner.py

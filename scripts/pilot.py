@@ -94,7 +94,8 @@ def checkpoint_episodes(params: Params, config: str, path: Path) -> tuple[pd.Dat
     done = int(state["episode"])
     env = make_batched_env(params.env, len(params.train.seeds))
     spec = EnvSpec.of(env, params.env)
-    log = _as_frame(*(state[k][:done].numpy() for k in ("rewards", "touches", "entropy")), params.train.seeds, spec)
+    rewards, touches, entropy = (state[k][:done].numpy() for k in ("rewards", "touches", "entropy"))
+    log = _as_frame(rewards, {"touches": touches}, entropy, params.train.seeds, spec)  # pilots play simple_tag
     nets = ("actor", "critic", "target_actor", "target_critic", "approximator")
     agents = {name: {k: v for k, v in agent.items() if k in nets} for name, agent in state["learner"]["agents"].items()}
     print(f"{path}: {done:,} of {params.train.episodes:,} episodes", file=sys.stderr)

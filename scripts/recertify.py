@@ -28,12 +28,13 @@ import subprocess
 import sys
 import tempfile
 from collections.abc import Iterable
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 from ruamel.yaml import YAML
 
 from maddpgx.config import load_params
-from maddpgx.grids import GRIDS, Grid
+from maddpgx.grids import GRIDS
 
 ROOT = Path(__file__).resolve().parents[1]
 CERTIFY = ROOT / "scripts" / "certify_logs.py"
@@ -57,13 +58,6 @@ def certify_warmup(params_file: Path) -> int:
     """The warm-up a short certifying run uses: the params' own, or one minibatch where that is longer."""
     train = load_params(params_file).train
     return min(train.warmup_steps, train.batch_size)
-
-
-def _hash_tree(tree: Path, out: Path, grid: Grid, episodes: int, seeds: list[str]) -> None:
-    params_file = tree / grid.params_file
-    if not params_file.is_file():
-        sys.exit(f"error: {params_file}: missing; --before must be a commit that has the {grid.name} grid")
-    _hash_file(tree, params_file, out, episodes, seeds)
 
 
 def _hash_file(tree: Path, params_file: Path, out: Path, episodes: int, seeds: list[str]) -> None:
@@ -92,27 +86,32 @@ def extra_configs_params(tree: Path, out: Path) -> Path | None:
     return out
 
 
-def recertified_stages(before: str, episodes: int, seeds: list[str]) -> list[str]:
+def recertified_stages(before: str, episodes: int, seeds: list[str], jobs: int = 2) -> list[str]:
     with tempfile.TemporaryDirectory() as tmp:
         worktree, hashes = Path(tmp) / "before", Path(tmp)
         subprocess.run(["git", "worktree", "add", "--detach", str(worktree), before], cwd=ROOT, check=True,
                        capture_output=True)  # fmt: skip
         try:
+            # Every (tree, params file, hashes) to run: both trees' grids and extra configurations.
+            runs = []
             for g in GRIDS:
-                _hash_tree(worktree, hashes / f"before.{g.name}.json", g, episodes, seeds)
+                if not (worktree / g.params_file).is_file():
+                    sys.exit(f"error: {worktree / g.params_file}: missing; --before must be a commit that has the "
+                             f"{g.name} grid")  # fmt: skip
+                runs += [(worktree, worktree / g.params_file, hashes / f"before.{g.name}.json"),
+                         (ROOT, ROOT / g.params_file, hashes / f"after.{g.name}.json")]  # fmt: skip
             extra_before = extra_configs_params(worktree, hashes / "extra.before.yaml")
             if extra_before is not None:
-                _hash_file(worktree, extra_before, hashes / "before.extra.json", episodes, seeds)
+                extra_after = extra_configs_params(ROOT, hashes / "extra.after.yaml")
+                runs += [(worktree, extra_before, hashes / "before.extra.json"),
+                         (ROOT, extra_after, hashes / "after.extra.json")]  # fmt: skip
+            # Each run is one process of one thread: ``jobs`` of them side by side (one per core).
+            with ThreadPoolExecutor(jobs) as pool:
+                list(pool.map(lambda run: _hash_file(run[0], run[1], run[2], episodes, seeds), runs))
         finally:
             subprocess.run(["git", "worktree", "remove", "--force", str(worktree)], cwd=ROOT, check=True)
+        names = [g.name for g in GRIDS] + ([] if extra_before is None else ["extra"])
         changed = []
-        names = [g.name for g in GRIDS]
-        for g in GRIDS:
-            _hash_tree(ROOT, hashes / f"after.{g.name}.json", g, episodes, seeds)
-        if extra_before is not None:
-            extra_after = extra_configs_params(ROOT, hashes / "extra.after.yaml")
-            _hash_file(ROOT, extra_after, hashes / "after.extra.json", episodes, seeds)  # type: ignore[arg-type]
-            names.append("extra")
         for name in names:
             print(f"grid {name}: ", end="", flush=True)
             compare = [sys.executable, str(CERTIFY), "--compare", *(str(hashes / f"{x}.{name}.json")
@@ -151,8 +150,9 @@ def main() -> int:
     parser.add_argument("--before", required=True, help="the commit whose code produced the locked grid")
     parser.add_argument("--episodes", type=int, default=200)
     parser.add_argument("--seeds", nargs="+", default=[str(s) for s in range(8)])
+    parser.add_argument("--jobs", type=int, default=2, help="short runs side by side (one per core)")
     args = parser.parse_args()
-    stages = recertified_stages(args.before, args.episodes, args.seeds)
+    stages = recertified_stages(args.before, args.episodes, args.seeds, args.jobs)
     print(f"re-certified {len(stages)} stages in dvc.lock: {', '.join(stages)}")
     return 0
 

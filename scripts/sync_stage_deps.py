@@ -22,7 +22,9 @@ PROBE = (
 
 
 def _file(module: str) -> str:
-    return "src/maddpgx/__init__.py" if module == "maddpgx" else f"src/{module.replace('.', '/')}.py"
+    """A module's source file; a package's is its ``__init__.py`` (maddpgx, maddpgx.games)."""
+    path = f"src/{module.replace('.', '/')}"
+    return f"{path}/__init__.py" if (ROOT / path).is_dir() else f"{path}.py"
 
 
 def _maddpgx_imports(path: Path) -> set[str]:

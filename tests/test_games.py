@@ -122,7 +122,7 @@ def test_each_games_outcome_measures():
     adversary.reset([0])
     adversary.pos[0, 1] = adversary.goal_position()[0]  # a good agent on the goal, the adversary far
     adversary.pos[0, 0] = adversary.goal_position()[0] + 1.0
-    good, adv = adversary.success()
+    good, adv = adversary.outcome()
     assert good.tolist() == [True] and adv.tolist() == [False]
     keep_away = VectorPush(1)
     keep_away.reset([0])
@@ -133,7 +133,7 @@ def test_each_games_outcome_measures():
     crypto.reset([0, 1])
     goal = crypto.goal.copy()
     crypto.step(np.stack([1 - goal, goal, np.zeros(2, dtype=int)], axis=1))  # Eve wrong, Bob right
-    bob, eve = crypto.reconstructed()
+    bob, eve = crypto.outcome()
     assert bob.tolist() == [True, True] and eve.tolist() == [False, False]
 
 

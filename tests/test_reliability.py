@@ -16,7 +16,7 @@ import torch
 import yaml
 
 from maddpgx import checkpoint
-from maddpgx.atomic import atomic_path, write_text
+from maddpgx.atomic import atomic_path, write_folder, write_text
 from maddpgx.env import BatchedTagEnv
 from maddpgx.errors import NumericsError, ParamsError
 from maddpgx.train import train_config
@@ -291,3 +291,15 @@ def test_nan_loss_stops_naming_agent_and_quantity(monkeypatch, tmp_path):
     # The last good checkpoint is kept: written after episode 1, it resumes at episode 2.
     state = torch.load(tmp_path / "state.pt", weights_only=True)
     assert state["episode"] == 2
+
+
+def test_atomic_outputs_get_the_modes_a_plain_write_would(tmp_path):
+    umask = os.umask(0o022)
+    try:
+        write_text(tmp_path / "a.txt", "x")
+        write_folder(tmp_path / "folder", {"b.txt": "y"})
+    finally:
+        os.umask(umask)
+    assert (tmp_path / "a.txt").stat().st_mode & 0o777 == 0o644  # not tempfile's 0600
+    assert (tmp_path / "folder").stat().st_mode & 0o777 == 0o755  # not tempfile's 0700
+    assert (tmp_path / "folder" / "b.txt").read_text() == "y"

@@ -15,6 +15,17 @@ from pathlib import Path
 from maddpgx.errors import OutputError
 
 
+def _umask() -> int:
+    umask = os.umask(0)
+    os.umask(umask)
+    return umask
+
+
+def _usual_mode(path: str | Path, mode: int) -> None:
+    """tempfile makes files 0600 and folders 0700; an output gets what a plain open() or mkdir would."""
+    os.chmod(path, mode & ~_umask())
+
+
 @contextlib.contextmanager
 def atomic_path(path: str | Path) -> Iterator[Path]:
     """Yield a temporary path to write; on success it replaces ``path`` in one rename."""
@@ -22,6 +33,7 @@ def atomic_path(path: str | Path) -> Iterator[Path]:
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     os.close(fd)
+    _usual_mode(tmp, 0o666)
     try:
         yield Path(tmp)
         os.replace(tmp, path)
@@ -55,6 +67,7 @@ def write_folder(path: str | Path, files: dict[str, str]) -> None:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     new = Path(tempfile.mkdtemp(prefix=f".{path.name}.", dir=path.parent))
+    _usual_mode(new, 0o777)
     old = new.with_name(new.name + ".old")
     try:
         for name, text in files.items():

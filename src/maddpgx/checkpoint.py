@@ -40,7 +40,7 @@ def run_fingerprint(params: Params, config: str) -> str:
         "format": FORMAT,
         "env": params.env.model_dump(),
         "train": params.train.model_dump(exclude={"checkpoint_every"}),
-        "config": params.config(config).model_dump(),
+        "config": params.config(config).model_dump(exclude_none=True),  # only the sides it names
     }
     return hashlib.sha256(json.dumps(shaping, sort_keys=True).encode()).hexdigest()
 

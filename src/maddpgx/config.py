@@ -19,7 +19,9 @@ from ruamel.yaml.error import MarkedYAMLError, YAMLError
 
 from maddpgx.errors import ParamsError
 
-Algo = Literal["maddpg", "maddpgx", "random"]
+# ddpg: the MADDPG paper's decentralised baseline (its critic reads only the agent's own observation and
+# action); random: uniform actions, no networks.
+Algo = Literal["maddpg", "maddpgx", "ddpg", "random"]
 Dropout = Literal["none", "actor", "critic", "both"]
 
 
@@ -32,9 +34,28 @@ PositiveInt = Annotated[int, Field(gt=0)]
 UnitOpen = Annotated[float, Field(gt=0.0, le=1.0)]
 
 
-class EnvParams(_Strict):
-    """MPE simple_tag. The keys are exactly the arguments of ``maddpgx.env.make_env``."""
+Scenario = Literal["simple_tag", "simple_adversary", "simple_push", "simple_crypto"]
+# Each game's two sides as its configurations name them (and its reward log's ``team`` column holds),
+# adversaries first (mpe2's ``agent.adversary``); simple_tag keeps the paper's names.
+SIDES: dict[str, tuple[str, str]] = {
+    "simple_tag": ("predator", "prey"),
+    "simple_adversary": ("adversary", "good"),
+    "simple_push": ("adversary", "good"),
+    "simple_crypto": ("adversary", "good"),
+}
+# The env keys only simple_tag reads; another game leaves them at their defaults.
+TAG_ONLY = ("num_predators", "num_prey", "num_obstacles", "shaped_reward", "reward", "prey_boundary_penalty")
 
+
+class EnvParams(_Strict):
+    """The MPE game (mpe2 1.1.1) and simple_tag's settings. The keys besides ``scenario`` and
+    ``backend`` are exactly the arguments of ``maddpgx.env.make_env``."""
+
+    # simple_tag: the paper's predator-prey game. The MADDPG paper's other competitive games
+    # (issue #42; docs/games.md): simple_adversary (physical deception), simple_push (keep-away),
+    # simple_crypto (covert communication), each on its vector twin (maddpgx.games), with mpe2's
+    # default sizes and discrete actions.
+    scenario: Scenario = "simple_tag"
     num_predators: PositiveInt = 3
     num_prey: PositiveInt = 1
     num_obstacles: Annotated[int, Field(ge=0)] = 2
@@ -57,6 +78,24 @@ class EnvParams(_Strict):
     # mpe2: step B mpe2 envs in a loop (the reference); vector: the same worlds as numpy arrays,
     # bit-identical and much faster. The PettingZoo env from make_env is always mpe2's.
     backend: Literal["mpe2", "vector"] = "mpe2"
+
+    @model_validator(mode="after")
+    def _game_takes_its_keys(self) -> EnvParams:
+        if self.scenario == "simple_tag":
+            return self
+        for key in TAG_ONLY:
+            if getattr(self, key) != EnvParams.model_fields[key].default:
+                raise ValueError(f"{key} is simple_tag's; {self.scenario} takes mpe2's own sizes and rewards")
+        if self.vector_actions:
+            raise ValueError(
+                f"{self.scenario} takes discrete actions: set continuous_actions: false and action_input: mpe2"
+            )
+        return self
+
+    @property
+    def sides(self) -> tuple[str, str]:
+        """The game's two sides, adversaries first (``predator``/``prey`` or ``adversary``/``good``)."""
+        return SIDES[self.scenario]
 
     @property
     def vector_actions(self) -> bool:
@@ -144,7 +183,7 @@ class ApproximatorParams(_Strict):
 
 
 class SideParams(_Strict):
-    """What one team (predators or prey) runs."""
+    """What one team (predators or prey; a game's adversaries or good agents) runs."""
 
     algo: Algo = "maddpg"
     dropout: Dropout = "none"
@@ -161,14 +200,39 @@ class SideParams(_Strict):
             raise ValueError("actor_history is for a learning side: algo random has no actor")
         if self.algo != "maddpgx" and self.approximator.history > 1:
             raise ValueError(f"approximator.history is MADDPGX's: algo {self.algo} has no approximator")
+        if self.algo != "maddpgx" and self.approximator != ApproximatorParams():
+            raise ValueError(f"approximator is MADDPGX's: algo {self.algo} has no approximator")
         return self
 
 
 class RunConfig(_Strict):
-    """One configuration of the grid: a side for the predators and one for the prey."""
+    """One configuration: a side for each of its game's two teams, by the game's names (``SIDES``):
+    ``predator`` and ``prey`` on simple_tag, ``adversary`` and ``good`` on the other games."""
 
-    predator: SideParams
-    prey: SideParams
+    predator: SideParams | None = None
+    prey: SideParams | None = None
+    adversary: SideParams | None = None
+    good: SideParams | None = None
+
+    @model_validator(mode="after")
+    def _two_sides(self) -> RunConfig:
+        given = [s for s in ("predator", "prey", "adversary", "good") if getattr(self, s) is not None]
+        if tuple(given) not in set(SIDES.values()):
+            pairs = " or ".join(f"{a} and {b}" for a, b in dict.fromkeys(SIDES.values()))
+            raise ValueError(f"names sides {', '.join(given) or 'none'}; a configuration names {pairs}")
+        return self
+
+    @property
+    def sides(self) -> tuple[str, str]:
+        """Its two sides' names, adversaries first."""
+        return ("predator", "prey") if self.predator is not None else ("adversary", "good")
+
+    def side(self, team: str) -> SideParams:
+        """The side that team ``team`` (a reward log's ``team`` name) runs."""
+        side = getattr(self, team) if team in self.sides else None
+        if side is None:
+            raise ParamsError(f"configuration has no side {team!r}; its sides: {', '.join(self.sides)}")
+        return side
 
 
 Metric = Literal["prey_above_zero", "prey_above_predator_sum"]
@@ -214,6 +278,27 @@ class Params(_Strict):
     def _evaluation_seed_is_not_a_training_seed(self) -> Params:
         if self.crossplay is not None and self.crossplay.seed in self.train.seeds:
             raise ValueError(f"crossplay.seed {self.crossplay.seed} is one of train.seeds; pick another")
+        return self
+
+    @model_validator(mode="after")
+    def _game_trains_on_its_twin(self) -> Params:
+        # make_env builds mpe2's own env of any game (PettingZoo's API); the trainer steps the twin.
+        if self.env.scenario != "simple_tag" and self.env.backend != "vector":
+            raise ValueError(
+                f"env.backend: {self.env.scenario} trains on its vector twin (maddpgx.games, bit-identical to "
+                "mpe2): set env.backend: vector"
+            )
+        return self
+
+    @model_validator(mode="after")
+    def _configs_name_the_games_sides(self) -> Params:
+        sides = self.env.sides
+        for name, config in self.configs.items():
+            if config.sides != sides:
+                raise ValueError(
+                    f"configs.{name} names sides {', '.join(config.sides)}, but {self.env.scenario}'s sides are "
+                    f"{', '.join(sides)} (env.scenario)"
+                )
         return self
 
     @model_validator(mode="after")

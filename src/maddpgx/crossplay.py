@@ -27,12 +27,12 @@ import pandas as pd
 import torch
 from scipy import stats
 
+from maddpgx.backends import BatchedEnv, make_batched_env
 from maddpgx.config import Params
 from maddpgx.errors import LogError
 from maddpgx.learner import Learner
 from maddpgx.metrics import read_checked_csv
 from maddpgx.rollout import load_learner
-from maddpgx.vector_env import VectorTagEnv
 
 # A stream of its own beside maddpgx.rng.STREAMS (1-7), kept here so that cross-play touches no
 # module the train stage depends on.
@@ -65,7 +65,7 @@ def teams_of(params: Params, models: Mapping[str, dict]) -> dict[str, Team]:
     return {name: Team(params, name, model) for name, model in models.items()}
 
 
-def _learners(teams: Mapping[str, Team], env: VectorTagEnv) -> tuple[list[int], dict[str, Learner]]:
+def _learners(teams: Mapping[str, Team], env: BatchedEnv) -> tuple[list[int], dict[str, Learner]]:
     """Every team's final policies; all must be of the same seeds (the worlds' layout)."""
     first = next(iter(teams.values()))
     seeds = list(first.models["seeds"])
@@ -81,17 +81,21 @@ def _learners(teams: Mapping[str, Team], env: VectorTagEnv) -> tuple[list[int], 
 @torch.no_grad()
 def play(teams: Mapping[str, Team], episodes: int, seed: int) -> pd.DataFrame:
     """Greedy episodes of every pairing; one row per (predator team, seed, prey team, seed), the
-    teams named by their labels in ``teams``."""
+    teams named by their labels in ``teams``. On another game (``env.scenario``) the sides are its
+    adversaries and good team, and the measures that game's (maddpgx.games.measures)."""
     names = list(teams)
     c = len(names)
     params = next(iter(teams.values())).params  # the game's: every team's env params are these (_learners)
     env_params = params.env.model_copy(update={"backend": "vector"})  # bit-identical to mpe2, and batched
     s = len(next(iter(teams.values())).models["seeds"])
-    env = VectorTagEnv(env_params, c * s * c * s)
+    env = make_batched_env(env_params, c * s * c * s)
     seeds, learners = _learners(teams, env)
-    prey_idx = [k for k, t in enumerate(env.teams) if t == "prey"]
-    pred_idx = [k for k, t in enumerate(env.teams) if t == "predator"]
+    adversaries, good = params.env.sides
+    tag = params.env.scenario == "simple_tag"
+    prey_idx = [k for k, t in enumerate(env.teams) if t == good]
+    pred_idx = [k for k, t in enumerate(env.teams) if t == adversaries]
     touches = np.zeros(env.batch)
+    success = np.zeros((env.batch, 2))
     above_zero = np.zeros(env.batch)
     above_sum = np.zeros(env.batch)
     obs = env.reset(world_seeds(seed, c, s))
@@ -101,25 +105,30 @@ def play(teams: Mapping[str, Team], episodes: int, seed: int) -> pd.DataFrame:
         episode_reward = np.zeros((env.batch, len(env.agents)))
         for _ in range(params.env.max_cycles):
             actions = _actions(obs, learners, names, s, pred_idx, prey_idx, env.act_dim, params.env.vector_actions)
-            obs, rewards, step_touches = env.step(actions)
+            stepped = env.step(actions)
+            obs, rewards = stepped[0], stepped[1]
             episode_reward += rewards
-            touches += step_touches
+            if tag:
+                touches += stepped[2]
+        if not tag:
+            success += np.stack(env.outcome(), axis=-1)  # type: ignore[union-attr]
         prey, predators = episode_reward[:, prey_idx].sum(1), episode_reward[:, pred_idx].sum(1)
         above_zero += prey > 0
         above_sum += prey > predators
     p, i, q, j = np.unravel_index(np.arange(env.batch), (c, s, c, s))
-    return pd.DataFrame(
-        {
-            "predator_config": np.asarray(names, dtype=object)[p],
-            "predator_seed": np.asarray(seeds)[i],
-            "prey_config": np.asarray(names, dtype=object)[q],
-            "prey_seed": np.asarray(seeds)[j],
-            "episodes": episodes,
-            "touches": touches / episodes,
-            "prey_above_zero": above_zero / episodes,
-            "prey_above_predator_sum": above_sum / episodes,
-        }
-    )
+    pairing = {
+        f"{adversaries}_config": np.asarray(names, dtype=object)[p],
+        f"{adversaries}_seed": np.asarray(seeds)[i],
+        f"{good}_config": np.asarray(names, dtype=object)[q],
+        f"{good}_seed": np.asarray(seeds)[j],
+        "episodes": episodes,
+    }
+    if tag:
+        counts = {"touches": touches, "prey_above_zero": above_zero, "prey_above_predator_sum": above_sum}
+    else:
+        counts = {"good_above_zero": above_zero, "good_above_adversaries": above_sum,
+                  "good_success": success[:, 0], "adversary_success": success[:, 1]}  # fmt: skip
+    return pd.DataFrame({**pairing, **{name: n / episodes for name, n in counts.items()}})
 
 
 def _actions(

@@ -19,6 +19,7 @@ from typing import Any
 import numpy as np
 from gymnasium import spaces
 from gymnasium.utils import EzPickle
+from mpe2 import simple_adversary_v3, simple_crypto_v3, simple_push_v3
 from mpe2._mpe_utils.simple_env import SimpleEnv
 from mpe2._mpe_utils.simple_env import make_env as _wrap_aec
 from mpe2.simple_tag.simple_tag import Scenario
@@ -30,6 +31,8 @@ from maddpgx.config import EnvParams
 from maddpgx.rng import derive_seed
 
 PREDATOR, PREY = "predator", "prey"
+# The MADDPG paper's other competitive games, as mpe2 builds them (PettingZoo's API; issue #42).
+MPE2_GAMES = {"simple_adversary": simple_adversary_v3, "simple_push": simple_push_v3, "simple_crypto": simple_crypto_v3}
 
 
 def _bound(x: float) -> float:
@@ -154,7 +157,9 @@ class TagRawEnv(SimpleEnv, EzPickle):
 def make_env(render_mode: str | None = None, **env_params: Any) -> ParallelEnv:
     """A PettingZoo ParallelEnv from exactly the keys of params.yaml's ``env:`` section."""
     params = EnvParams.model_validate(env_params)
-    kwargs = params.model_dump(exclude={"backend"})
+    if params.scenario != "simple_tag":  # mpe2's own game, with its default sizes (maddpgx.games' twins)
+        return MPE2_GAMES[params.scenario].parallel_env(max_cycles=params.max_cycles, render_mode=render_mode)
+    kwargs = params.model_dump(exclude={"backend", "scenario"})
     if params.action_input == "force":  # mpe2's wrappers would clip the vector to Box(0, 1)
         aec = OrderEnforcingWrapper(TagRawEnv(render_mode=render_mode, **kwargs))
     else:

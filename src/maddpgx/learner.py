@@ -1,9 +1,11 @@
-"""MADDPG (Lowe et al. 2017; paper section 2.6) and MADDPGX (paper section 3), for S seeds at once.
+"""MADDPG (Lowe et al. 2017; paper section 2.6), MADDPGX (paper section 3) and DDPG, for S seeds at once.
 
 Read it beside the paper's Algorithm 1. Every network has a leading seed
 dimension; losses are a per-seed mean over the minibatch summed over seeds, so each
 seed's gradient is its own. Agents are kept in mpe2's fixed order, which is also
-the order of the centralised critic's input ``x = (o_1..o_N), (a_1..a_N)``.
+the order of the centralised critic's input ``x = (o_1..o_N), (a_1..a_N)``. A DDPG agent (``algo:
+ddpg``, the MADDPG paper's decentralised baseline) is the same agent with a critic of its own
+observation and action, ``x = (o_i, a_i)``.
 
 Choices the paper leaves open (also in the README):
 * discrete actions use straight-through Gumbel-softmax (tau = 1) in the actor loss, and
@@ -115,6 +117,7 @@ class Agent:
         self.actor_dropout_rng = CounterRNG(run_seeds, "dropout", index, 0, device=dev)
         self.critic_dropout_rng = CounterRNG(run_seeds, "dropout", index, 1, device=dev)
         self.learns = side.algo != "random"
+        self.centralised = side.algo != "ddpg"  # the critic reads every agent's observation and action
         self.approximator: OpponentApproximator | None = None
         if not self.learns:
             return
@@ -137,7 +140,7 @@ class Agent:
         m_dim = self.approximator.out_dim if self.approximator else 0
         p_actor = side.dropout_p if side.dropout in ("actor", "both") else 0.0
         p_critic = side.dropout_p if side.dropout in ("critic", "both") else 0.0
-        critic_in = sum(spec.obs_dims) + n * spec.act_dim
+        critic_in = sum(spec.obs_dims) + n * spec.act_dim if self.centralised else spec.obs_dims[index] + spec.act_dim
         own_in = spec.obs_dims[index] * side.actor_history
         self.actor = StackedMLP(gens(0), own_in + m_dim, train.hidden, spec.act_dim, p_actor).to(dev)
         self.critic = StackedMLP(gens(1), critic_in, train.hidden, 1, p_critic).to(dev)
@@ -267,8 +270,7 @@ class Learner:
     def __init__(self, config: RunConfig, train: TrainParams, spec: EnvSpec, run_seeds: Sequence[int]) -> None:
         self.train = train
         self.spec = spec
-        sides = {"predator": config.predator, "prey": config.prey}
-        self.agents = [Agent(i, sides[team], spec, train, run_seeds) for i, team in enumerate(spec.teams)]
+        self.agents = [Agent(i, config.side(team), spec, train, run_seeds) for i, team in enumerate(spec.teams)]
         n = len(self.agents)
         self.explore_rng = CounterRNG(run_seeds, "explore", device=train.device, per_agent=n)
         self._learns = np.array([a.learns for a in self.agents])
@@ -418,24 +420,47 @@ class Learner:
         start = self._obs_total + index * self.spec.act_dim
         return slice(start, start + self.spec.act_dim)
 
+    def _obs_columns(self, index: int) -> slice:
+        """Where agent ``index``'s observation sits in (o_1..o_N)."""
+        start = sum(self.spec.obs_dims[:index])
+        return slice(start, start + self.spec.obs_dims[index])
+
+    def critic_input(self, agent: Agent, batch: Batch) -> torch.Tensor:
+        """The critic's x: MADDPG's (o_1..o_N, a_1..a_N), the minibatch itself; DDPG's (o_i, a_i), a copy."""
+        if agent.centralised:
+            return batch.critic_input
+        x = batch.critic_input
+        return torch.cat([x[..., self._obs_columns(agent.index)], x[..., self._action_columns(agent.index)]], dim=-1)
+
+    def _own_action_columns(self, agent: Agent) -> slice:
+        """Where the agent's own action sits in its critic's x."""
+        if agent.centralised:
+            return self._action_columns(agent.index)
+        d = self.spec.obs_dims[agent.index]
+        return slice(d, d + self.spec.act_dim)
+
     def critic_target(self, agent: Agent, batch: Batch) -> torch.Tensor:
         """y = r_i + gamma * Q'_i(x', mu'_1(o'_1), ..., mu'_N(o'_N)), all target networks, no grad.
 
         No done-mask: the episode limit is a truncation, not a terminal state.
         """
         with torch.no_grad():
-            # x' = (o'_1..o'_N, mu'_1(o'_1)..mu'_N(o'_N)), written in place (cheaper than a cat).
-            x_next = batch.critic_input.new_empty(batch.critic_input.shape)
-            x_next[..., : self._obs_total] = batch.next_obs_all
-            for a in self.agents:
-                x_next[..., self._action_columns(a.index)] = a.target_action(batch.next_obs)
+            if agent.centralised:
+                # x' = (o'_1..o'_N, mu'_1(o'_1)..mu'_N(o'_N)), written in place (cheaper than a cat).
+                x_next = batch.critic_input.new_empty(batch.critic_input.shape)
+                x_next[..., : self._obs_total] = batch.next_obs_all
+                for a in self.agents:
+                    x_next[..., self._action_columns(a.index)] = a.target_action(batch.next_obs)
+            else:  # DDPG: x' = (o'_i, mu'_i(o'_i))
+                own_next = batch.next_obs_all[..., self._obs_columns(agent.index)]
+                x_next = torch.cat([own_next, agent.target_action(batch.next_obs)], dim=-1)
             q_next = agent.q(agent.target_critic, x_next, dropout=False)
             return batch.rewards[..., agent.index] + self.train.gamma * q_next
 
     def critic_step(self, agent: Agent, batch: Batch) -> tuple[torch.Tensor, torch.Tensor]:
         """One critic step; returns the per-seed loss and largest |Q| ``[S]``."""
         y = self.critic_target(agent, batch)
-        q = agent.q(agent.critic, batch.critic_input, dropout=True)
+        q = agent.q(agent.critic, self.critic_input(agent, batch), dropout=True)
         per_seed = (q - y).pow(2).mean(1)
         agent.critic_opt.zero_grad(set_to_none=True)
         per_seed.sum().backward()
@@ -449,8 +474,8 @@ class Learner:
         # The others' actions from the buffer (no gradient); agent i's fresh one is written over its
         # own in a copy (the actor's input is a view of the minibatch, saved for its backward).
         rng = agent.critic_dropout_rng if agent.critic.dropout_p > 0 else None
-        x = batch.critic_input.clone()
-        q_pi = agent.critic.forward_through_columns(x, self._action_columns(agent.index), action_i, rng).squeeze(-1)
+        x = batch.critic_input.clone() if agent.centralised else self.critic_input(agent, batch)
+        q_pi = agent.critic.forward_through_columns(x, self._own_action_columns(agent), action_i, rng).squeeze(-1)
         # Original MADDPG's regulariser on the actor's pre-activation outputs.
         per_seed = -q_pi.mean(1) + self.train.logits_l2 * logits.pow(2).mean(dim=(1, 2))
         params = agent.parameters_of("actor")

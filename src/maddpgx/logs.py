@@ -30,13 +30,30 @@ SCHEMA = pa.schema(
     ]
 )
 TEAMS = ("predator", "prey")
+# Another game's log (env.scenario; docs/games.md): no touches, but each team's own outcome at the
+# episode's end (VectorGame.outcome), repeated on every agent's row as touches are.
+GAME_SCHEMA = pa.schema(
+    [
+        *(f for f in SCHEMA if f.name not in ("touches", "policy_entropy")),
+        pa.field("good_success", pa.bool_(), nullable=False),
+        pa.field("adversary_success", pa.bool_(), nullable=False),
+        SCHEMA.field("policy_entropy"),
+    ]
+)
+GAME_TEAMS = ("adversary", "good")
+
+
+def schema_of(df: pd.DataFrame) -> pa.Schema:
+    """The schema a log's teams call for: simple_tag's, or the other games'."""
+    return SCHEMA if set(df["team"]) <= set(TEAMS) else GAME_SCHEMA
 
 
 def to_table(df: pd.DataFrame) -> pa.Table:
     """The log as an Arrow table of SCHEMA. NaN stays NaN (pandas' conversion would make it a
     null, which the non-nullable policy_entropy refuses: continuous actions have NaN there)."""
-    columns = [pa.array(df[f.name].to_numpy(), type=f.type, from_pandas=False) for f in SCHEMA]
-    return pa.Table.from_arrays(columns, schema=SCHEMA)
+    schema = schema_of(df)
+    columns = [pa.array(df[f.name].to_numpy(), type=f.type, from_pandas=False) for f in schema]
+    return pa.Table.from_arrays(columns, schema=schema)
 
 
 def write_log(df: pd.DataFrame, path: str | Path) -> None:
@@ -67,11 +84,21 @@ def read_table(path: str | Path, schema: pa.Schema, what: str, missing_hint: str
 
 def read_log(path: str | Path) -> pd.DataFrame:
     """Read and check a log; any problem raises :class:`LogError` naming the file."""
-    df = read_table(path, SCHEMA, "reward log").to_pandas()
-    bad = set(df["team"]) - set(TEAMS)
+    schema = GAME_SCHEMA if "good_success" in column_names(path) else SCHEMA
+    teams = GAME_TEAMS if schema is GAME_SCHEMA else TEAMS
+    df = read_table(path, schema, "reward log").to_pandas()
+    bad = set(df["team"]) - set(teams)
     if bad:
         raise LogError(f"{path}: unknown team names {sorted(bad)}")
     per_episode = df.groupby(["seed", "episode"]).size()
     if per_episode.nunique() != 1:
         raise LogError(f"{path}: episodes with differing agent counts")
     return df
+
+
+def column_names(path: str | Path) -> list[str]:
+    """The columns of a Parquet file, or none where it cannot be read (read_table then says why)."""
+    try:
+        return pq.read_schema(path).names
+    except (pa.ArrowException, OSError):
+        return []

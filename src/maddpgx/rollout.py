@@ -69,14 +69,16 @@ def greedy_play(
 ) -> Iterator[tuple[list[np.ndarray], np.ndarray, np.ndarray]]:
     """Greedy episodes of ``learner`` in ``env``, the first from the reset the caller just made (whose
     observations are ``obs``), each later one from the env's next reset: per step, the observations
-    acted on, the step's rewards ``[S, N]`` and its touches ``[S]``."""
+    acted on, the step's rewards ``[S, N]`` and its touches ``[S]`` (simple_tag; None in another game,
+    whose ``env.outcome()`` says who succeeded once an episode's last step is yielded)."""
     for episode in range(episodes):
         if episode:
             obs = env.reset()
         for _ in range(env_params.max_cycles):
             acted_on = obs
-            obs, rewards, touches = env.step(greedy_actions(learner, obs, env_params.vector_actions))
-            yield acted_on, rewards, touches
+            stepped = env.step(greedy_actions(learner, obs, env_params.vector_actions))
+            obs, rewards = stepped[0], stepped[1]
+            yield acted_on, rewards, stepped[2] if len(stepped) > 2 else None
 
 
 def prey_outside(env: BatchedEnv, prey: Sequence[int]) -> np.ndarray:
@@ -138,6 +140,42 @@ def greedy_stats(
             "greedy_prey_outside": outside / steps,
         }
     )
+
+
+@torch.no_grad()
+def greedy_measures(
+    params: Params, config: str, models: dict[str, object], episodes: int = 20, reset_seeds: Sequence[int] | None = None
+) -> pd.DataFrame:
+    """Per seed, greedy episodes of its final policies on any game (``env.scenario``), from resets no
+    training episode used (by default), read with the measures of maddpgx.games.measures: the share of
+    episodes whose good team's reward is above zero and above the adversaries' sum, and the game's own
+    outcome (simple_tag: touches per episode; another game: each team's success at the episode's end)."""
+    seeds = list(models["seeds"])  # type: ignore[call-overload]
+    env = make_batched_env(params.env, len(seeds))
+    learner = load_learner(params, config, models, env)
+    adversaries, good = params.env.sides
+    good_idx = [i for i, t in enumerate(env.teams) if t == good]
+    adversary_idx = [i for i, t in enumerate(env.teams) if t == adversaries]
+    tag = params.env.scenario == "simple_tag"
+    sums = {name: np.zeros(len(seeds)) for name in ("good_above_zero", "good_above_adversaries")}
+    outcomes = {name: np.zeros(len(seeds)) for name in (("touches",) if tag else ("good_success", "adversary_success"))}
+    episode_reward = np.zeros((len(seeds), len(env.agents)))
+    obs = env.reset(list(reset_seeds) if reset_seeds is not None else unused_resets(seeds))
+    for step, (_, rewards, touches) in enumerate(greedy_play(learner, env, obs, episodes, params.env), start=1):
+        episode_reward += rewards
+        if tag:
+            outcomes["touches"] += touches
+        if step % params.env.max_cycles:
+            continue
+        good_sum, adversary_sum = episode_reward[:, good_idx].sum(1), episode_reward[:, adversary_idx].sum(1)
+        sums["good_above_zero"] += good_sum > 0
+        sums["good_above_adversaries"] += good_sum > adversary_sum
+        if not tag:
+            success = env.outcome()  # type: ignore[union-attr]
+            outcomes["good_success"] += success[0]
+            outcomes["adversary_success"] += success[1]
+        episode_reward[:] = 0.0
+    return pd.DataFrame({"seed": seeds, **{k: v / episodes for k, v in {**sums, **outcomes}.items()}})
 
 
 def random_play(params: Params, episodes: int = 100) -> pd.DataFrame:

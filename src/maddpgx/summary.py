@@ -7,7 +7,8 @@ small files, committed to git as its outputs (docs/durable-results.md):
 * ``episodes``: the per-episode reward log, one row per (seed, episode): the prey's reward and the
   predators' sum (float32, for curves), the paper's two per-episode tests taken on the float64
   rewards (so the counts are exactly the trainer's), touches, each team's mean action entropy --
-  3 MB a configuration;
+  3 MB a configuration; another game's (``env.scenario``) holds the good team's reward and the
+  adversaries' sum, the two counts carried over and each team's outcome (GAME_EPISODES_SCHEMA);
 * ``policies``: the final actors and approximators (what acts), without critics and target
   networks -- 0.7-2.4 MB a configuration.
 """
@@ -24,7 +25,7 @@ import torch
 
 from maddpgx.atomic import atomic_path
 from maddpgx.errors import LogError
-from maddpgx.logs import read_table
+from maddpgx.logs import column_names, read_table
 
 EPISODES_SCHEMA = pa.schema(
     [
@@ -41,17 +42,49 @@ EPISODES_SCHEMA = pa.schema(
         pa.field("prey_entropy", pa.float32(), nullable=False),
     ]
 )
+# Another game's (env.scenario; docs/games.md): the good team's reward and the adversaries' sum, the two
+# counts carried over, each team's outcome at the episode's end (VectorGame.outcome) and entropies.
+GAME_EPISODES_SCHEMA = pa.schema(
+    [
+        pa.field("seed", pa.int64(), nullable=False),
+        pa.field("episode", pa.int64(), nullable=False),
+        pa.field("good", pa.float32(), nullable=False),  # the good team's rewards, summed over agents and steps
+        pa.field("adversary_sum", pa.float32(), nullable=False),
+        pa.field("good_above_zero", pa.bool_(), nullable=False),  # maddpgx.games.measures
+        pa.field("good_above_adversaries", pa.bool_(), nullable=False),
+        pa.field("good_success", pa.bool_(), nullable=False),
+        pa.field("adversary_success", pa.bool_(), nullable=False),
+        pa.field("adversary_entropy", pa.float32(), nullable=False),
+        pa.field("good_entropy", pa.float32(), nullable=False),
+    ]
+)
 # Sorted integers compress best as deltas, floats split by byte: 3 MB a configuration, not 6.
 ENCODINGS = {"seed": "DELTA_BINARY_PACKED", "episode": "DELTA_BINARY_PACKED", "touches": "DELTA_BINARY_PACKED"}
 ENCODINGS |= {f.name: "BYTE_STREAM_SPLIT" for f in EPISODES_SCHEMA if pa.types.is_floating(f.type)}
+GAME_ENCODINGS = {"seed": "DELTA_BINARY_PACKED", "episode": "DELTA_BINARY_PACKED"}
+GAME_ENCODINGS |= {f.name: "BYTE_STREAM_SPLIT" for f in GAME_EPISODES_SCHEMA if pa.types.is_floating(f.type)}
 ACTING_NETS = ("actor", "approximator")  # what a policies file keeps of each agent's state
 
 
 def episode_table(log: pd.DataFrame) -> pd.DataFrame:
-    """A reward log (maddpgx.logs) reduced to one row per (seed, episode), in EPISODES_SCHEMA."""
+    """A reward log (maddpgx.logs) reduced to one row per (seed, episode), in EPISODES_SCHEMA (simple_tag)
+    or GAME_EPISODES_SCHEMA (another game)."""
     index = ["seed", "episode"]
     reward = log.pivot_table(index=index, columns="team", values="reward", aggfunc="sum")
     entropy = log.pivot_table(index=index, columns="team", values="policy_entropy", aggfunc="mean", dropna=False)
+    if "good_success" in log:
+        first = log.groupby(index)[["good_success", "adversary_success"]].first()  # every agent's row holds them
+        game = pd.DataFrame({
+            "good": reward["good"].astype("float32"),
+            "adversary_sum": reward["adversary"].astype("float32"),
+            "good_above_zero": reward["good"] > 0,
+            "good_above_adversaries": reward["good"] > reward["adversary"],
+            "good_success": first["good_success"],
+            "adversary_success": first["adversary_success"],
+            "adversary_entropy": entropy["adversary"].astype("float32"),
+            "good_entropy": entropy["good"].astype("float32"),
+        })  # fmt: skip
+        return game.sort_index().reset_index()
     table = pd.DataFrame(
         {
             "prey": reward["prey"].astype("float32"),
@@ -67,21 +100,23 @@ def episode_table(log: pd.DataFrame) -> pd.DataFrame:
 
 
 def write_episodes(episodes: pd.DataFrame, path: str | Path) -> None:
-    columns = [pa.array(episodes[f.name].to_numpy(), type=f.type, from_pandas=False) for f in EPISODES_SCHEMA]
+    schema, encodings = (GAME_EPISODES_SCHEMA, GAME_ENCODINGS) if "good" in episodes else (EPISODES_SCHEMA, ENCODINGS)
+    columns = [pa.array(episodes[f.name].to_numpy(), type=f.type, from_pandas=False) for f in schema]
     with atomic_path(path) as tmp:
         pq.write_table(
-            pa.Table.from_arrays(columns, schema=EPISODES_SCHEMA),
+            pa.Table.from_arrays(columns, schema=schema),
             tmp,
             compression="zstd",
             use_dictionary=False,
-            column_encoding=ENCODINGS,
+            column_encoding=encodings,
         )
 
 
 def read_episodes(path: str | Path) -> pd.DataFrame:
     """An episodes file, checked; any problem is a LogError naming it."""
     hint = f" (its train stage makes it: dvc repro train@{Path(path).stem})"
-    episodes = read_table(path, EPISODES_SCHEMA, "episode summary", hint).to_pandas()
+    schema = GAME_EPISODES_SCHEMA if "good" in column_names(path) else EPISODES_SCHEMA
+    episodes = read_table(path, schema, "episode summary", hint).to_pandas()
     per_seed = episodes.groupby("seed")["episode"].agg(["size", "nunique"])
     if (per_seed["size"] != per_seed["nunique"]).any() or per_seed["size"].nunique() != 1:
         raise LogError(f"{path}: seeds with repeated or differing numbers of episodes")

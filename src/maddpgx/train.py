@@ -86,10 +86,15 @@ def train_config(
 
     n_agents = len(spec.agents)
     rewards = np.zeros((tp.episodes, len(seeds), n_agents), dtype=np.float64)
+    # What the log keeps of each episode beside rewards: simple_tag's touches, summed over its steps;
+    # another game's outcome for its good team and its adversaries (VectorGame.outcome), at its end.
+    tag = ep.scenario == "simple_tag"
     touches = np.zeros((tp.episodes, len(seeds)), dtype=np.int64)
+    outcome = np.zeros((tp.episodes, len(seeds), 2), dtype=bool)
     entropy = np.zeros((tp.episodes, len(seeds), n_agents), dtype=np.float64)
-    prey = [i for i, t in enumerate(spec.teams) if t == "prey"]
-    pred = [i for i, t in enumerate(spec.teams) if t == "predator"]
+    adversaries, good = ep.sides  # e.g. predator, prey
+    good_idx = [i for i, t in enumerate(spec.teams) if t == good]
+    adversary_idx = [i for i, t in enumerate(spec.teams) if t == adversaries]
 
     ckpt_path = Path(checkpoint_dir) / CHECKPOINT_FILE if checkpoint_dir is not None else None
     checkpoints = None
@@ -104,6 +109,8 @@ def train_config(
         env.set_rng_states(state["env_rng"])
         rewards[:start] = state["rewards"].numpy()
         touches[:start] = state["touches"].numpy()
+        if not tag:
+            outcome[:start] = state["outcome"].numpy()
         entropy[:start] = state["entropy"].numpy()
 
     def check(values: torch.Tensor | np.ndarray, agent: str, quantity: str, episode: int) -> None:
@@ -135,7 +142,8 @@ def train_config(
         for _ in range(ep.max_cycles):
             # One packed row per seed, (o, a, r, o'), is built in numpy and moved to the device once.
             acting = learner.act(torch.from_numpy(obs_np).to(dev).split(spec.obs_dims, dim=-1))
-            next_list, step_rewards, step_touches = env.step(acting.env_actions)
+            stepped = env.step(acting.env_actions)  # simple_tag's also holds the step's touches
+            next_list, step_rewards = stepped[0], stepped[1]
             next_np = np.concatenate(next_list, axis=1)
             if not np.isfinite(next_np).all():  # one reduction; name the agent only on failure
                 for agent, o in zip(spec.agents, next_list, strict=True):
@@ -154,10 +162,13 @@ def train_config(
                 for (agent, quantity), values in learner.update(buffer).items():
                     check(values, agent, quantity, episode)
             rewards[episode] += step_rewards
-            touches[episode] += step_touches
+            if tag:
+                touches[episode] += stepped[2]
             ep_entropy += acting.entropy
             obs_np = next_np
         entropy[episode] = ep_entropy / ep.max_cycles
+        if not tag:
+            outcome[episode] = np.stack(env.outcome(), axis=-1)  # type: ignore[union-attr]
         done = episode + 1
         if checkpoints is not None and tp.checkpoint_every and done % tp.checkpoint_every == 0 and done < tp.episodes:
             checkpoints.save({
@@ -166,22 +177,25 @@ def train_config(
                 "rewards": torch.from_numpy(rewards[:done].copy()),
                 "touches": torch.from_numpy(touches[:done].copy()),
                 "entropy": torch.from_numpy(entropy[:done].copy()),
+                **({} if tag else {"outcome": torch.from_numpy(outcome[:done].copy())}),
             }, buffer, done)  # fmt: skip
         now = time.monotonic()
         if progress_lines and (now - last_line >= progress_every_s or done == tp.episodes):
             last_line = now
             eta = (now - started) / (done - start) * (tp.episodes - done)
             window = slice(max(0, episode - 99), done)
+            measure = f"touches {touches[window].mean():.2f}" if tag else f"success {outcome[window, :, 0].mean():.2f}"
             progress_line(
                 f"{name}: episode {done:,}/{tp.episodes:,}, {_clock(now - started)} elapsed, ETA {_clock(eta)}; "
-                f"last 100: prey {rewards[window][..., prey].sum(-1).mean():.1f}, touches {touches[window].mean():.2f}"
+                f"last 100: {good} {rewards[window][..., good_idx].sum(-1).mean():.1f}, {measure}"
             )
         if not bar.disable and episode % 10 == 0:
             recent = rewards[max(0, episode - 99) : episode + 1]
-            bar.set_postfix(prey=f"{recent[..., prey].sum(-1).mean():.1f}",
-                            pred=f"{recent[..., pred].sum(-1).mean():.1f}")  # fmt: skip
+            bar.set_postfix({good: f"{recent[..., good_idx].sum(-1).mean():.1f}",
+                             adversaries: f"{recent[..., adversary_idx].sum(-1).mean():.1f}"})  # fmt: skip
     bar.close()
-    return TrainResult(_as_frame(rewards, touches, entropy, seeds, spec), learner.state_dict(), learner, buffer)
+    measures = {"touches": touches} if tag else {"good_success": outcome[..., 0], "adversary_success": outcome[..., 1]}
+    return TrainResult(_as_frame(rewards, measures, entropy, seeds, spec), learner.state_dict(), learner, buffer)
 
 
 def _clock(seconds: float) -> str:
@@ -191,9 +205,10 @@ def _clock(seconds: float) -> str:
 
 
 def _as_frame(
-    rewards: np.ndarray, touches: np.ndarray, entropy: np.ndarray, seeds: list[int], spec: EnvSpec
+    rewards: np.ndarray, measures: dict[str, np.ndarray], entropy: np.ndarray, seeds: list[int], spec: EnvSpec
 ) -> pd.DataFrame:
-    """Long format, rows ordered by seed, episode, agent (the fixed agent order)."""
+    """Long format, rows ordered by seed, episode, agent (the fixed agent order); ``measures``: the
+    per-episode columns ``[episodes, seeds]`` (maddpgx.logs), repeated on each agent's row."""
     n_ep, n_seed, n_agent = rewards.shape
     order = (1, 0, 2)  # -> [seed, episode, agent]
     return pd.DataFrame(
@@ -203,7 +218,7 @@ def _as_frame(
             "agent": np.tile(np.asarray(spec.agents, dtype=object), n_ep * n_seed),
             "team": np.tile(np.asarray(spec.teams, dtype=object), n_ep * n_seed),
             "reward": rewards.transpose(order).reshape(-1),
-            "touches": np.repeat(touches.T.reshape(-1), n_agent),
+            **{name: np.repeat(values.T.reshape(-1), n_agent) for name, values in measures.items()},
             "policy_entropy": entropy.transpose(order).reshape(-1),
         }
     )

@@ -4,8 +4,8 @@ One module per game, each a vector twin of its mpe2 1.1.1 scenario, bit-identica
 float32 observations, float64 rewards, resets): :mod:`.adversary` (physical deception,
 ``simple_adversary``), :mod:`.push` (keep-away, ``simple_push``), :mod:`.crypto` (covert
 communication, ``simple_crypto``). :mod:`.physics` holds what mpe2's World does for all of them.
-simple_tag's own twin is :mod:`maddpgx.vector_env`. Not wired into training yet: the trainer change
-that reads ``env.scenario`` comes with issue #42's re-certification.
+simple_tag's own twin is :mod:`maddpgx.vector_env`. ``env.scenario`` picks the game the trainer steps
+(maddpgx.backends); :mod:`.params` writes each game's params file, :mod:`.measures` reads its logs.
 """
 
 from __future__ import annotations

@@ -67,7 +67,7 @@ class VectorAdversary(VectorGame):
             out.append(np.concatenate(parts, axis=1).astype(np.float32))
         return out
 
-    def success(self, threshold: float = 2 * LANDMARK_SIZE) -> tuple[np.ndarray, np.ndarray]:
+    def outcome(self, threshold: float = 2 * LANDMARK_SIZE) -> tuple[np.ndarray, np.ndarray]:
         """Per world: whether a good agent, and whether the adversary, is within ``threshold`` of the
         goal now (the MADDPG paper's success measure; the unshaped reward's 2 × landmark size)."""
         dist = physics.distance(self.pos, self.goal_position()[:, None])

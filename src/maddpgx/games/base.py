@@ -12,7 +12,7 @@ class VectorGame:
     """B worlds of one game. A subclass sets ``name`` (its mpe2 scenario), ``agents``, ``teams``
     (``adversary`` / ``good``, adversaries first, as the scenario's ``agent.adversary``),
     ``obs_dims`` and ``act_dim``, and defines ``_reset_world`` (one world, from its Generator, in
-    mpe2's draw order), ``_observations`` and ``step``."""
+    mpe2's draw order), ``_observations``, ``step`` and ``outcome``."""
 
     name: str
     agents: list[str]
@@ -36,6 +36,11 @@ class VectorGame:
 
     def step(self, actions: np.ndarray) -> tuple[list[np.ndarray], np.ndarray]:
         """Observations and rewards ``[B, N]`` (float64) after every world's agents act (``[B, N]``)."""
+        raise NotImplementedError
+
+    def outcome(self) -> tuple[np.ndarray, np.ndarray]:
+        """Per world ``[B]`` bool, now: whether the good team, and whether the adversaries, succeed by the
+        game's own measure (the MADDPG paper's; docs/games.md). The trainer logs it at an episode's end."""
         raise NotImplementedError
 
     def _reset_world(self, b: int, rng: np.random.Generator) -> None:

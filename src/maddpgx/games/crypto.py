@@ -63,7 +63,7 @@ class VectorCrypto(VectorGame):
             np.concatenate([goal, key], axis=1).astype(np.float32),
         ]
 
-    def reconstructed(self) -> tuple[np.ndarray, np.ndarray]:
+    def outcome(self) -> tuple[np.ndarray, np.ndarray]:
         """Per world: whether Bob's last symbol is the goal, and whether Eve's is (the MADDPG paper's
         covert-communication success)."""
         return self.said[:, 1].argmax(-1) == self.goal, self.said[:, 0].argmax(-1) == self.goal

@@ -1,0 +1,56 @@
+"""Each game's small profile (issue #42; `make smoke` runs it in its scratch copy): every configuration
+of every game's params file, trained as the train stage trains it, then read with the game's measures.
+
+    python scripts/games_profile.py --params-dir data/games/params --out-dir data/games/profile
+
+In the smoke copy the params files are the smoke profile's (stage games_params writes them from its
+params.maddpg.yaml), so a profile takes seconds per configuration. Per game and configuration it writes
+the train stage's two files under ``--out-dir/<game>`` and prints the episodes' measures (the two counts
+and the game's outcome, maddpgx.games.measures) beside greedy play's (maddpgx.rollout.greedy_measures).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+import pandas as pd
+
+from maddpgx import summary
+from maddpgx.cli import guarded
+from maddpgx.config import load_params
+from maddpgx.errors import ParamsError
+from maddpgx.games.measures import episode_measures
+from maddpgx.rollout import greedy_measures
+from maddpgx.train import configure_process, train_config
+
+
+@guarded
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--params-dir", type=Path, default=Path("data/games/params"))
+    parser.add_argument("--out-dir", type=Path, default=Path("data/games/profile"))
+    parser.add_argument("--greedy-episodes", type=int, default=10)
+    args = parser.parse_args()
+    files = sorted(args.params_dir.glob("*.yaml"))
+    if not files:
+        raise ParamsError(f"{args.params_dir}: no game params files (stage games_params writes them)")
+    games = {f.stem: load_params(f) for f in files}  # every file checked before anything trains
+    configure_process()
+    rows = []
+    for game, params in games.items():
+        for config in params.configs:
+            result = train_config(params, config, progress=False)
+            models = {"seeds": params.train.seeds, "agents": result.models}
+            summary.write_summary(result.log, models, config, args.out_dir / game)
+            episodes = summary.read_episodes(args.out_dir / game / "episodes" / f"{config}.parquet")
+            trained = episode_measures(episodes).mean().add_prefix("train_")
+            greedy = greedy_measures(params, config, models, args.greedy_episodes).drop(columns="seed").mean()
+            rows.append({"game": game, "config": config, **trained.round(3), **greedy.add_prefix("greedy_").round(3)})
+            print(f"{game} {config}: done", file=sys.stderr, flush=True)
+    print(pd.DataFrame(rows).to_string(index=False))
+
+
+if __name__ == "__main__":
+    sys.exit(main())

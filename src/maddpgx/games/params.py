@@ -1,0 +1,75 @@
+"""The games' params files (issue #42): a grid's recipe on each game of params.games.yaml.
+
+params.games.yaml names a grid (its params file gives ``train``), the games and the configurations,
+whose sides are named ``adversary`` and ``good``. A game's params file is the grid's with ``env`` the
+game's (simple_tag keeps the grid's own env; another game takes mpe2's sizes on its vector twin, and the
+grid's episode length) and ``configs`` these, sides renamed to the game's (``SIDES``); the grid's
+report and crossplay sections, which name simple_tag's configurations, are left out.
+"""
+
+from __future__ import annotations
+
+import copy
+from pathlib import Path
+from typing import Annotated, Any
+
+from pydantic import BaseModel, ConfigDict, Field, ValidationError
+
+from maddpgx.config import SIDES, RunConfig, Scenario, _phrase, parse_params, read_yaml
+from maddpgx.errors import ParamsError
+from maddpgx.grids import GRIDS, grid
+
+GAMES_FILE = "params.games.yaml"
+GAMES_DIR = "data/games/params"
+GENERIC_SIDES = ("adversary", "good")
+
+
+class GamesParams(BaseModel):
+    model_config = ConfigDict(extra="forbid", strict=True, frozen=True)
+    grid: str
+    games: Annotated[list[Scenario], Field(min_length=1)]
+    configs: Annotated[dict[str, RunConfig], Field(min_length=1)]
+
+
+def parse_games(raw: Any, source: str = GAMES_FILE) -> GamesParams:
+    if not isinstance(raw, dict):
+        raise ParamsError(f"{source}: the top level must be a mapping with grid, games and configs")
+    try:
+        games = GamesParams.model_validate(raw)
+    except ValidationError as exc:
+        raise ParamsError(_phrase(exc.errors()[0], source)) from None
+    known = [g.name for g in GRIDS]
+    if games.grid not in known:
+        raise ParamsError(f"{source}: grid {games.grid!r} is not a grid; known: {', '.join(known)}")
+    if len(set(games.games)) != len(games.games):
+        raise ParamsError(f"{source}: games lists a game twice")
+    for name, config in games.configs.items():
+        if config.sides != GENERIC_SIDES:
+            sides = ", ".join(config.sides)
+            raise ParamsError(f"{source}: configs.{name} names sides {sides}; name adversary and good")
+    return games
+
+
+def load_games(path: str | Path = GAMES_FILE) -> tuple[GamesParams, dict[str, Any]]:
+    """params.games.yaml, validated, and its grid's params file as loaded (a mapping)."""
+    games = parse_games(read_yaml(path), source=str(path))
+    return games, read_yaml(grid(games.grid).params_file)
+
+
+def game_raw(base: dict[str, Any], game: str, games: GamesParams) -> dict[str, Any]:
+    """Game ``game``'s params file: ``base`` (the grid's params) with the game's env and configurations."""
+    raw = {key: copy.deepcopy(base[key]) for key in ("env", "train") if key in base}
+    if game != "simple_tag":
+        env = raw.get("env") or {}
+        raw["env"] = {"scenario": game, "backend": "vector", **{k: env[k] for k in ("max_cycles",) if k in env}}
+    rename = dict(zip(GENERIC_SIDES, SIDES[game], strict=True))
+    raw["configs"] = {
+        name: {rename[side]: value for side, value in config.model_dump(exclude_unset=True).items()}
+        for name, config in games.configs.items()
+    }
+    parse_params(raw, source=f"{game_params_file(game)} (from {GAMES_FILE})")  # it validates as written
+    return raw
+
+
+def game_params_file(game: str, root: str = GAMES_DIR) -> str:
+    return f"{root}/{game}.yaml"

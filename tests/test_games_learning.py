@@ -1,0 +1,53 @@
+"""The games' learning checks (slow: minutes; `make test-slow`), beside tests/test_learning.py's on
+simple_tag. On each of the MADDPG paper's other competitive games, a MADDPG good team trained against
+random adversaries succeeds at the game's own outcome (docs/games.md: reaching the goal, Bob's
+reconstruction) clearly more often than a random good team does against the same; and on keep-away a
+DDPG good agent (the decentralised baseline, issue #42) learns the same way. The figures are those of
+exploring play over the last episodes, printed with -s."""
+
+from __future__ import annotations
+
+import pytest
+import torch
+
+from maddpgx.config import parse_params
+from maddpgx.summary import episode_table
+from maddpgx.train import run
+
+SCHEDULE = {"seeds": [0, 1, 2, 3], "batch_size": 256, "update_every": 25, "warmup_steps": 2500}
+EPISODES, LAST = 2000, 500
+CHECKS = [  # (game, good team's algo)
+    ("simple_adversary", "maddpg"),
+    ("simple_push", "maddpg"),
+    ("simple_push", "ddpg"),
+    ("simple_crypto", "maddpg"),
+]
+
+
+def _success(game: str, good: str) -> dict[str, float]:
+    torch.set_num_threads(1)
+    params = parse_params({
+        "env": {"scenario": game, "backend": "vector"}, "train": {**SCHEDULE, "episodes": EPISODES},
+        "configs": {"run": {"adversary": {"algo": "random"}, "good": {"algo": good}}},
+    })  # fmt: skip
+    episodes = episode_table(run(params, "run"))
+    last = episodes[episodes.episode >= EPISODES - LAST]
+    return {"good_success": float(last.good_success.mean()), "per_seed": last.groupby("seed").good_success.mean()}
+
+
+@pytest.fixture(scope="module")
+def random_success() -> dict[str, float]:
+    out = {game: _success(game, "random") for game in {g for g, _ in CHECKS}}
+    print(f"\nrandom good teams (last {LAST} of {EPISODES} episodes): " + ", ".join(
+        f"{g} {r['good_success']:.3f}" for g, r in out.items()))  # fmt: skip
+    return {g: r["good_success"] for g, r in out.items()}
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(("game", "good"), CHECKS, ids=[f"{g}-{a}" for g, a in CHECKS])
+def test_a_trained_good_team_beats_a_random_one_at_its_games_outcome(game, good, random_success):
+    trained = _success(game, good)
+    per_seed = trained["per_seed"].round(3).tolist()
+    print(f"\n{game}, {good} good team against random adversaries: success {trained['good_success']:.3f} "
+          f"(per seed {per_seed}); random good team {random_success[game]:.3f}")  # fmt: skip
+    assert trained["good_success"] >= 2 * random_success[game] and (trained["per_seed"] > random_success[game]).all()

@@ -1,0 +1,233 @@
+"""Training on the MPE games beyond simple_tag (issue #42): env.scenario, the games' params files, the
+DDPG baseline, the games' logs, and a one-line error for each kind of bad input."""
+
+from __future__ import annotations
+
+import copy
+import re
+import subprocess
+import sys
+
+import pyarrow.parquet as pq
+import pytest
+import torch
+from pettingzoo.test import parallel_api_test
+from ruamel.yaml import YAML
+
+from maddpgx import crossplay
+from maddpgx.backends import make_batched_env
+from maddpgx.config import parse_params, read_yaml
+from maddpgx.env import make_env
+from maddpgx.errors import ParamsError
+from maddpgx.games.measures import episode_measures, team_counts
+from maddpgx.games.params import game_params_file, game_raw, load_games, parse_games
+from maddpgx.learner import EnvSpec, Learner
+from maddpgx.logs import GAME_SCHEMA, SCHEMA, read_log, write_log
+from maddpgx.metrics import counts_per_seed
+from maddpgx.replay import ReplayBuffer
+from maddpgx.rollout import greedy_measures
+from maddpgx.summary import GAME_EPISODES_SCHEMA, episode_table, read_episodes, write_episodes
+from maddpgx.train import run, train_config
+
+from .conftest import ROOT, TINY_PIPELINE_TRAIN, tiny_params
+
+GAMES = ("simple_adversary", "simple_push", "simple_crypto")
+
+
+def _tiny(game: str) -> dict:
+    """The committed params file of ``game`` on a schedule of seconds."""
+    raw = read_yaml(ROOT / game_params_file(game))
+    raw["train"].update(TINY_PIPELINE_TRAIN)
+    return raw
+
+
+@pytest.mark.parametrize("game", GAMES)
+def test_each_game_trains_from_its_params_file_and_logs_its_outcomes(game, tmp_path):
+    params = parse_params(_tiny(game))
+    assert params.env.scenario == game and set(params.configs) >= {"maddpg", "ddpg", "good_maddpg"}
+    log = run(params, "good_maddpg")
+    assert set(log.team) == {"adversary", "good"}
+    write_log(log, tmp_path / "log.parquet")
+    assert pq.read_schema(tmp_path / "log.parquet").remove_metadata().equals(GAME_SCHEMA)
+    again = read_log(tmp_path / "log.parquet")
+    assert again.equals(log[again.columns])
+    episodes = episode_table(log)
+    assert len(episodes) == 2 * TINY_PIPELINE_TRAIN["episodes"]
+    good = log[log.team == "good"].groupby(["seed", "episode"]).reward.sum().to_numpy()
+    assert (episodes.good_above_zero.to_numpy() == (good > 0)).all()
+    write_episodes(episodes, tmp_path / "episodes.parquet")
+    assert pq.read_schema(tmp_path / "episodes.parquet").remove_metadata().equals(GAME_EPISODES_SCHEMA)
+    assert read_episodes(tmp_path / "episodes.parquet").equals(episodes)
+
+
+def test_simple_tags_log_keeps_its_schema():
+    raw = read_yaml(ROOT / game_params_file("simple_tag"))
+    raw["train"].update(TINY_PIPELINE_TRAIN)
+    log = run(parse_params(raw), "good_maddpg")
+    assert list(log.columns) == SCHEMA.names and set(log.team) == {"predator", "prey"}
+
+
+def test_the_train_stage_trains_a_game(tmp_path):
+    params_file = tmp_path / "params.yaml"
+    raw = _tiny("simple_push")
+    raw["train"]["seeds"] = [0]
+    YAML(typ="safe", pure=True).dump(raw, params_file)
+    out = tmp_path / "summary"
+    cmd = [sys.executable, "stages/train.py", "--params", str(params_file), "--config", "adversary_maddpg",
+           "--out-dir", str(out), "--checkpoints-dir", str(tmp_path / "checkpoints")]  # fmt: skip
+    proc = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    episodes = read_episodes(out / "episodes" / "adversary_maddpg.parquet")
+    assert len(episodes) == TINY_PIPELINE_TRAIN["episodes"]
+    assert torch.load(out / "policies" / "adversary_maddpg.pt", weights_only=True)["agents"].keys() == {
+        "adversary_0",
+        "agent_0",
+    }
+
+
+def _with(raw: dict, path: str, value: object) -> dict:
+    raw = copy.deepcopy(raw)
+    *parents, last = path.split(".")
+    node = raw
+    for p in parents:
+        node = node[p]
+    if value is None:
+        del node[last]
+    else:
+        node[last] = value
+    return raw
+
+
+BAD = [
+    ("env.scenario", "simple_tig", "env.scenario must be 'simple_tag'"),
+    ("env.num_predators", 4, "env: num_predators is simple_tag's"),
+    ("env.backend", "mpe2", "env.backend: simple_push trains on its vector twin"),
+    ("env.continuous_actions", True, "simple_push takes discrete actions"),
+    ("configs.maddpg", {"predator": {"algo": "maddpg"}, "prey": {"algo": "maddpg"}},
+     "configs.maddpg names sides predator, prey, but simple_push's sides are adversary, good"),
+    ("configs.maddpg", {"adversary": {"algo": "maddpg"}, "prey": {"algo": "maddpg"}},
+     "configs.maddpg: names sides prey, adversary; a configuration names predator and prey or adversary and good"),
+    ("configs.maddpg", {"adversary": {"algo": "maddpg"}}, "configs.maddpg: names sides adversary"),
+    ("configs.ddpg.good.approximator", {"track": "all"}, "approximator is MADDPGX's: algo ddpg has no approximator"),
+]  # fmt: skip
+
+
+@pytest.mark.parametrize(("key", "value", "message"), BAD, ids=[b[0] + str(i) for i, b in enumerate(BAD)])
+def test_bad_game_params_are_one_line_errors_naming_the_key(key, value, message):
+    with pytest.raises(ParamsError) as err:
+        parse_params(_with(_tiny("simple_push"), key, value))
+    assert message in str(err.value) and "\n" not in str(err.value)
+
+
+def test_a_bad_game_params_file_exits_2_from_the_train_stage(tmp_path):
+    params_file = tmp_path / "params.yaml"
+    params_file.write_text("env: {scenario: simple_push, backend: vector}\ntrain: {}\n"
+                           "configs: {x: {predator: {algo: maddpg}, prey: {algo: maddpg}}}\n")  # fmt: skip
+    proc = subprocess.run(
+        [sys.executable, "stages/train.py", "--params", str(params_file), "--config", "x",
+         "--out-dir", str(tmp_path / "out"), "--checkpoints-dir", str(tmp_path / "ck")],
+        cwd=ROOT, capture_output=True, text=True, timeout=120,
+    )  # fmt: skip
+    assert proc.returncode == 2 and "simple_push's sides are adversary, good" in proc.stderr
+    assert len(proc.stderr.strip().splitlines()) == 1 and not (tmp_path / "out").exists()
+
+
+def test_the_committed_game_params_files_are_what_the_stage_writes(tmp_path):
+    proc = subprocess.run([sys.executable, "stages/games_params.py", "--out-dir", str(tmp_path)], cwd=ROOT,
+                          capture_output=True, text=True, timeout=120)  # fmt: skip
+    assert proc.returncode == 0, proc.stderr
+    written = sorted(p.name for p in tmp_path.glob("*.yaml"))
+    committed = sorted(p.name for p in (ROOT / "data/games/params").glob("*.yaml"))
+    assert written == committed == sorted(f"{g}.yaml" for g in ("simple_tag", *GAMES))
+    for name in written:
+        assert (tmp_path / name).read_text() == (ROOT / "data/games/params" / name).read_text(), name
+
+
+def test_games_params_renames_sides_for_simple_tag_and_refuses_bad_files():
+    games, base = load_games(ROOT / "params.games.yaml")
+    tag = game_raw(base, "simple_tag", games)
+    assert tag["env"] == base["env"] and set(tag["configs"]["good_maddpg"]) == {"predator", "prey"}
+    assert tag["configs"]["good_maddpg"]["prey"] == {"algo": "maddpg"}
+    raw = read_yaml(ROOT / "params.games.yaml")
+    with pytest.raises(ParamsError, match=re.escape("configs.x names sides predator, prey; name adversary and good")):
+        parse_games({**raw, "configs": {"x": {"predator": {"algo": "maddpg"}, "prey": {"algo": "maddpg"}}}})
+    with pytest.raises(ParamsError, match=re.escape("games.0 must be 'simple_tag'")):
+        parse_games({**raw, "games": ["simple_tog"]})
+    with pytest.raises(ParamsError, match="grid 'mad' is not a grid"):
+        parse_games({**raw, "grid": "mad"})
+
+
+def test_a_ddpg_critic_reads_only_its_agents_observation_and_action():
+    params = parse_params(_tiny("simple_adversary"))
+    env = make_batched_env(params.env, 2)
+    spec = EnvSpec.of(env, params.env)
+    ddpg = Learner(params.config("ddpg"), params.train, spec, [0, 1])
+    maddpg = Learner(params.config("maddpg"), params.train, spec, [0, 1])
+    n = len(spec.agents)
+    for i, (a, m) in enumerate(zip(ddpg.agents, maddpg.agents, strict=True)):
+        assert a.critic.weights[0].shape[1] == spec.obs_dims[i] + spec.act_dim
+        assert m.critic.weights[0].shape[1] == sum(spec.obs_dims) + n * spec.act_dim
+    buffer = ReplayBuffer(2, 64, spec.obs_dims, spec.act_dim, "cpu", episode_length=25)
+    for _ in range(64):
+        buffer.add_row(torch.randn(2, buffer.row_dim))
+    batch = buffer.sample(torch.arange(32).expand(2, 32), None)
+    agent = ddpg.agents[1]
+    x = ddpg.critic_input(agent, batch)
+    assert torch.equal(x, torch.cat([batch.obs[1], batch.actions[1]], dim=-1))
+    # Its target reads agent 1's next observation only: another agent's does not move it.
+    y = ddpg.critic_target(agent, batch)
+    batch.next_obs_all[..., : spec.obs_dims[0]] += 1.0
+    batch.next_obs[0] += 1.0
+    assert torch.equal(ddpg.critic_target(agent, batch), y)
+    # An update round moves every DDPG critic and actor.
+    before = [(a.critic.weights[0].clone(), a.actor.weights[0].clone()) for a in ddpg.agents]
+    stats = ddpg.update(buffer)
+    assert all(torch.isfinite(v).all() for v in stats.values())
+    for a, (critic, actor) in zip(ddpg.agents, before, strict=True):
+        assert not torch.equal(a.critic.weights[0], critic) and not torch.equal(a.actor.weights[0], actor)
+
+
+@pytest.mark.parametrize("game", ["simple_push", "simple_crypto", "simple_tag"])
+def test_a_games_cross_play_diagonal_is_its_greedy_evaluation(game):
+    raw = read_yaml(ROOT / game_params_file(game))
+    raw["train"].update(TINY_PIPELINE_TRAIN, episodes=12)
+    params = parse_params(raw)
+    names = ["maddpg", "good_maddpg"]
+    models = {n: {"seeds": params.train.seeds, "agents": train_config(params, n, progress=False).models} for n in names}
+    results = crossplay.play(crossplay.teams_of(params, models), episodes=3, seed=1000)
+    adversaries, good = params.env.sides
+    assert len(results) == 2 * 2 * 2 * 2 and {f"{adversaries}_config", f"{good}_seed"} <= set(results.columns)
+    tag = game == "simple_tag"
+    outcomes = ["touches"] if tag else ["good_success", "adversary_success"]
+    # simple_tag's columns keep the paper's names; they are the same two counts
+    results = results.rename(columns={"prey_above_zero": "good_above_zero",
+                                      "prey_above_predator_sum": "good_above_adversaries"})  # fmt: skip
+    shares = ["good_above_zero", "good_above_adversaries", *([] if tag else outcomes)]
+    assert results[shares].stack().between(0, 1).all()
+    reset = [crossplay.pair_seed(1000, i, i) for i in range(len(params.train.seeds))]
+    for name in names:
+        own = greedy_measures(params, name, models[name], episodes=3, reset_seeds=reset)
+        same = results[(results[f"{adversaries}_config"] == name) & (results[f"{good}_config"] == name)
+                       & (results[f"{adversaries}_seed"] == results[f"{good}_seed"])]  # fmt: skip
+        for column in ["good_above_zero", "good_above_adversaries", *outcomes]:
+            assert same[column].tolist() == own[column].tolist(), (name, column)
+
+
+def test_episode_measures_read_any_games_episodes_file():
+    log = run(parse_params(_tiny("simple_adversary")), "maddpg")
+    measures = episode_measures(episode_table(log))
+    assert measures.columns.tolist() == ["episodes", "good_above_zero", "good_above_adversaries",
+                                         "good_success", "adversary_success"]  # fmt: skip
+    assert measures.good_above_zero.tolist() == team_counts(log, "simple_adversary").good_above_zero.tolist()
+    tag = run(tiny_params(episodes=6), "normal")
+    tag_measures = episode_measures(episode_table(tag))
+    assert tag_measures.good_above_zero.tolist() == counts_per_seed(episode_table(tag)).iloc[:, 0].tolist()
+    assert tag_measures.touches.tolist() == tag.groupby("seed").touches.mean().tolist()
+
+
+@pytest.mark.parametrize("game", GAMES)
+def test_make_env_builds_mpe2s_own_env_of_each_game(game):
+    env = make_env(scenario=game, max_cycles=5)
+    twin = make_batched_env(parse_params(_tiny(game)).env, 1)
+    assert env.possible_agents == twin.agents and env.unwrapped.max_cycles == 5
+    parallel_api_test(env, num_cycles=5)

@@ -8,6 +8,7 @@ import re
 import subprocess
 import sys
 
+import numpy as np
 import pyarrow.parquet as pq
 import pytest
 import torch
@@ -25,7 +26,7 @@ from maddpgx.learner import EnvSpec, Learner
 from maddpgx.logs import GAME_SCHEMA, SCHEMA, read_log, write_log
 from maddpgx.metrics import counts_per_seed
 from maddpgx.replay import ReplayBuffer
-from maddpgx.rollout import greedy_measures
+from maddpgx.rollout import greedy_actions, greedy_measures
 from maddpgx.summary import GAME_EPISODES_SCHEMA, episode_table, read_episodes, write_episodes
 from maddpgx.train import run, train_config
 
@@ -231,3 +232,26 @@ def test_make_env_builds_mpe2s_own_env_of_each_game(game):
     twin = make_batched_env(parse_params(_tiny(game)).env, 1)
     assert env.possible_agents == twin.agents and env.unwrapped.max_cycles == 5
     parallel_api_test(env, num_cycles=5)
+
+
+@pytest.mark.parametrize("game", GAMES)
+def test_the_twin_is_bit_identical_to_mpe2_under_trained_play(game):
+    """Greedy actions of policies trained on the twin (a few update rounds), fed to both the twin and
+    mpe2's own env from the same resets: observations and rewards stay equal to the bit."""
+    params = parse_params(_tiny(game))
+    seeds = params.train.seeds
+    result = train_config(params, "maddpg", progress=False)
+    twin = make_batched_env(params.env, len(seeds))
+    envs = [make_env(scenario=game, max_cycles=params.env.max_cycles) for _ in seeds]
+    resets = [100 + s for s in seeds]
+    ours = twin.reset(resets)
+    theirs = [env.reset(seed=r)[0] for env, r in zip(envs, resets, strict=True)]
+    assert all(np.array_equal(ours[k], np.stack([t[a] for t in theirs])) for k, a in enumerate(twin.agents))
+    for step in range(params.env.max_cycles):
+        actions = greedy_actions(result.learner, ours, vectors=False)
+        ours, rewards = twin.step(actions)
+        moves = [dict(zip(twin.agents, a.tolist(), strict=True)) for a in actions]
+        stepped = [env.step(m) for env, m in zip(envs, moves, strict=True)]
+        for k, agent in enumerate(twin.agents):
+            assert np.array_equal(ours[k], np.stack([s[0][agent] for s in stepped])), (step, agent)
+        assert np.array_equal(rewards, np.array([[s[1][a] for a in twin.agents] for s in stepped])), step

@@ -49,7 +49,9 @@ def main() -> None:
             greedy = greedy_measures(params, config, models, args.greedy_episodes).drop(columns="seed").mean()
             rows.append({"game": game, "config": config, **trained.round(3), **greedy.add_prefix("greedy_").round(3)})
             print(f"{game} {config}: done", file=sys.stderr, flush=True)
-    print(pd.DataFrame(rows).to_string(index=False))
+    table = pd.DataFrame(rows)
+    for game, part in table.groupby("game", sort=False):  # one table a game: its own measures' columns
+        print(f"\n{game}\n" + part.drop(columns="game").dropna(axis=1, how="all").to_string(index=False))
 
 
 if __name__ == "__main__":

@@ -76,3 +76,7 @@ blocks:
   prey_memory_04_07: {config: prey_memory, seeds: [4, 5, 6, 7]}
   pred_history_04_07: {config: pred_history, seeds: [4, 5, 6, 7]}
   pred_memory_04_07: {config: pred_memory, seeds: [4, 5, 6, 7]}
+  prey_history_08_11: {config: prey_history, seeds: [8, 9, 10, 11]}
+  prey_memory_08_11: {config: prey_memory, seeds: [8, 9, 10, 11]}
+  pred_08_11: {config: pred, seeds: [8, 9, 10, 11]}
+  pred_history_08_11: {config: pred_history, seeds: [8, 9, 10, 11]}

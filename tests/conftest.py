@@ -308,6 +308,22 @@ def _build_mini_pipeline(folder: Path) -> None:
         (folder / "rc").write_text("failed")
 
 
+# The mini pipeline's two longest tests (a minute or two each): the first of its tests and the last.
+# An xdist worker holds the test after the one it runs and the other worker takes from the end of its
+# queue, so the two run side by side rather than one after the other on one worker.
+LONGEST_ON_MINI = ("test_exp_run_of_one_configurations_param_retrains_it_alone", "test_two_workers_and_an_assembler")
+
+
+def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
+    """The mini pipeline's tests run last, the longest first and the second longest last: its build,
+    started in the background as the session begins, has the rest of the suite's time to finish, so no
+    worker sits waiting for it."""
+    on_mini = [item for item in items if "mini_pipeline" in item.fixturenames]
+    first, last = LONGEST_ON_MINI
+    on_mini.sort(key=lambda item: {first: 0, last: 2}.get(getattr(item, "originalname", item.name), 1))
+    items[:] = [item for item in items if "mini_pipeline" not in item.fixturenames] + on_mini
+
+
 @pytest.fixture(scope="session", autouse=True)
 def _mini_pipeline_started(request: pytest.FixtureRequest, tmp_path_factory: pytest.TempPathFactory) -> None:
     """Start the mini pipeline's build (`make repro`, a minute of DVC stages) in a background thread as

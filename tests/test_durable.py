@@ -54,6 +54,38 @@ def _clone(origin: Path, dest: Path) -> Path:
     return dest
 
 
+# The mini pipeline's tests run last, this one first (tests/conftest.py, LONGEST_ON_MINI).
+def test_exp_run_of_one_configurations_param_retrains_it_alone(origin, tmp_path, monkeypatch):
+    """`dvc exp run -S` of one configuration's param trains that configuration (of both grids: the maddpg
+    grid's params are written from params.yaml), its reports follow, and `dvc params diff` / `dvc metrics
+    diff` / `dvc exp show` against the committed grid name that configuration only. It runs up to the
+    report page and the maddpg grid's counts: no stage past them trains or writes a metric, and each
+    later stage's rerun on changed runs is tests/test_pipeline.py's (here they would add half again to its time)."""
+    origin, _ = origin
+    clone = _clone(origin, tmp_path / "clone")
+    for who in ("AUTHOR", "COMMITTER"):  # dvc exp run commits the experiment to a git ref
+        monkeypatch.setenv(f"GIT_{who}_NAME", "t")
+        monkeypatch.setenv(f"GIT_{who}_EMAIL", "t@localhost")
+    # An edit that changes the counts at the mini profile's 4 episodes (a smaller one may not; then the
+    # reports rightly would not change, and the diffs below would check nothing).
+    exp_run = ["dvc", "exp", "run", "-n", "pred-random-prey", "-S", "configs.pred.prey.algo=random"]
+    out = sh([*exp_run, "report", "counts_maddpg"], cwd=clone).stdout
+    assert _trained(out) == ["train@pred", "train_maddpg@pred"]
+    assert {"grid_params", "counts", "counts_maddpg", "tables", "report"} <= stages_run(out)
+
+    params_diff = sh(["dvc", "params", "diff", "--md"], cwd=clone).stdout
+    assert "configs.pred.prey.algo" in params_diff and "configs.normal" not in params_diff
+    diff = sh(["dvc", "metrics", "diff", "--md"], cwd=clone).stdout
+    rows = [line for line in diff.splitlines() if line.startswith("| reports/")]
+    assert rows and all(line.startswith(("| reports/metrics/pred.json", "| reports/maddpg/metrics/pred.json"))
+                        for line in rows), diff  # fmt: skip
+    assert any("reports/maddpg/metrics/pred.json" in line for line in rows)
+    show = sh(["dvc", "exp", "show", "--md", "--only-changed"], cwd=clone).stdout
+    assert "pred-random-prey" in show and "configs.pred.prey.algo" in show
+    changed = sh(["git", "status", "--porcelain"], cwd=clone).stdout
+    assert "data/summary/episodes/pred.parquet" in changed and "data/summary/episodes/normal" not in changed
+
+
 def test_a_fresh_clone_is_up_to_date_for_dvc_itself(origin, tmp_path):
     """No cache, no remote, no wrapper: DVC's own commands see the committed grid as it is."""
     origin, _ = origin
@@ -76,34 +108,6 @@ def test_a_fresh_clone_rebuilds_missing_reports_from_git_alone(origin, tmp_path)
     assert _trained(out) == [] and stages_run(out) == {"counts", "counts_maddpg", "tables"}
     assert {p: (clone / p).read_bytes() for p in reports} == reports
     assert not sh(["git", "status", "--porcelain"], cwd=clone).stdout.strip()
-
-
-def test_exp_run_of_one_configurations_param_retrains_it_alone(origin, tmp_path, monkeypatch):
-    """`dvc exp run -S` of one configuration's param trains that configuration (of both grids: the maddpg
-    grid's params are written from params.yaml), its reports follow, and `dvc params diff` / `dvc metrics
-    diff` / `dvc exp show` against the committed grid name that configuration only."""
-    origin, _ = origin
-    clone = _clone(origin, tmp_path / "clone")
-    for who in ("AUTHOR", "COMMITTER"):  # dvc exp run commits the experiment to a git ref
-        monkeypatch.setenv(f"GIT_{who}_NAME", "t")
-        monkeypatch.setenv(f"GIT_{who}_EMAIL", "t@localhost")
-    # An edit that changes the counts at the mini profile's 4 episodes (a smaller one may not; then the
-    # reports rightly would not change, and the diffs below would check nothing).
-    out = sh(["dvc", "exp", "run", "-n", "pred-random-prey", "-S", "configs.pred.prey.algo=random"], cwd=clone).stdout
-    assert _trained(out) == ["train@pred", "train_maddpg@pred"]
-    assert {"grid_params", "counts", "counts_maddpg", "tables", "report"} <= stages_run(out)
-
-    params_diff = sh(["dvc", "params", "diff", "--md"], cwd=clone).stdout
-    assert "configs.pred.prey.algo" in params_diff and "configs.normal" not in params_diff
-    diff = sh(["dvc", "metrics", "diff", "--md"], cwd=clone).stdout
-    rows = [line for line in diff.splitlines() if line.startswith("| reports/")]
-    assert rows and all(line.startswith(("| reports/metrics/pred.json", "| reports/maddpg/metrics/pred.json"))
-                        for line in rows), diff  # fmt: skip
-    assert any("reports/maddpg/metrics/pred.json" in line for line in rows)
-    show = sh(["dvc", "exp", "show", "--md", "--only-changed"], cwd=clone).stdout
-    assert "pred-random-prey" in show and "configs.pred.prey.algo" in show
-    changed = sh(["git", "status", "--porcelain"], cwd=clone).stdout
-    assert "data/summary/episodes/pred.parquet" in changed and "data/summary/episodes/normal" not in changed
 
 
 def test_a_param_every_configuration_reads_retrains_them_all(origin, tmp_path):

@@ -5,8 +5,6 @@ from __future__ import annotations
 
 import copy
 import re
-import subprocess
-import sys
 
 import numpy as np
 import pyarrow.parquet as pq
@@ -30,7 +28,7 @@ from maddpgx.rollout import greedy_actions, greedy_measures
 from maddpgx.summary import GAME_EPISODES_SCHEMA, episode_table, read_episodes, write_episodes
 from maddpgx.train import run, train_config
 
-from .conftest import ROOT, TINY_PIPELINE_TRAIN, tiny_params
+from .conftest import ROOT, TINY_PIPELINE_TRAIN, run_stage, tiny_params
 
 GAMES = ("simple_adversary", "simple_push", "simple_crypto")
 
@@ -74,9 +72,8 @@ def test_the_train_stage_trains_a_game(tmp_path):
     raw["train"]["seeds"] = [0]
     YAML(typ="safe", pure=True).dump(raw, params_file)
     out = tmp_path / "summary"
-    cmd = [sys.executable, "stages/train.py", "--params", str(params_file), "--config", "adversary_maddpg",
-           "--out-dir", str(out), "--checkpoints-dir", str(tmp_path / "checkpoints")]  # fmt: skip
-    proc = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=300)
+    proc = run_stage("train", ROOT, "--params", str(params_file), "--config", "adversary_maddpg",
+                     "--out-dir", str(out), "--checkpoints-dir", str(tmp_path / "checkpoints"))  # fmt: skip
     assert proc.returncode == 0, proc.stderr
     episodes = read_episodes(out / "episodes" / "adversary_maddpg.parquet")
     assert len(episodes) == TINY_PIPELINE_TRAIN["episodes"]
@@ -124,18 +121,14 @@ def test_a_bad_game_params_file_exits_2_from_the_train_stage(tmp_path):
     params_file = tmp_path / "params.yaml"
     params_file.write_text("env: {scenario: simple_push, backend: vector}\ntrain: {}\n"
                            "configs: {x: {predator: {algo: maddpg}, prey: {algo: maddpg}}}\n")  # fmt: skip
-    proc = subprocess.run(
-        [sys.executable, "stages/train.py", "--params", str(params_file), "--config", "x",
-         "--out-dir", str(tmp_path / "out"), "--checkpoints-dir", str(tmp_path / "ck")],
-        cwd=ROOT, capture_output=True, text=True, timeout=120,
-    )  # fmt: skip
+    proc = run_stage("train", ROOT, "--params", str(params_file), "--config", "x",
+                     "--out-dir", str(tmp_path / "out"), "--checkpoints-dir", str(tmp_path / "ck"))  # fmt: skip
     assert proc.returncode == 2 and "simple_push's sides are adversary, good" in proc.stderr
     assert len(proc.stderr.strip().splitlines()) == 1 and not (tmp_path / "out").exists()
 
 
 def test_the_committed_game_params_files_are_what_the_stage_writes(tmp_path):
-    proc = subprocess.run([sys.executable, "stages/games_params.py", "--out-dir", str(tmp_path)], cwd=ROOT,
-                          capture_output=True, text=True, timeout=120)  # fmt: skip
+    proc = run_stage("games_params", ROOT, "--out-dir", str(tmp_path))
     assert proc.returncode == 0, proc.stderr
     written = sorted(p.name for p in tmp_path.glob("*.yaml"))
     committed = sorted(p.name for p in (ROOT / "data/games/params").glob("*.yaml"))

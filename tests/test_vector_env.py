@@ -70,7 +70,8 @@ def _compare(params: EnvParams, episodes: int, batch: int, policy: str) -> dict[
 
 @pytest.mark.parametrize("policy", ["random", "chase_and_flee"])
 def test_bit_identical_to_mpe2(policy):
-    seen = _compare(EnvParams(), episodes=50, batch=8, policy=policy)  # 10,000 world steps each
+    # 3,000 world steps each; every case `seen` names shows up within the first 5 episodes of both policies
+    seen = _compare(EnvParams(), episodes=15, batch=8, policy=policy)
     assert all(seen.values()), seen
 
 

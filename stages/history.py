@@ -20,9 +20,19 @@ from maddpgx.atomic import write_text
 from maddpgx.cli import guarded, stage_args
 from maddpgx.config import load_params
 from maddpgx.errors import LogError
+from maddpgx.extra_report import GRID_SOURCE
 from maddpgx.extra_runs import load_extra
 from maddpgx.history_probe import COLUMNS
-from maddpgx.history_report import links_markdown, plot_curves, probe_table, readings, render, run_measures
+from maddpgx.history_report import (
+    cpu_check,
+    cpu_check_markdown,
+    links_markdown,
+    plot_curves,
+    probe_table,
+    readings,
+    render,
+    run_measures,
+)
 from maddpgx.report import read_block_machine, read_stage_episodes, read_upstream, read_upstream_csv
 
 
@@ -40,6 +50,7 @@ def main() -> None:
     # Everything is read and checked before anything is written.
     episodes: dict[str, list[pd.DataFrame]] = {}
     machines = []
+    runs: list[tuple[str, int, str, str]] = []  # config, seed, source, CPU: the plan's check before pooling
     for config in plan.configs() if plan else []:
         frames = []
         if config in grid_params.configs:
@@ -48,6 +59,8 @@ def main() -> None:
             cpu = extra.grid_machine
             where = f"{cpu.cpu}, {cpu.vector_capability}" if cpu else "not recorded"
             machines.append(f"| `{config}` | the grid's | {', '.join(map(str, grid_params.train.seeds))} | {where} |")
+            capability = cpu.vector_capability if cpu else "not recorded"
+            runs += [(config, seed, GRID_SOURCE, capability) for seed in grid_params.train.seeds]
         for name, block in extra.blocks.items():
             if block.config != config:
                 continue
@@ -56,6 +69,7 @@ def main() -> None:
             m = read_block_machine(folder, name)
             seeds = ", ".join(map(str, block.seeds))
             machines.append(f"| `{config}` | block `{name}` | {seeds} | {m['cpu']}, {m['vector_capability']} |")
+            runs += [(config, seed, name, m["vector_capability"]) for seed in block.seeds]
         episodes[config] = frames
     probe = read_upstream_csv(args.probe, COLUMNS, "history_probe")
     quality = read_upstream_csv(args.quality, ["grid", "config", "mode", "relation", "seed", "loglik"], "approximator")
@@ -76,7 +90,9 @@ def main() -> None:
     ordered = [n for n in read if n in grid_params.configs] + [n for n in read if n in extra.extra_configs]
     links = links_markdown(quality[quality.grid == extra.grid], use[use.grid == extra.grid], ordered)
     machine_lines = ["| configuration | runs | seeds | CPU |", "|---|---|---|---|", *machines]
-    page = render(plan, table, probed, links, machine_lines, findings, "history.png")
+    run_cpus = pd.DataFrame(runs, columns=["config", "seed", "source", "vector_capability"])
+    cpu_lines = cpu_check_markdown(cpu_check(measures, run_cpus), run_cpus, plan.alpha) if plan else []
+    page = render(plan, table, probed, links, machine_lines, cpu_lines, findings, "history.png")
     write_text(f"{args.out_dir}/history_measures.csv", measures.to_csv(index=False))
     write_text(f"{args.out_dir}/history_readings.csv", table.to_csv(index=False))
     curves = {c: pd.concat(f, ignore_index=True) for c, f in episodes.items() if f}

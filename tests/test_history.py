@@ -9,6 +9,7 @@ import pandas as pd
 import pytest
 import torch
 import yaml
+from scipy import stats
 
 from maddpgx import crossplay, history_probe, history_report
 from maddpgx.config import parse_params
@@ -283,6 +284,8 @@ def test_history_stages_read_the_plan_and_probe_the_trained_blocks(full_pipeline
     assert sorted(set(measures[measures.config == "prey_history"].seed)) == [0, 1, 2]
     page = (reports / "history.md").read_text()
     assert "incomplete (2 of 3)" in page and "block `prey_history_00_02`" in page
+    # The grid's runs (a made-up CPU, "test") beside blocks trained here: the plan's check before pooling.
+    assert "| `prey` | 2 (test) | 1 (AVX2) |" in page and "\n| `pred` | 2 (" not in page  # pred: one CPU
     assert (reports / "history.png").read_bytes()[:4] == b"\x89PNG"
     # Stage approximator probed the trained history block beside the one-step configurations.
     quality = pd.read_csv(reports / "approximator_quality.csv")
@@ -341,3 +344,25 @@ def test_readings_follow_the_plan_direction_and_wait_for_n():
     touches = _measures({"t": [1.0, 1.2, 1.1, 1.3], "b": [0.5, 0.6, 0.4, 0.5]}, "touches")
     rows = history_report.readings(touches, touch_plan).set_index("measure")
     assert rows.loc["touches"].better == "higher" and rows.loc["touches"].verdict == "holds"
+
+
+def test_the_cpu_check_tests_only_configurations_trained_on_two_kinds_of_cpu():
+    # `a`: its grid runs (seeds 0-3, AVX-512) all above its block's (4-7, AVX2); `b`: one CPU throughout.
+    measures = pd.concat([_measures({"a": [900.0, 950.0, 990.0, 1000.0, 100.0, 120.0, 140.0, 160.0]}),
+                          _measures({"b": [5.0] * 8}), _measures({"a": [1.0] * 8}, "touches")])  # fmt: skip
+    runs = pd.DataFrame(
+        [("a", s, "grid" if s < 4 else "a_04_07", "AVX-512" if s < 4 else "AVX2") for s in range(8)]
+        + [("b", s, "grid" if s < 4 else "b_04_07", "AVX2") for s in range(8)],
+        columns=["config", "seed", "source", "vector_capability"],
+    )
+    check = history_report.cpu_check(measures, runs)
+    assert list(check.config) == ["a"] and (check.grid_runs.item(), check.new_runs.item()) == (4, 4)
+    expected = stats.mannwhitneyu([900, 950, 990, 1000], [100, 120, 140, 160], alternative="two-sided").pvalue
+    assert check.p.item() == pytest.approx(expected) and check.grid_median.item() == 970.0
+    lines = history_report.cpu_check_markdown(check, runs, alpha=0.05)
+    assert "| `a` | 4 (AVX-512) | 4 (AVX2) | 970 / 130 | 0.03 |" in lines
+    assert lines[-1] == "At α = 0.05 the two CPUs' runs differ for `a`: a reading that pools them says so."
+    same = history_report.cpu_check(measures, runs.assign(vector_capability="AVX2"))
+    assert history_report.cpu_check_markdown(same, runs, alpha=0.05) == [
+        "Every configuration read here was trained on one kind of CPU: there is nothing to check."
+    ]

@@ -3,6 +3,7 @@
 * :func:`run_measures`: per run, the prey's two counts and touches per episode;
 * :func:`readings`: per planned comparison and measure, the paired reading on the seeds both have
   (``maddpgx.power.read``), marked incomplete, with no verdict, until both have the plan's N runs;
+* :func:`cpu_check`: the plan's check before pooling runs from two kinds of CPU (#35's);
 * :func:`probe_table`: the history probe's gain per window, and its gain over the one-step window,
   with percentile-bootstrap 95 % intervals over seeds;
 * :func:`render`, :func:`plot_curves`: the page and its learning curves.
@@ -21,7 +22,7 @@ import pandas as pd
 from matplotlib.figure import Figure
 
 from maddpgx.crossplay import bootstrap_interval
-from maddpgx.extra_report import holm
+from maddpgx.extra_report import GRID_SOURCE, holm, machine_check
 from maddpgx.extra_runs import Plan
 from maddpgx.metrics import METRICS
 from maddpgx.power import read
@@ -99,6 +100,38 @@ def readings(measures: pd.DataFrame, plan: Plan) -> pd.DataFrame:
     if done.any():
         table.loc[done, "p_holm"] = holm(table.loc[done, "p"].to_numpy(dtype=float))
     return table
+
+
+def cpu_check(measures: pd.DataFrame, runs: pd.DataFrame) -> pd.DataFrame:
+    """Per configuration whose runs come from two kinds of CPU, #35's check before pooling them: a two-sided
+    Mann-Whitney U test of the grid's runs' first count against its blocks' (``extra_report.machine_check``;
+    its columns). ``runs``: config, seed, source (``extra_report.GRID_SOURCE`` or a block's name) and
+    vector_capability of every run in ``measures``."""
+    two = [config for config, group in runs.groupby("config", sort=False) if group.vector_capability.nunique() > 1]
+    counts = measures.rename(columns={"measure": "metric"}).merge(runs, on=["config", "seed"])
+    return machine_check(counts, two)
+
+
+def cpu_check_markdown(check: pd.DataFrame, runs: pd.DataFrame, alpha: float) -> list[str]:
+    """The check's table, each side's CPU named, and which configurations it finds differing at ``alpha``."""
+    if check.empty:
+        return ["Every configuration read here was trained on one kind of CPU: there is nothing to check."]
+
+    def capability(config: str, grid: bool) -> str:
+        rows = runs[(runs.config == config) & ((runs.source == GRID_SOURCE) == grid)]
+        return ", ".join(sorted(set(rows.vector_capability)))
+
+    lines = ["| configuration | the grid's runs | the blocks' runs | median prey > 0 (grid / blocks) | p |",
+             "|---|---|---|---|---|"]  # fmt: skip
+    for r in check.itertuples():
+        grid, blocks = f"{r.grid_runs} ({capability(r.config, True)})", f"{r.new_runs} ({capability(r.config, False)})"
+        lines.append(f"| `{r.config}` | {grid} | {blocks} | {r.grid_median:,.0f} / {r.new_median:,.0f} | {r.p:.2f} |")
+    differ = ", ".join(f"`{c}`" for c in check[check.p < alpha].config)
+    if differ:
+        verdict = f"At α = {alpha} the two CPUs' runs differ for {differ}: a reading that pools them says so."
+    else:
+        verdict = f"No configuration's two CPUs differ at α = {alpha}: their runs are pooled, as the plan says."
+    return [*lines, "", verdict]
 
 
 def probe_table(probe: pd.DataFrame, resamples: int, seed: int) -> pd.DataFrame:
@@ -225,6 +258,7 @@ def render(
     probe: pd.DataFrame,
     links: Sequence[str],
     machines: Sequence[str],
+    cpu_lines: Sequence[str],
     findings: str,
     figure: str,
 ) -> str:
@@ -274,9 +308,11 @@ def render(
         *machines,
         "",
         "Runs are exact per CPU vector capability (docs/determinism.md): a pair from two CPUs is a pair of two "
-        "samples of each procedure. The plan's check of seeds 0–7 against 8–31 (Mann–Whitney U, first count) "
-        "for `normal` and `prey` is #35's (reports/extra_runs.md); the other configurations have no seeds 8–31 yet, "
-        "so theirs is not computed yet.",
+        "samples of each procedure. The plan's check before pooling them, #35's (reports/extra_runs.md): per "
+        "configuration trained on two kinds of CPU, a two-sided Mann–Whitney U test of the grid's runs' first "
+        "count (prey > 0) against its blocks'.",
+        "",
+        *cpu_lines,
         "",
         "## Findings",
         "",

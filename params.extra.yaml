@@ -80,3 +80,7 @@ blocks:
   prey_memory_08_11: {config: prey_memory, seeds: [8, 9, 10, 11]}
   pred_08_11: {config: pred, seeds: [8, 9, 10, 11]}
   pred_history_08_11: {config: pred_history, seeds: [8, 9, 10, 11]}
+  pred_memory_08_11: {config: pred_memory, seeds: [8, 9, 10, 11]}
+  prey_history_12_15: {config: prey_history, seeds: [12, 13, 14, 15]}
+  pred_history_12_15: {config: pred_history, seeds: [12, 13, 14, 15]}
+  prey_memory_12_15: {config: prey_memory, seeds: [12, 13, 14, 15]}

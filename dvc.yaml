@@ -74,6 +74,7 @@ stages:
       - src/maddpgx/config.py
       - src/maddpgx/errors.py
       - src/maddpgx/grids.py
+      - src/maddpgx/params_files.py
       - params.yaml
     outs:
       - params.maddpg.yaml:
@@ -151,6 +152,7 @@ stages:
       - src/maddpgx/errors.py
       - src/maddpgx/extra_runs.py
       - src/maddpgx/grids.py
+      - src/maddpgx/params_files.py
       - params.extra.yaml
       - params.maddpg.yaml
     outs:
@@ -171,6 +173,7 @@ stages:
       - src/maddpgx/games/__init__.py
       - src/maddpgx/games/params.py
       - src/maddpgx/grids.py
+      - src/maddpgx/params_files.py
       - params.games.yaml
       - params.maddpg.yaml
     outs:

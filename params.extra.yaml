@@ -84,3 +84,7 @@ blocks:
   prey_history_12_15: {config: prey_history, seeds: [12, 13, 14, 15]}
   pred_history_12_15: {config: pred_history, seeds: [12, 13, 14, 15]}
   prey_memory_12_15: {config: prey_memory, seeds: [12, 13, 14, 15]}
+  pred_memory_12_15: {config: pred_memory, seeds: [12, 13, 14, 15]}
+  pred_12_15: {config: pred, seeds: [12, 13, 14, 15]}
+  prey_memory_16_19: {config: prey_memory, seeds: [16, 17, 18, 19]}
+  pred_memory_16_19: {config: pred_memory, seeds: [16, 17, 18, 19]}

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from pathlib import Path
 
 from maddpgx.cli import guarded
 from maddpgx.config import parse_params, read_yaml
@@ -42,17 +43,11 @@ def main() -> None:
     parser.add_argument("--check", action="store_true", help="change nothing; exit 2 if OUT is out of date")
     args = parser.parse_args()
     text = render(args.params)
-    try:
-        current = open(args.out).read()
-    except FileNotFoundError:
-        current = None
-    if args.check:
-        if current != text:
-            raise ParamsError(
-                f"{args.out} is not {args.params} with original MADDPG's recipe: run dvc repro -s grid_params"
-            )
-        return
-    write_if_changed(args.out, text)
+    if not args.check:
+        write_if_changed(args.out, text)
+    elif not Path(args.out).is_file() or Path(args.out).read_text() != text:
+        stale = f"{args.out} is not {args.params} with original MADDPG's recipe"
+        raise ParamsError(f"{stale}: run dvc repro -s grid_params")
 
 
 if __name__ == "__main__":

@@ -88,3 +88,5 @@ blocks:
   pred_12_15: {config: pred, seeds: [12, 13, 14, 15]}
   prey_memory_16_19: {config: prey_memory, seeds: [16, 17, 18, 19]}
   pred_memory_16_19: {config: pred_memory, seeds: [16, 17, 18, 19]}
+  prey_history_16_19: {config: prey_history, seeds: [16, 17, 18, 19]}
+  pred_history_16_19: {config: pred_history, seeds: [16, 17, 18, 19]}

@@ -92,3 +92,5 @@ blocks:
   pred_history_16_19: {config: pred_history, seeds: [16, 17, 18, 19]}
   pred_16_19: {config: pred, seeds: [16, 17, 18, 19]}
   pred_history_20_23: {config: pred_history, seeds: [20, 21, 22, 23]}
+  prey_history_20_23: {config: prey_history, seeds: [20, 21, 22, 23]}
+  pred_20_23: {config: pred, seeds: [20, 21, 22, 23]}

@@ -11,7 +11,7 @@ from maddpgx.config import ApproximatorParams
 from maddpgx.env import BatchedTagEnv, env_seeds
 from maddpgx.learner import EnvSpec, Learner
 from maddpgx.networks import StackedMLP, init_generators
-from maddpgx.replay import ReplayBuffer
+from maddpgx.replay import ReplayBuffer, RowLayout
 
 from .conftest import tiny_params
 
@@ -110,6 +110,25 @@ def test_critic_input_is_the_fixed_agent_order():
     start = sum(dims)
     for k in range(4):
         assert torch.equal(x[..., start + 5 * k : start + 5 * (k + 1)], batch.actions[k])
+
+
+def test_the_row_layout_is_where_add_puts_each_field():
+    # Unequal observation sizes, so that a slice off by one agent's width would read the wrong values.
+    dims, act_dim = [3, 5, 2], 2
+    buffer = ReplayBuffer(1, 4, dims, act_dim, "cpu")
+    obs = [torch.full((1, d), 1.0 + i) for i, d in enumerate(dims)]
+    actions = [torch.full((1, act_dim), 10.0 + i) for i in range(3)]
+    rewards = torch.tensor([[20.0, 21.0, 22.0]])
+    next_obs = [torch.full((1, d), 30.0 + i) for i, d in enumerate(dims)]
+    buffer.add(obs, actions, rewards, next_obs)
+    row, layout = buffer.rows[0, 0], RowLayout.of(dims, act_dim)
+    assert layout == buffer.layout and layout.width == buffer.row_dim == row.numel()
+    for i in range(3):
+        assert torch.equal(row[layout.obs[i]], obs[i][0])
+        assert torch.equal(row[layout.actions[i]], actions[i][0])
+        assert torch.equal(row[layout.next_obs[i]], next_obs[i][0])
+    assert torch.equal(row[layout.rewards], rewards[0])
+    assert torch.equal(row[layout.obs_all], torch.cat(obs, dim=-1)[0])
 
 
 def test_actor_gradient_flows_only_through_own_action():

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import io
+import subprocess
+import sys
 
 import numpy as np
 import pandas as pd
@@ -86,3 +88,11 @@ def test_learning_curves_are_the_mean_of_the_seeds_rolling_curves():
     assert per_seed.episode.min() == 9 and per_seed.attrs["window"] == 10
     curve = learning_curves(per_seed)
     assert np.allclose(curve.prey_reward, per_seed.groupby("episode").prey.mean().to_numpy())
+
+
+
+def test_reading_episodes_does_not_import_torch():
+    # The stages that read only episodes (counts, tables, claims, report, reproduction) start without
+    # torch's 1-3 s import; load_models and write_policies import it when called.
+    code = "import sys, maddpgx.summary, maddpgx.metrics, maddpgx.report\nassert 'torch' not in sys.modules\n"
+    subprocess.run([sys.executable, "-c", code], check=True)

@@ -11,13 +11,15 @@ from __future__ import annotations
 import types
 import typing
 from pathlib import Path
-from typing import Annotated, Any, Literal
+from typing import Annotated, Any, Literal, TypeVar
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 from ruamel.yaml import YAML
 from ruamel.yaml.error import MarkedYAMLError, YAMLError
 
 from maddpgx.errors import ParamsError
+
+ModelT = TypeVar("ModelT", bound=BaseModel)
 
 # ddpg: the MADDPG paper's decentralised baseline (its critic reads only the agent's own observation and
 # action); random: uniform actions, no networks.
@@ -43,6 +45,7 @@ SIDES: dict[str, tuple[str, str]] = {
     "simple_push": ("adversary", "good"),
     "simple_crypto": ("adversary", "good"),
 }
+SIDE_PAIRS: tuple[tuple[str, str], ...] = tuple(dict.fromkeys(SIDES.values()))  # a RunConfig's fields
 # The env keys only simple_tag reads; another game leaves them at their defaults.
 TAG_ONLY = ("num_predators", "num_prey", "num_obstacles", "shaped_reward", "reward", "prey_boundary_penalty")
 
@@ -216,16 +219,16 @@ class RunConfig(_Strict):
 
     @model_validator(mode="after")
     def _two_sides(self) -> RunConfig:
-        given = [s for s in ("predator", "prey", "adversary", "good") if getattr(self, s) is not None]
-        if tuple(given) not in set(SIDES.values()):
-            pairs = " or ".join(f"{a} and {b}" for a, b in dict.fromkeys(SIDES.values()))
+        given = tuple(s for pair in SIDE_PAIRS for s in pair if getattr(self, s) is not None)
+        if given not in SIDE_PAIRS:
+            pairs = " or ".join(f"{a} and {b}" for a, b in SIDE_PAIRS)
             raise ValueError(f"names sides {', '.join(given) or 'none'}; a configuration names {pairs}")
         return self
 
     @property
     def sides(self) -> tuple[str, str]:
         """Its two sides' names, adversaries first."""
-        return ("predator", "prey") if self.predator is not None else ("adversary", "good")
+        return next(pair for pair in SIDE_PAIRS if getattr(self, pair[0]) is not None)
 
     def side(self, team: str) -> SideParams:
         """The side that team ``team`` (a reward log's ``team`` name) runs."""
@@ -396,10 +399,16 @@ def _phrase(err: dict[str, Any], source: str) -> str:
 
 def parse_params(raw: Any, source: str = "params.yaml") -> Params:
     """Validate an already-loaded mapping."""
+    return validate_mapping(Params, raw, source, "env, train and configs")
+
+
+def validate_mapping(model: type[ModelT], raw: Any, source: str, keys: str) -> ModelT:
+    """An already-loaded file (``source``) validated as ``model``, whose top level holds ``keys``; its first
+    problem is one ParamsError naming the file and the key."""
     if not isinstance(raw, dict):
-        raise ParamsError(f"{source}: the top level must be a mapping with env, train and configs")
+        raise ParamsError(f"{source}: the top level must be a mapping with {keys}")
     try:
-        return Params.model_validate(raw)
+        return model.model_validate(raw)
     except ValidationError as exc:
         raise ParamsError(_phrase(exc.errors()[0], source)) from None
 

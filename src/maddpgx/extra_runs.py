@@ -15,11 +15,11 @@ import copy
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError
+from pydantic import BaseModel, ConfigDict, Field
 
-from maddpgx.config import RunConfig, _phrase, parse_params, read_yaml
+from maddpgx.config import RunConfig, parse_params, read_yaml, validate_mapping
 from maddpgx.errors import ParamsError
-from maddpgx.grids import GRIDS, Grid, grid
+from maddpgx.grids import GRIDS, Grid, grid, known_grid
 
 EXTRA_FILE = "params.extra.yaml"
 EXTRA_DIR = "data/extra"  # {EXTRA_DIR}/params/<block>.yaml; {EXTRA_DIR}/<block>/runs, models, summary, ...
@@ -112,14 +112,8 @@ def parse_extra(raw: Any, base: dict[str, Any], source: str = EXTRA_FILE) -> Ext
         raise ParamsError(f"{source}: the top level must be a mapping with grid and blocks")
     if raw.get("blocks") is None:
         raw = {**raw, "blocks": {}}  # `blocks:` with nothing under it: no blocks
-    try:
-        extra = ExtraRuns.model_validate(raw)
-    except ValidationError as exc:
-        raise ParamsError(_phrase(exc.errors()[0], source)) from None
-    known_grids = [g.name for g in GRIDS]
-    if extra.grid not in known_grids:
-        raise ParamsError(f"{source}: grid {extra.grid!r} is not a grid; known: {', '.join(known_grids)}")
-    params = parse_params(base, source=extra.grid_spec().params_file)
+    extra = validate_mapping(ExtraRuns, raw, source, "grid and blocks")
+    params = parse_params(base, source=known_grid(extra.grid, source).params_file)
     for name in extra.extra_configs:
         if name in params.configs:
             raise ParamsError(

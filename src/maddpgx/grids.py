@@ -18,6 +18,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from maddpgx.config import EnvParams, TrainParams
+from maddpgx.errors import ParamsError
 
 
 @dataclass(frozen=True)
@@ -49,6 +50,14 @@ def grid(name: str) -> Grid:
         if g.name == name:
             return g
     raise KeyError(name)
+
+
+def known_grid(name: str, source: str) -> Grid:
+    """Grid ``name``, named in file ``source``: a ParamsError naming the file where there is none."""
+    known = [g.name for g in GRIDS]
+    if name not in known:
+        raise ParamsError(f"{source}: grid {name!r} is not a grid; known: {', '.join(known)}")
+    return grid(name)
 
 
 def maddpg_raw(base: dict[str, Any]) -> dict[str, Any]:

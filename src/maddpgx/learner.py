@@ -47,7 +47,7 @@ from maddpgx.networks import (
     softmax,
     squash,
 )
-from maddpgx.replay import Batch, ReplayBuffer
+from maddpgx.replay import Batch, ReplayBuffer, RowLayout
 from maddpgx.rng import CounterRNG
 
 
@@ -283,7 +283,7 @@ class Learner:
         self.windows = ObsWindows(window_lengths(self.agents), spec.obs_dims)
         self._episode_start = True  # the next act() reads an episode's first observation
         self._one_hot = np.eye(spec.act_dim, dtype=np.float32)
-        self._obs_total = sum(spec.obs_dims)
+        self._columns = RowLayout.of(spec.obs_dims, spec.act_dim)  # the buffer's: its rows' first columns are x
         self._acting: list[ActingTeam] | None = None  # see _acting_teams
         # train.noise: ou's state x per [seed, agent, action], restarted by start_episode.
         self._ou_state = np.zeros((len(run_seeds), n, spec.act_dim), dtype=np.float32)
@@ -415,27 +415,17 @@ class Learner:
         stats[agent.name, "actor loss"] = self.actor_step(agent, batch)
         return stats
 
-    def _action_columns(self, index: int) -> slice:
-        """Where agent ``index``'s action sits in the critic input (o_1..o_N, a_1..a_N)."""
-        start = self._obs_total + index * self.spec.act_dim
-        return slice(start, start + self.spec.act_dim)
-
-    def _obs_columns(self, index: int) -> slice:
-        """Where agent ``index``'s observation sits in (o_1..o_N)."""
-        start = sum(self.spec.obs_dims[:index])
-        return slice(start, start + self.spec.obs_dims[index])
-
     def critic_input(self, agent: Agent, batch: Batch) -> torch.Tensor:
         """The critic's x: MADDPG's (o_1..o_N, a_1..a_N), the minibatch itself; DDPG's (o_i, a_i), a copy."""
         if agent.centralised:
             return batch.critic_input
         x = batch.critic_input
-        return torch.cat([x[..., self._obs_columns(agent.index)], x[..., self._action_columns(agent.index)]], dim=-1)
+        return torch.cat([x[..., self._columns.obs[agent.index]], x[..., self._columns.actions[agent.index]]], dim=-1)
 
     def _own_action_columns(self, agent: Agent) -> slice:
         """Where the agent's own action sits in its critic's x."""
         if agent.centralised:
-            return self._action_columns(agent.index)
+            return self._columns.actions[agent.index]
         d = self.spec.obs_dims[agent.index]
         return slice(d, d + self.spec.act_dim)
 
@@ -448,11 +438,11 @@ class Learner:
             if agent.centralised:
                 # x' = (o'_1..o'_N, mu'_1(o'_1)..mu'_N(o'_N)), written in place (cheaper than a cat).
                 x_next = batch.critic_input.new_empty(batch.critic_input.shape)
-                x_next[..., : self._obs_total] = batch.next_obs_all
+                x_next[..., self._columns.obs_all] = batch.next_obs_all
                 for a in self.agents:
-                    x_next[..., self._action_columns(a.index)] = a.target_action(batch.next_obs)
+                    x_next[..., self._columns.actions[a.index]] = a.target_action(batch.next_obs)
             else:  # DDPG: x' = (o'_i, mu'_i(o'_i))
-                own_next = batch.next_obs_all[..., self._obs_columns(agent.index)]
+                own_next = batch.next_obs_all[..., self._columns.obs[agent.index]]
                 x_next = torch.cat([own_next, agent.target_action(batch.next_obs)], dim=-1)
             q_next = agent.q(agent.target_critic, x_next, dropout=False)
             return batch.rewards[..., agent.index] + self.train.gamma * q_next

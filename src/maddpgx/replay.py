@@ -30,6 +30,37 @@ class Batch:
     next_obs_all: torch.Tensor  # [S, B, sum(obs_dims)]: (o'_1..o'_N)
 
 
+@dataclass(frozen=True)
+class RowLayout:
+    """Where each field sits in a packed row ``(o_1..o_N, a_1..a_N, r_1..r_N, o'_1..o'_N)``, per agent
+    in the fixed agent order; its columns before the rewards are the centralised critic's x."""
+
+    obs: tuple[slice, ...]
+    actions: tuple[slice, ...]
+    rewards: slice
+    next_obs: tuple[slice, ...]
+
+    @classmethod
+    def of(cls, obs_dims: Sequence[int], act_dim: int) -> RowLayout:
+        n, obs_total = len(obs_dims), sum(obs_dims)
+        rewards = slice(obs_total + n * act_dim, obs_total + n * act_dim + n)
+        return cls(
+            obs=_consecutive(0, obs_dims),
+            actions=_consecutive(obs_total, [act_dim] * n),
+            rewards=rewards,
+            next_obs=_consecutive(rewards.stop, obs_dims),
+        )
+
+    @property
+    def obs_all(self) -> slice:
+        """(o_1..o_N), the critic's first columns."""
+        return slice(0, self.actions[0].start)
+
+    @property
+    def width(self) -> int:
+        return self.next_obs[-1].stop
+
+
 class ReplayBuffer:
     """Ring buffer of (x, a, r, x') for S seeds; there is no done flag (episodes only truncate)."""
 
@@ -47,13 +78,8 @@ class ReplayBuffer:
         self.size = 0
         self.pos = 0
         self.added = 0  # rows ever added; beyond capacity the ring has overwritten old rows
-        n = len(obs_dims)
-        obs_total = sum(obs_dims)
-        self._obs_slices = _consecutive(0, obs_dims)
-        self._action_slices = _consecutive(obs_total, [act_dim] * n)
-        self._reward_slice = slice(obs_total + n * act_dim, obs_total + n * act_dim + n)
-        self._next_slices = _consecutive(self._reward_slice.stop, obs_dims)
-        self.row_dim = self._next_slices[-1].stop
+        self.layout = RowLayout.of(obs_dims, act_dim)
+        self.row_dim = self.layout.width
         self.rows = torch.zeros(num_seeds, capacity, self.row_dim, dtype=torch.float32, device=device)
         # Row offsets of each seed in the flattened storage, for one index_select over all seeds.
         self._seed_offsets = torch.arange(num_seeds, device=device).unsqueeze(1) * capacity
@@ -90,13 +116,14 @@ class ReplayBuffer:
 
     def fields(self, rows: torch.Tensor) -> Batch:
         """Per-agent views of packed rows ``[..., row_dim]``."""
+        layout = self.layout
         return Batch(
-            obs=[rows[..., s] for s in self._obs_slices],
-            actions=[rows[..., s] for s in self._action_slices],
-            rewards=rows[..., self._reward_slice],
-            next_obs=[rows[..., s] for s in self._next_slices],
-            critic_input=rows[..., : self._reward_slice.start],
-            next_obs_all=rows[..., self._next_slices[0].start :],  # the last columns
+            obs=[rows[..., s] for s in layout.obs],
+            actions=[rows[..., s] for s in layout.actions],
+            rewards=rows[..., layout.rewards],
+            next_obs=[rows[..., s] for s in layout.next_obs],
+            critic_input=rows[..., : layout.rewards.start],
+            next_obs_all=rows[..., layout.next_obs[0].start :],  # the last columns
         )
 
     def sample(self, idx: torch.Tensor, windows: Sequence[int] | None = None) -> Batch:
@@ -116,7 +143,7 @@ class ReplayBuffer:
         for j, k in enumerate(windows):
             if k == 1:
                 continue
-            cols = self._obs_slices[j]
+            cols = self.layout.obs[j]
             older = [past_obs[lag, ..., cols] for lag in range(k - 1)]  # o_{t-1}, ..., o_{t-k+1}
             current, following = batch.obs[j], batch.next_obs[j]
             batch.obs[j] = torch.cat([current, *older], dim=-1)
@@ -140,9 +167,9 @@ class ReplayBuffer:
         return self.fields(self.rows[:, : self.size])
 
 
-def _consecutive(start: int, widths: Sequence[int]) -> list[slice]:
+def _consecutive(start: int, widths: Sequence[int]) -> tuple[slice, ...]:
     slices = []
     for w in widths:
         slices.append(slice(start, start + w))
         start += w
-    return slices
+    return tuple(slices)

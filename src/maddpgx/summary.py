@@ -21,7 +21,6 @@ from pathlib import Path
 import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
-import torch
 
 from maddpgx.atomic import atomic_path
 from maddpgx.errors import LogError
@@ -126,6 +125,8 @@ def read_episodes(path: str | Path) -> pd.DataFrame:
 def load_models(path: str | Path) -> dict[str, object]:
     """A models or policies file (``{"seeds", "agents"}``), read as data only; a missing, corrupt or
     foreign one is a LogError naming it."""
+    import torch  # here, not at the top: the stages that read only episodes skip its 1-3 s import
+
     try:
         models = torch.load(path, weights_only=True)
     except FileNotFoundError:
@@ -152,6 +153,8 @@ def policies_only(models: dict[str, object], source: str) -> dict[str, object]:
 def write_policies(policies: dict[str, object], path: str | Path) -> None:
     # Through a buffer: torch.save names the zip's folder after the file it writes, which here would
     # be atomic_path's random temporary name, and the bytes would differ from run to run.
+    import torch
+
     buffer = io.BytesIO()
     torch.save(policies, buffer)
     with atomic_path(path) as tmp:

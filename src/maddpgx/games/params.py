@@ -13,11 +13,11 @@ import copy
 from pathlib import Path
 from typing import Annotated, Any
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError
+from pydantic import BaseModel, ConfigDict, Field
 
-from maddpgx.config import SIDES, RunConfig, Scenario, _phrase, parse_params, read_yaml
+from maddpgx.config import SIDES, RunConfig, Scenario, parse_params, read_yaml, validate_mapping
 from maddpgx.errors import ParamsError
-from maddpgx.grids import GRIDS, grid
+from maddpgx.grids import grid, known_grid
 
 GAMES_FILE = "params.games.yaml"
 GAMES_DIR = "data/games/params"
@@ -32,15 +32,8 @@ class GamesParams(BaseModel):
 
 
 def parse_games(raw: Any, source: str = GAMES_FILE) -> GamesParams:
-    if not isinstance(raw, dict):
-        raise ParamsError(f"{source}: the top level must be a mapping with grid, games and configs")
-    try:
-        games = GamesParams.model_validate(raw)
-    except ValidationError as exc:
-        raise ParamsError(_phrase(exc.errors()[0], source)) from None
-    known = [g.name for g in GRIDS]
-    if games.grid not in known:
-        raise ParamsError(f"{source}: grid {games.grid!r} is not a grid; known: {', '.join(known)}")
+    games = validate_mapping(GamesParams, raw, source, "grid, games and configs")
+    known_grid(games.grid, source)
     if len(set(games.games)) != len(games.games):
         raise ParamsError(f"{source}: games lists a game twice")
     for name, config in games.configs.items():

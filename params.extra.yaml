@@ -98,3 +98,5 @@ blocks:
   pred_memory_20_23: {config: pred_memory, seeds: [20, 21, 22, 23]}
   prey_history_24_27: {config: prey_history, seeds: [24, 25, 26, 27]}
   pred_history_24_27: {config: pred_history, seeds: [24, 25, 26, 27]}
+  prey_memory_24_27: {config: prey_memory, seeds: [24, 25, 26, 27]}
+  pred_memory_24_27: {config: pred_memory, seeds: [24, 25, 26, 27]}

@@ -100,3 +100,5 @@ blocks:
   pred_history_24_27: {config: pred_history, seeds: [24, 25, 26, 27]}
   prey_memory_24_27: {config: prey_memory, seeds: [24, 25, 26, 27]}
   pred_memory_24_27: {config: pred_memory, seeds: [24, 25, 26, 27]}
+  pred_24_27: {config: pred, seeds: [24, 25, 26, 27]}
+  prey_history_28_31: {config: prey_history, seeds: [28, 29, 30, 31]}

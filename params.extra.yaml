@@ -102,3 +102,7 @@ blocks:
   pred_memory_24_27: {config: pred_memory, seeds: [24, 25, 26, 27]}
   pred_24_27: {config: pred, seeds: [24, 25, 26, 27]}
   prey_history_28_31: {config: prey_history, seeds: [28, 29, 30, 31]}
+  pred_history_28_31: {config: pred_history, seeds: [28, 29, 30, 31]}
+  prey_memory_28_31: {config: prey_memory, seeds: [28, 29, 30, 31]}
+  pred_memory_28_31: {config: pred_memory, seeds: [28, 29, 30, 31]}
+  pred_28_31: {config: pred, seeds: [28, 29, 30, 31]}

@@ -46,6 +46,7 @@ trained:
   simple_push-good_maddpgx: {game: simple_push, config: good_maddpgx}
   simple_push-adversary_maddpgx: {game: simple_push, config: adversary_maddpgx}
   simple_push-adversary_history: {game: simple_push, config: adversary_history}
+  simple_push-adversary_memory: {game: simple_push, config: adversary_memory}
 # Seeds beyond train.seeds of a trained configuration (dvc.yaml: train_games_extension@<key>, outputs under
 # data/games/summary/<game>/seeds<first>-<last>/), for the comparisons the plan's internal pilot extends to
 # plan.max_runs runs; one line added as each trains, as with trained.

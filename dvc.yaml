@@ -16,29 +16,29 @@ stages:
       deps:
         - stages/train.py
         - src/maddpgx/__init__.py
-        - src/maddpgx/approximator.py
         - src/maddpgx/atomic.py
-        - src/maddpgx/backends.py
-        - src/maddpgx/checkpoint.py
         - src/maddpgx/cli.py
         - src/maddpgx/config.py
-        - src/maddpgx/env.py
+        - src/maddpgx/envs/__init__.py
+        - src/maddpgx/envs/adversary.py
+        - src/maddpgx/envs/base.py
+        - src/maddpgx/envs/crypto.py
+        - src/maddpgx/envs/mpe2_tag.py
+        - src/maddpgx/envs/physics.py
+        - src/maddpgx/envs/push.py
+        - src/maddpgx/envs/tag.py
         - src/maddpgx/errors.py
-        - src/maddpgx/games/__init__.py
-        - src/maddpgx/games/adversary.py
-        - src/maddpgx/games/base.py
-        - src/maddpgx/games/crypto.py
-        - src/maddpgx/games/physics.py
-        - src/maddpgx/games/push.py
-        - src/maddpgx/history.py
-        - src/maddpgx/learner.py
         - src/maddpgx/logs.py
-        - src/maddpgx/networks.py
-        - src/maddpgx/replay.py
+        - src/maddpgx/rl/__init__.py
+        - src/maddpgx/rl/approximator.py
+        - src/maddpgx/rl/checkpoint.py
+        - src/maddpgx/rl/history.py
+        - src/maddpgx/rl/learner.py
+        - src/maddpgx/rl/networks.py
+        - src/maddpgx/rl/replay.py
+        - src/maddpgx/rl/train.py
         - src/maddpgx/rng.py
         - src/maddpgx/summary.py
-        - src/maddpgx/train.py
-        - src/maddpgx/vector_env.py
       params:
         - configs.${key}
         - train.episodes
@@ -90,29 +90,29 @@ stages:
       deps:
         - stages/train.py
         - src/maddpgx/__init__.py
-        - src/maddpgx/approximator.py
         - src/maddpgx/atomic.py
-        - src/maddpgx/backends.py
-        - src/maddpgx/checkpoint.py
         - src/maddpgx/cli.py
         - src/maddpgx/config.py
-        - src/maddpgx/env.py
+        - src/maddpgx/envs/__init__.py
+        - src/maddpgx/envs/adversary.py
+        - src/maddpgx/envs/base.py
+        - src/maddpgx/envs/crypto.py
+        - src/maddpgx/envs/mpe2_tag.py
+        - src/maddpgx/envs/physics.py
+        - src/maddpgx/envs/push.py
+        - src/maddpgx/envs/tag.py
         - src/maddpgx/errors.py
-        - src/maddpgx/games/__init__.py
-        - src/maddpgx/games/adversary.py
-        - src/maddpgx/games/base.py
-        - src/maddpgx/games/crypto.py
-        - src/maddpgx/games/physics.py
-        - src/maddpgx/games/push.py
-        - src/maddpgx/history.py
-        - src/maddpgx/learner.py
         - src/maddpgx/logs.py
-        - src/maddpgx/networks.py
-        - src/maddpgx/replay.py
+        - src/maddpgx/rl/__init__.py
+        - src/maddpgx/rl/approximator.py
+        - src/maddpgx/rl/checkpoint.py
+        - src/maddpgx/rl/history.py
+        - src/maddpgx/rl/learner.py
+        - src/maddpgx/rl/networks.py
+        - src/maddpgx/rl/replay.py
+        - src/maddpgx/rl/train.py
         - src/maddpgx/rng.py
         - src/maddpgx/summary.py
-        - src/maddpgx/train.py
-        - src/maddpgx/vector_env.py
       params:
         - params.maddpg.yaml:
             - configs.${key}
@@ -172,13 +172,7 @@ stages:
       - src/maddpgx/cli.py
       - src/maddpgx/config.py
       - src/maddpgx/errors.py
-      - src/maddpgx/games/__init__.py
-      - src/maddpgx/games/adversary.py
-      - src/maddpgx/games/base.py
-      - src/maddpgx/games/crypto.py
-      - src/maddpgx/games/params.py
-      - src/maddpgx/games/physics.py
-      - src/maddpgx/games/push.py
+      - src/maddpgx/games_params.py
       - src/maddpgx/grids.py
       - src/maddpgx/params_files.py
       - params.games.yaml
@@ -197,30 +191,30 @@ stages:
         - stages/train.py
         - stages/record_machine.py
         - src/maddpgx/__init__.py
-        - src/maddpgx/approximator.py
         - src/maddpgx/atomic.py
-        - src/maddpgx/backends.py
-        - src/maddpgx/checkpoint.py
         - src/maddpgx/cli.py
         - src/maddpgx/config.py
-        - src/maddpgx/env.py
+        - src/maddpgx/envs/__init__.py
+        - src/maddpgx/envs/adversary.py
+        - src/maddpgx/envs/base.py
+        - src/maddpgx/envs/crypto.py
+        - src/maddpgx/envs/mpe2_tag.py
+        - src/maddpgx/envs/physics.py
+        - src/maddpgx/envs/push.py
+        - src/maddpgx/envs/tag.py
         - src/maddpgx/errors.py
-        - src/maddpgx/games/__init__.py
-        - src/maddpgx/games/adversary.py
-        - src/maddpgx/games/base.py
-        - src/maddpgx/games/crypto.py
-        - src/maddpgx/games/physics.py
-        - src/maddpgx/games/push.py
-        - src/maddpgx/history.py
-        - src/maddpgx/learner.py
         - src/maddpgx/logs.py
         - src/maddpgx/machine.py
-        - src/maddpgx/networks.py
-        - src/maddpgx/replay.py
+        - src/maddpgx/rl/__init__.py
+        - src/maddpgx/rl/approximator.py
+        - src/maddpgx/rl/checkpoint.py
+        - src/maddpgx/rl/history.py
+        - src/maddpgx/rl/learner.py
+        - src/maddpgx/rl/networks.py
+        - src/maddpgx/rl/replay.py
+        - src/maddpgx/rl/train.py
         - src/maddpgx/rng.py
         - src/maddpgx/summary.py
-        - src/maddpgx/train.py
-        - src/maddpgx/vector_env.py
       params:
         - data/extra/params/${key}.yaml:
             - configs.${item.config}
@@ -262,30 +256,30 @@ stages:
         - stages/train.py
         - stages/record_machine.py
         - src/maddpgx/__init__.py
-        - src/maddpgx/approximator.py
         - src/maddpgx/atomic.py
-        - src/maddpgx/backends.py
-        - src/maddpgx/checkpoint.py
         - src/maddpgx/cli.py
         - src/maddpgx/config.py
-        - src/maddpgx/env.py
+        - src/maddpgx/envs/__init__.py
+        - src/maddpgx/envs/adversary.py
+        - src/maddpgx/envs/base.py
+        - src/maddpgx/envs/crypto.py
+        - src/maddpgx/envs/mpe2_tag.py
+        - src/maddpgx/envs/physics.py
+        - src/maddpgx/envs/push.py
+        - src/maddpgx/envs/tag.py
         - src/maddpgx/errors.py
-        - src/maddpgx/games/__init__.py
-        - src/maddpgx/games/adversary.py
-        - src/maddpgx/games/base.py
-        - src/maddpgx/games/crypto.py
-        - src/maddpgx/games/physics.py
-        - src/maddpgx/games/push.py
-        - src/maddpgx/history.py
-        - src/maddpgx/learner.py
         - src/maddpgx/logs.py
         - src/maddpgx/machine.py
-        - src/maddpgx/networks.py
-        - src/maddpgx/replay.py
+        - src/maddpgx/rl/__init__.py
+        - src/maddpgx/rl/approximator.py
+        - src/maddpgx/rl/checkpoint.py
+        - src/maddpgx/rl/history.py
+        - src/maddpgx/rl/learner.py
+        - src/maddpgx/rl/networks.py
+        - src/maddpgx/rl/replay.py
+        - src/maddpgx/rl/train.py
         - src/maddpgx/rng.py
         - src/maddpgx/summary.py
-        - src/maddpgx/train.py
-        - src/maddpgx/vector_env.py
       params:
         - data/games/params/${item.game}.yaml:
             - configs.${item.config}
@@ -326,30 +320,30 @@ stages:
         - stages/train.py
         - stages/record_machine.py
         - src/maddpgx/__init__.py
-        - src/maddpgx/approximator.py
         - src/maddpgx/atomic.py
-        - src/maddpgx/backends.py
-        - src/maddpgx/checkpoint.py
         - src/maddpgx/cli.py
         - src/maddpgx/config.py
-        - src/maddpgx/env.py
+        - src/maddpgx/envs/__init__.py
+        - src/maddpgx/envs/adversary.py
+        - src/maddpgx/envs/base.py
+        - src/maddpgx/envs/crypto.py
+        - src/maddpgx/envs/mpe2_tag.py
+        - src/maddpgx/envs/physics.py
+        - src/maddpgx/envs/push.py
+        - src/maddpgx/envs/tag.py
         - src/maddpgx/errors.py
-        - src/maddpgx/games/__init__.py
-        - src/maddpgx/games/adversary.py
-        - src/maddpgx/games/base.py
-        - src/maddpgx/games/crypto.py
-        - src/maddpgx/games/physics.py
-        - src/maddpgx/games/push.py
-        - src/maddpgx/history.py
-        - src/maddpgx/learner.py
         - src/maddpgx/logs.py
         - src/maddpgx/machine.py
-        - src/maddpgx/networks.py
-        - src/maddpgx/replay.py
+        - src/maddpgx/rl/__init__.py
+        - src/maddpgx/rl/approximator.py
+        - src/maddpgx/rl/checkpoint.py
+        - src/maddpgx/rl/history.py
+        - src/maddpgx/rl/learner.py
+        - src/maddpgx/rl/networks.py
+        - src/maddpgx/rl/replay.py
+        - src/maddpgx/rl/train.py
         - src/maddpgx/rng.py
         - src/maddpgx/summary.py
-        - src/maddpgx/train.py
-        - src/maddpgx/vector_env.py
       params:
         - data/games/params/${item.game}-seeds${item.first}-${item.last}.yaml:
             - configs.${item.config}
@@ -385,36 +379,38 @@ stages:
     deps:
       - stages/extra_runs.py
       - src/maddpgx/__init__.py
-      - src/maddpgx/approximator.py
+      - src/maddpgx/analysis/__init__.py
+      - src/maddpgx/analysis/metrics.py
+      - src/maddpgx/analysis/power.py
+      - src/maddpgx/analysis/tables.py
       - src/maddpgx/atomic.py
-      - src/maddpgx/backends.py
       - src/maddpgx/cli.py
       - src/maddpgx/config.py
-      - src/maddpgx/env.py
+      - src/maddpgx/envs/__init__.py
+      - src/maddpgx/envs/adversary.py
+      - src/maddpgx/envs/base.py
+      - src/maddpgx/envs/crypto.py
+      - src/maddpgx/envs/mpe2_tag.py
+      - src/maddpgx/envs/physics.py
+      - src/maddpgx/envs/push.py
+      - src/maddpgx/envs/tag.py
       - src/maddpgx/errors.py
-      - src/maddpgx/extra_report.py
       - src/maddpgx/extra_runs.py
-      - src/maddpgx/games/__init__.py
-      - src/maddpgx/games/adversary.py
-      - src/maddpgx/games/base.py
-      - src/maddpgx/games/crypto.py
-      - src/maddpgx/games/physics.py
-      - src/maddpgx/games/push.py
       - src/maddpgx/grids.py
-      - src/maddpgx/history.py
-      - src/maddpgx/learner.py
       - src/maddpgx/logs.py
-      - src/maddpgx/metrics.py
-      - src/maddpgx/networks.py
-      - src/maddpgx/plots.py
-      - src/maddpgx/power.py
-      - src/maddpgx/replay.py
-      - src/maddpgx/report.py
+      - src/maddpgx/pages/__init__.py
+      - src/maddpgx/pages/common.py
+      - src/maddpgx/pages/extra_runs.py
+      - src/maddpgx/pages/plots.py
+      - src/maddpgx/rl/__init__.py
+      - src/maddpgx/rl/approximator.py
+      - src/maddpgx/rl/history.py
+      - src/maddpgx/rl/learner.py
+      - src/maddpgx/rl/networks.py
+      - src/maddpgx/rl/replay.py
+      - src/maddpgx/rl/rollout.py
       - src/maddpgx/rng.py
-      - src/maddpgx/rollout.py
       - src/maddpgx/summary.py
-      - src/maddpgx/tables.py
-      - src/maddpgx/vector_env.py
       - params.extra.yaml
       - params.maddpg.yaml
       - data/plan.md
@@ -436,12 +432,13 @@ stages:
     deps:
       - stages/counts.py
       - src/maddpgx/__init__.py
+      - src/maddpgx/analysis/__init__.py
+      - src/maddpgx/analysis/metrics.py
       - src/maddpgx/atomic.py
       - src/maddpgx/cli.py
       - src/maddpgx/config.py
       - src/maddpgx/errors.py
       - src/maddpgx/logs.py
-      - src/maddpgx/metrics.py
       - src/maddpgx/summary.py
       - data/summary/episodes
     params:
@@ -460,12 +457,13 @@ stages:
     deps:
       - stages/counts.py
       - src/maddpgx/__init__.py
+      - src/maddpgx/analysis/__init__.py
+      - src/maddpgx/analysis/metrics.py
       - src/maddpgx/atomic.py
       - src/maddpgx/cli.py
       - src/maddpgx/config.py
       - src/maddpgx/errors.py
       - src/maddpgx/logs.py
-      - src/maddpgx/metrics.py
       - src/maddpgx/summary.py
       - data/maddpg/summary/episodes
     params:
@@ -485,12 +483,13 @@ stages:
     deps:
       - stages/tables.py
       - src/maddpgx/__init__.py
+      - src/maddpgx/analysis/__init__.py
+      - src/maddpgx/analysis/metrics.py
+      - src/maddpgx/analysis/tables.py
       - src/maddpgx/atomic.py
       - src/maddpgx/cli.py
       - src/maddpgx/config.py
       - src/maddpgx/errors.py
-      - src/maddpgx/metrics.py
-      - src/maddpgx/tables.py
       - data/paper/tables.csv
       - reports/counts.csv
     params:
@@ -505,13 +504,14 @@ stages:
     deps:
       - stages/claims.py
       - src/maddpgx/__init__.py
+      - src/maddpgx/analysis/__init__.py
+      - src/maddpgx/analysis/claims.py
+      - src/maddpgx/analysis/metrics.py
+      - src/maddpgx/analysis/tables.py
       - src/maddpgx/atomic.py
-      - src/maddpgx/claims.py
       - src/maddpgx/cli.py
       - src/maddpgx/config.py
       - src/maddpgx/errors.py
-      - src/maddpgx/metrics.py
-      - src/maddpgx/tables.py
       - data/paper/tables.csv
       - reports/counts.csv
     params:
@@ -528,31 +528,33 @@ stages:
     deps:
       - stages/plots.py
       - src/maddpgx/__init__.py
-      - src/maddpgx/approximator.py
+      - src/maddpgx/analysis/__init__.py
+      - src/maddpgx/analysis/metrics.py
+      - src/maddpgx/analysis/tables.py
       - src/maddpgx/atomic.py
-      - src/maddpgx/backends.py
       - src/maddpgx/cli.py
       - src/maddpgx/config.py
-      - src/maddpgx/env.py
+      - src/maddpgx/envs/__init__.py
+      - src/maddpgx/envs/adversary.py
+      - src/maddpgx/envs/base.py
+      - src/maddpgx/envs/crypto.py
+      - src/maddpgx/envs/mpe2_tag.py
+      - src/maddpgx/envs/physics.py
+      - src/maddpgx/envs/push.py
+      - src/maddpgx/envs/tag.py
       - src/maddpgx/errors.py
-      - src/maddpgx/games/__init__.py
-      - src/maddpgx/games/adversary.py
-      - src/maddpgx/games/base.py
-      - src/maddpgx/games/crypto.py
-      - src/maddpgx/games/physics.py
-      - src/maddpgx/games/push.py
-      - src/maddpgx/history.py
-      - src/maddpgx/learner.py
       - src/maddpgx/logs.py
-      - src/maddpgx/metrics.py
-      - src/maddpgx/networks.py
-      - src/maddpgx/plots.py
-      - src/maddpgx/replay.py
+      - src/maddpgx/pages/__init__.py
+      - src/maddpgx/pages/plots.py
+      - src/maddpgx/rl/__init__.py
+      - src/maddpgx/rl/approximator.py
+      - src/maddpgx/rl/history.py
+      - src/maddpgx/rl/learner.py
+      - src/maddpgx/rl/networks.py
+      - src/maddpgx/rl/replay.py
+      - src/maddpgx/rl/rollout.py
       - src/maddpgx/rng.py
-      - src/maddpgx/rollout.py
       - src/maddpgx/summary.py
-      - src/maddpgx/tables.py
-      - src/maddpgx/vector_env.py
       - data/summary/episodes
       - data/summary/policies
       - data/paper/tables.csv
@@ -577,32 +579,34 @@ stages:
     deps:
       - stages/crossplay.py
       - src/maddpgx/__init__.py
-      - src/maddpgx/approximator.py
+      - src/maddpgx/analysis/__init__.py
+      - src/maddpgx/analysis/crossplay.py
+      - src/maddpgx/analysis/metrics.py
+      - src/maddpgx/analysis/tables.py
       - src/maddpgx/atomic.py
-      - src/maddpgx/backends.py
       - src/maddpgx/cli.py
       - src/maddpgx/config.py
-      - src/maddpgx/crossplay.py
-      - src/maddpgx/env.py
+      - src/maddpgx/envs/__init__.py
+      - src/maddpgx/envs/adversary.py
+      - src/maddpgx/envs/base.py
+      - src/maddpgx/envs/crypto.py
+      - src/maddpgx/envs/mpe2_tag.py
+      - src/maddpgx/envs/physics.py
+      - src/maddpgx/envs/push.py
+      - src/maddpgx/envs/tag.py
       - src/maddpgx/errors.py
-      - src/maddpgx/games/__init__.py
-      - src/maddpgx/games/adversary.py
-      - src/maddpgx/games/base.py
-      - src/maddpgx/games/crypto.py
-      - src/maddpgx/games/physics.py
-      - src/maddpgx/games/push.py
-      - src/maddpgx/history.py
-      - src/maddpgx/learner.py
       - src/maddpgx/logs.py
-      - src/maddpgx/metrics.py
-      - src/maddpgx/networks.py
-      - src/maddpgx/plots.py
-      - src/maddpgx/replay.py
+      - src/maddpgx/pages/__init__.py
+      - src/maddpgx/pages/plots.py
+      - src/maddpgx/rl/__init__.py
+      - src/maddpgx/rl/approximator.py
+      - src/maddpgx/rl/history.py
+      - src/maddpgx/rl/learner.py
+      - src/maddpgx/rl/networks.py
+      - src/maddpgx/rl/replay.py
+      - src/maddpgx/rl/rollout.py
       - src/maddpgx/rng.py
-      - src/maddpgx/rollout.py
       - src/maddpgx/summary.py
-      - src/maddpgx/tables.py
-      - src/maddpgx/vector_env.py
       - data/summary/policies
     params:
       - crossplay
@@ -624,33 +628,35 @@ stages:
     deps:
       - stages/crossplay_grids.py
       - src/maddpgx/__init__.py
-      - src/maddpgx/approximator.py
+      - src/maddpgx/analysis/__init__.py
+      - src/maddpgx/analysis/crossplay.py
+      - src/maddpgx/analysis/metrics.py
+      - src/maddpgx/analysis/tables.py
       - src/maddpgx/atomic.py
-      - src/maddpgx/backends.py
       - src/maddpgx/cli.py
       - src/maddpgx/config.py
-      - src/maddpgx/crossplay.py
-      - src/maddpgx/env.py
+      - src/maddpgx/envs/__init__.py
+      - src/maddpgx/envs/adversary.py
+      - src/maddpgx/envs/base.py
+      - src/maddpgx/envs/crypto.py
+      - src/maddpgx/envs/mpe2_tag.py
+      - src/maddpgx/envs/physics.py
+      - src/maddpgx/envs/push.py
+      - src/maddpgx/envs/tag.py
       - src/maddpgx/errors.py
-      - src/maddpgx/games/__init__.py
-      - src/maddpgx/games/adversary.py
-      - src/maddpgx/games/base.py
-      - src/maddpgx/games/crypto.py
-      - src/maddpgx/games/physics.py
-      - src/maddpgx/games/push.py
       - src/maddpgx/grids.py
-      - src/maddpgx/history.py
-      - src/maddpgx/learner.py
       - src/maddpgx/logs.py
-      - src/maddpgx/metrics.py
-      - src/maddpgx/networks.py
-      - src/maddpgx/plots.py
-      - src/maddpgx/replay.py
+      - src/maddpgx/pages/__init__.py
+      - src/maddpgx/pages/plots.py
+      - src/maddpgx/rl/__init__.py
+      - src/maddpgx/rl/approximator.py
+      - src/maddpgx/rl/history.py
+      - src/maddpgx/rl/learner.py
+      - src/maddpgx/rl/networks.py
+      - src/maddpgx/rl/replay.py
+      - src/maddpgx/rl/rollout.py
       - src/maddpgx/rng.py
-      - src/maddpgx/rollout.py
       - src/maddpgx/summary.py
-      - src/maddpgx/tables.py
-      - src/maddpgx/vector_env.py
       - data/summary/policies
       - data/maddpg/summary/policies
     params:
@@ -677,41 +683,42 @@ stages:
     deps:
       - stages/approximator.py
       - src/maddpgx/__init__.py
-      - src/maddpgx/approximator.py
+      - src/maddpgx/analysis/__init__.py
+      - src/maddpgx/analysis/crossplay.py
+      - src/maddpgx/analysis/games.py
+      - src/maddpgx/analysis/metrics.py
+      - src/maddpgx/analysis/power.py
+      - src/maddpgx/analysis/probe.py
+      - src/maddpgx/analysis/tables.py
       - src/maddpgx/atomic.py
-      - src/maddpgx/backends.py
       - src/maddpgx/cli.py
       - src/maddpgx/config.py
-      - src/maddpgx/crossplay.py
-      - src/maddpgx/env.py
+      - src/maddpgx/envs/__init__.py
+      - src/maddpgx/envs/adversary.py
+      - src/maddpgx/envs/base.py
+      - src/maddpgx/envs/crypto.py
+      - src/maddpgx/envs/mpe2_tag.py
+      - src/maddpgx/envs/physics.py
+      - src/maddpgx/envs/push.py
+      - src/maddpgx/envs/tag.py
       - src/maddpgx/errors.py
-      - src/maddpgx/extra_report.py
       - src/maddpgx/extra_runs.py
-      - src/maddpgx/games/__init__.py
-      - src/maddpgx/games/adversary.py
-      - src/maddpgx/games/base.py
-      - src/maddpgx/games/crypto.py
-      - src/maddpgx/games/params.py
-      - src/maddpgx/games/physics.py
-      - src/maddpgx/games/push.py
-      - src/maddpgx/games/reading.py
+      - src/maddpgx/games_params.py
       - src/maddpgx/grids.py
-      - src/maddpgx/history.py
-      - src/maddpgx/learner.py
       - src/maddpgx/logs.py
-      - src/maddpgx/metrics.py
-      - src/maddpgx/networks.py
-      - src/maddpgx/plots.py
-      - src/maddpgx/power.py
-      - src/maddpgx/probe.py
-      - src/maddpgx/probe_report.py
-      - src/maddpgx/replay.py
-      - src/maddpgx/report.py
+      - src/maddpgx/pages/__init__.py
+      - src/maddpgx/pages/approximator.py
+      - src/maddpgx/pages/common.py
+      - src/maddpgx/pages/plots.py
+      - src/maddpgx/rl/__init__.py
+      - src/maddpgx/rl/approximator.py
+      - src/maddpgx/rl/history.py
+      - src/maddpgx/rl/learner.py
+      - src/maddpgx/rl/networks.py
+      - src/maddpgx/rl/replay.py
+      - src/maddpgx/rl/rollout.py
       - src/maddpgx/rng.py
-      - src/maddpgx/rollout.py
       - src/maddpgx/summary.py
-      - src/maddpgx/tables.py
-      - src/maddpgx/vector_env.py
       - data/approximator/findings.md
       - data/summary/policies
       - data/maddpg/summary/policies
@@ -745,33 +752,34 @@ stages:
     deps:
       - stages/history_probe.py
       - src/maddpgx/__init__.py
-      - src/maddpgx/approximator.py
+      - src/maddpgx/analysis/__init__.py
+      - src/maddpgx/analysis/crossplay.py
+      - src/maddpgx/analysis/history_probe.py
+      - src/maddpgx/analysis/metrics.py
       - src/maddpgx/atomic.py
-      - src/maddpgx/backends.py
       - src/maddpgx/cli.py
       - src/maddpgx/config.py
-      - src/maddpgx/crossplay.py
-      - src/maddpgx/env.py
+      - src/maddpgx/envs/__init__.py
+      - src/maddpgx/envs/adversary.py
+      - src/maddpgx/envs/base.py
+      - src/maddpgx/envs/crypto.py
+      - src/maddpgx/envs/mpe2_tag.py
+      - src/maddpgx/envs/physics.py
+      - src/maddpgx/envs/push.py
+      - src/maddpgx/envs/tag.py
       - src/maddpgx/errors.py
       - src/maddpgx/extra_runs.py
-      - src/maddpgx/games/__init__.py
-      - src/maddpgx/games/adversary.py
-      - src/maddpgx/games/base.py
-      - src/maddpgx/games/crypto.py
-      - src/maddpgx/games/physics.py
-      - src/maddpgx/games/push.py
       - src/maddpgx/grids.py
-      - src/maddpgx/history.py
-      - src/maddpgx/history_probe.py
-      - src/maddpgx/learner.py
       - src/maddpgx/logs.py
-      - src/maddpgx/metrics.py
-      - src/maddpgx/networks.py
-      - src/maddpgx/replay.py
+      - src/maddpgx/rl/__init__.py
+      - src/maddpgx/rl/approximator.py
+      - src/maddpgx/rl/history.py
+      - src/maddpgx/rl/learner.py
+      - src/maddpgx/rl/networks.py
+      - src/maddpgx/rl/replay.py
+      - src/maddpgx/rl/rollout.py
       - src/maddpgx/rng.py
-      - src/maddpgx/rollout.py
       - src/maddpgx/summary.py
-      - src/maddpgx/vector_env.py
       - data/maddpg/summary/policies
     params:
       - params.extra.yaml:
@@ -792,39 +800,41 @@ stages:
     deps:
       - stages/history.py
       - src/maddpgx/__init__.py
-      - src/maddpgx/approximator.py
+      - src/maddpgx/analysis/__init__.py
+      - src/maddpgx/analysis/crossplay.py
+      - src/maddpgx/analysis/history_probe.py
+      - src/maddpgx/analysis/metrics.py
+      - src/maddpgx/analysis/power.py
+      - src/maddpgx/analysis/tables.py
       - src/maddpgx/atomic.py
-      - src/maddpgx/backends.py
       - src/maddpgx/cli.py
       - src/maddpgx/config.py
-      - src/maddpgx/crossplay.py
-      - src/maddpgx/env.py
+      - src/maddpgx/envs/__init__.py
+      - src/maddpgx/envs/adversary.py
+      - src/maddpgx/envs/base.py
+      - src/maddpgx/envs/crypto.py
+      - src/maddpgx/envs/mpe2_tag.py
+      - src/maddpgx/envs/physics.py
+      - src/maddpgx/envs/push.py
+      - src/maddpgx/envs/tag.py
       - src/maddpgx/errors.py
-      - src/maddpgx/extra_report.py
       - src/maddpgx/extra_runs.py
-      - src/maddpgx/games/__init__.py
-      - src/maddpgx/games/adversary.py
-      - src/maddpgx/games/base.py
-      - src/maddpgx/games/crypto.py
-      - src/maddpgx/games/physics.py
-      - src/maddpgx/games/push.py
       - src/maddpgx/grids.py
-      - src/maddpgx/history.py
-      - src/maddpgx/history_probe.py
-      - src/maddpgx/history_report.py
-      - src/maddpgx/learner.py
       - src/maddpgx/logs.py
-      - src/maddpgx/metrics.py
-      - src/maddpgx/networks.py
-      - src/maddpgx/plots.py
-      - src/maddpgx/power.py
-      - src/maddpgx/replay.py
-      - src/maddpgx/report.py
+      - src/maddpgx/pages/__init__.py
+      - src/maddpgx/pages/common.py
+      - src/maddpgx/pages/extra_runs.py
+      - src/maddpgx/pages/history.py
+      - src/maddpgx/pages/plots.py
+      - src/maddpgx/rl/__init__.py
+      - src/maddpgx/rl/approximator.py
+      - src/maddpgx/rl/history.py
+      - src/maddpgx/rl/learner.py
+      - src/maddpgx/rl/networks.py
+      - src/maddpgx/rl/replay.py
+      - src/maddpgx/rl/rollout.py
       - src/maddpgx/rng.py
-      - src/maddpgx/rollout.py
       - src/maddpgx/summary.py
-      - src/maddpgx/tables.py
-      - src/maddpgx/vector_env.py
       - params.extra.yaml
       - params.maddpg.yaml
       - data/history_plan.md
@@ -855,39 +865,36 @@ stages:
       deps:
         - stages/games_greedy.py
         - src/maddpgx/__init__.py
-        - src/maddpgx/approximator.py
+        - src/maddpgx/analysis/__init__.py
+        - src/maddpgx/analysis/games.py
+        - src/maddpgx/analysis/power.py
         - src/maddpgx/atomic.py
-        - src/maddpgx/backends.py
-        - src/maddpgx/checkpoint.py
         - src/maddpgx/cli.py
         - src/maddpgx/config.py
-        - src/maddpgx/env.py
+        - src/maddpgx/envs/__init__.py
+        - src/maddpgx/envs/adversary.py
+        - src/maddpgx/envs/base.py
+        - src/maddpgx/envs/crypto.py
+        - src/maddpgx/envs/mpe2_tag.py
+        - src/maddpgx/envs/physics.py
+        - src/maddpgx/envs/push.py
+        - src/maddpgx/envs/tag.py
         - src/maddpgx/errors.py
-        - src/maddpgx/extra_report.py
-        - src/maddpgx/extra_runs.py
-        - src/maddpgx/games/__init__.py
-        - src/maddpgx/games/adversary.py
-        - src/maddpgx/games/base.py
-        - src/maddpgx/games/crypto.py
-        - src/maddpgx/games/greedy.py
-        - src/maddpgx/games/params.py
-        - src/maddpgx/games/physics.py
-        - src/maddpgx/games/push.py
-        - src/maddpgx/games/reading.py
+        - src/maddpgx/games_params.py
         - src/maddpgx/grids.py
-        - src/maddpgx/history.py
-        - src/maddpgx/learner.py
         - src/maddpgx/logs.py
-        - src/maddpgx/metrics.py
-        - src/maddpgx/networks.py
-        - src/maddpgx/power.py
-        - src/maddpgx/replay.py
-        - src/maddpgx/report.py
+        - src/maddpgx/rl/__init__.py
+        - src/maddpgx/rl/approximator.py
+        - src/maddpgx/rl/checkpoint.py
+        - src/maddpgx/rl/greedy.py
+        - src/maddpgx/rl/history.py
+        - src/maddpgx/rl/learner.py
+        - src/maddpgx/rl/networks.py
+        - src/maddpgx/rl/replay.py
+        - src/maddpgx/rl/rollout.py
+        - src/maddpgx/rl/train.py
         - src/maddpgx/rng.py
-        - src/maddpgx/rollout.py
         - src/maddpgx/summary.py
-        - src/maddpgx/train.py
-        - src/maddpgx/vector_env.py
         - data/games/summary/${item.game}/policies/${item.config}.pt
       params:
         - params.games.yaml:
@@ -908,39 +915,36 @@ stages:
       deps:
         - stages/games_greedy.py
         - src/maddpgx/__init__.py
-        - src/maddpgx/approximator.py
+        - src/maddpgx/analysis/__init__.py
+        - src/maddpgx/analysis/games.py
+        - src/maddpgx/analysis/power.py
         - src/maddpgx/atomic.py
-        - src/maddpgx/backends.py
-        - src/maddpgx/checkpoint.py
         - src/maddpgx/cli.py
         - src/maddpgx/config.py
-        - src/maddpgx/env.py
+        - src/maddpgx/envs/__init__.py
+        - src/maddpgx/envs/adversary.py
+        - src/maddpgx/envs/base.py
+        - src/maddpgx/envs/crypto.py
+        - src/maddpgx/envs/mpe2_tag.py
+        - src/maddpgx/envs/physics.py
+        - src/maddpgx/envs/push.py
+        - src/maddpgx/envs/tag.py
         - src/maddpgx/errors.py
-        - src/maddpgx/extra_report.py
-        - src/maddpgx/extra_runs.py
-        - src/maddpgx/games/__init__.py
-        - src/maddpgx/games/adversary.py
-        - src/maddpgx/games/base.py
-        - src/maddpgx/games/crypto.py
-        - src/maddpgx/games/greedy.py
-        - src/maddpgx/games/params.py
-        - src/maddpgx/games/physics.py
-        - src/maddpgx/games/push.py
-        - src/maddpgx/games/reading.py
+        - src/maddpgx/games_params.py
         - src/maddpgx/grids.py
-        - src/maddpgx/history.py
-        - src/maddpgx/learner.py
         - src/maddpgx/logs.py
-        - src/maddpgx/metrics.py
-        - src/maddpgx/networks.py
-        - src/maddpgx/power.py
-        - src/maddpgx/replay.py
-        - src/maddpgx/report.py
+        - src/maddpgx/rl/__init__.py
+        - src/maddpgx/rl/approximator.py
+        - src/maddpgx/rl/checkpoint.py
+        - src/maddpgx/rl/greedy.py
+        - src/maddpgx/rl/history.py
+        - src/maddpgx/rl/learner.py
+        - src/maddpgx/rl/networks.py
+        - src/maddpgx/rl/replay.py
+        - src/maddpgx/rl/rollout.py
+        - src/maddpgx/rl/train.py
         - src/maddpgx/rng.py
-        - src/maddpgx/rollout.py
         - src/maddpgx/summary.py
-        - src/maddpgx/train.py
-        - src/maddpgx/vector_env.py
         - data/games/summary/${item.game}/seeds${item.first}-${item.last}/policies/${item.config}.pt
       params:
         - params.games.yaml:
@@ -959,39 +963,36 @@ stages:
     deps:
       - stages/games_greedy.py
       - src/maddpgx/__init__.py
-      - src/maddpgx/approximator.py
+      - src/maddpgx/analysis/__init__.py
+      - src/maddpgx/analysis/games.py
+      - src/maddpgx/analysis/power.py
       - src/maddpgx/atomic.py
-      - src/maddpgx/backends.py
-      - src/maddpgx/checkpoint.py
       - src/maddpgx/cli.py
       - src/maddpgx/config.py
-      - src/maddpgx/env.py
+      - src/maddpgx/envs/__init__.py
+      - src/maddpgx/envs/adversary.py
+      - src/maddpgx/envs/base.py
+      - src/maddpgx/envs/crypto.py
+      - src/maddpgx/envs/mpe2_tag.py
+      - src/maddpgx/envs/physics.py
+      - src/maddpgx/envs/push.py
+      - src/maddpgx/envs/tag.py
       - src/maddpgx/errors.py
-      - src/maddpgx/extra_report.py
-      - src/maddpgx/extra_runs.py
-      - src/maddpgx/games/__init__.py
-      - src/maddpgx/games/adversary.py
-      - src/maddpgx/games/base.py
-      - src/maddpgx/games/crypto.py
-      - src/maddpgx/games/greedy.py
-      - src/maddpgx/games/params.py
-      - src/maddpgx/games/physics.py
-      - src/maddpgx/games/push.py
-      - src/maddpgx/games/reading.py
+      - src/maddpgx/games_params.py
       - src/maddpgx/grids.py
-      - src/maddpgx/history.py
-      - src/maddpgx/learner.py
       - src/maddpgx/logs.py
-      - src/maddpgx/metrics.py
-      - src/maddpgx/networks.py
-      - src/maddpgx/power.py
-      - src/maddpgx/replay.py
-      - src/maddpgx/report.py
+      - src/maddpgx/rl/__init__.py
+      - src/maddpgx/rl/approximator.py
+      - src/maddpgx/rl/checkpoint.py
+      - src/maddpgx/rl/greedy.py
+      - src/maddpgx/rl/history.py
+      - src/maddpgx/rl/learner.py
+      - src/maddpgx/rl/networks.py
+      - src/maddpgx/rl/replay.py
+      - src/maddpgx/rl/rollout.py
+      - src/maddpgx/rl/train.py
       - src/maddpgx/rng.py
-      - src/maddpgx/rollout.py
       - src/maddpgx/summary.py
-      - src/maddpgx/train.py
-      - src/maddpgx/vector_env.py
       - data/maddpg/summary/policies/normal.pt
     params:
       - params.games.yaml:
@@ -1013,34 +1014,35 @@ stages:
     deps:
       - stages/games_crossplay.py
       - src/maddpgx/__init__.py
-      - src/maddpgx/approximator.py
+      - src/maddpgx/analysis/__init__.py
+      - src/maddpgx/analysis/crossplay.py
+      - src/maddpgx/analysis/metrics.py
       - src/maddpgx/atomic.py
-      - src/maddpgx/backends.py
-      - src/maddpgx/checkpoint.py
       - src/maddpgx/cli.py
       - src/maddpgx/config.py
-      - src/maddpgx/crossplay.py
-      - src/maddpgx/env.py
+      - src/maddpgx/envs/__init__.py
+      - src/maddpgx/envs/adversary.py
+      - src/maddpgx/envs/base.py
+      - src/maddpgx/envs/crypto.py
+      - src/maddpgx/envs/mpe2_tag.py
+      - src/maddpgx/envs/physics.py
+      - src/maddpgx/envs/push.py
+      - src/maddpgx/envs/tag.py
       - src/maddpgx/errors.py
-      - src/maddpgx/games/__init__.py
-      - src/maddpgx/games/adversary.py
-      - src/maddpgx/games/base.py
-      - src/maddpgx/games/crypto.py
-      - src/maddpgx/games/params.py
-      - src/maddpgx/games/physics.py
-      - src/maddpgx/games/push.py
+      - src/maddpgx/games_params.py
       - src/maddpgx/grids.py
-      - src/maddpgx/history.py
-      - src/maddpgx/learner.py
       - src/maddpgx/logs.py
-      - src/maddpgx/metrics.py
-      - src/maddpgx/networks.py
-      - src/maddpgx/replay.py
+      - src/maddpgx/rl/__init__.py
+      - src/maddpgx/rl/approximator.py
+      - src/maddpgx/rl/checkpoint.py
+      - src/maddpgx/rl/history.py
+      - src/maddpgx/rl/learner.py
+      - src/maddpgx/rl/networks.py
+      - src/maddpgx/rl/replay.py
+      - src/maddpgx/rl/rollout.py
+      - src/maddpgx/rl/train.py
       - src/maddpgx/rng.py
-      - src/maddpgx/rollout.py
       - src/maddpgx/summary.py
-      - src/maddpgx/train.py
-      - src/maddpgx/vector_env.py
       - data/games/params
       - data/games/summary
       - data/maddpg/summary/policies/normal.pt
@@ -1055,46 +1057,44 @@ stages:
       - reports/games_crossplay.csv:
           cache: false
 
-  # Issue #51: #36's two links on every trained configuration with a MADDPGX side (maddpgx.probe).
+  # Issue #51: #36's two links on every trained configuration with a MADDPGX side (maddpgx.analysis.probe).
   games_probe:
     cmd: python stages/games_probe.py
     deps:
       - stages/games_probe.py
       - src/maddpgx/__init__.py
-      - src/maddpgx/approximator.py
+      - src/maddpgx/analysis/__init__.py
+      - src/maddpgx/analysis/crossplay.py
+      - src/maddpgx/analysis/games.py
+      - src/maddpgx/analysis/metrics.py
+      - src/maddpgx/analysis/power.py
+      - src/maddpgx/analysis/probe.py
       - src/maddpgx/atomic.py
-      - src/maddpgx/backends.py
-      - src/maddpgx/checkpoint.py
       - src/maddpgx/cli.py
       - src/maddpgx/config.py
-      - src/maddpgx/crossplay.py
-      - src/maddpgx/env.py
+      - src/maddpgx/envs/__init__.py
+      - src/maddpgx/envs/adversary.py
+      - src/maddpgx/envs/base.py
+      - src/maddpgx/envs/crypto.py
+      - src/maddpgx/envs/mpe2_tag.py
+      - src/maddpgx/envs/physics.py
+      - src/maddpgx/envs/push.py
+      - src/maddpgx/envs/tag.py
       - src/maddpgx/errors.py
-      - src/maddpgx/extra_report.py
-      - src/maddpgx/extra_runs.py
-      - src/maddpgx/games/__init__.py
-      - src/maddpgx/games/adversary.py
-      - src/maddpgx/games/base.py
-      - src/maddpgx/games/crypto.py
-      - src/maddpgx/games/params.py
-      - src/maddpgx/games/physics.py
-      - src/maddpgx/games/push.py
-      - src/maddpgx/games/reading.py
+      - src/maddpgx/games_params.py
       - src/maddpgx/grids.py
-      - src/maddpgx/history.py
-      - src/maddpgx/learner.py
       - src/maddpgx/logs.py
-      - src/maddpgx/metrics.py
-      - src/maddpgx/networks.py
-      - src/maddpgx/power.py
-      - src/maddpgx/probe.py
-      - src/maddpgx/replay.py
-      - src/maddpgx/report.py
+      - src/maddpgx/rl/__init__.py
+      - src/maddpgx/rl/approximator.py
+      - src/maddpgx/rl/checkpoint.py
+      - src/maddpgx/rl/history.py
+      - src/maddpgx/rl/learner.py
+      - src/maddpgx/rl/networks.py
+      - src/maddpgx/rl/replay.py
+      - src/maddpgx/rl/rollout.py
+      - src/maddpgx/rl/train.py
       - src/maddpgx/rng.py
-      - src/maddpgx/rollout.py
       - src/maddpgx/summary.py
-      - src/maddpgx/train.py
-      - src/maddpgx/vector_env.py
       - data/games/params
       - data/games/summary
     params:
@@ -1115,42 +1115,43 @@ stages:
     deps:
       - stages/games.py
       - src/maddpgx/__init__.py
-      - src/maddpgx/approximator.py
+      - src/maddpgx/analysis/__init__.py
+      - src/maddpgx/analysis/crossplay.py
+      - src/maddpgx/analysis/games.py
+      - src/maddpgx/analysis/metrics.py
+      - src/maddpgx/analysis/power.py
+      - src/maddpgx/analysis/probe.py
+      - src/maddpgx/analysis/tables.py
       - src/maddpgx/atomic.py
-      - src/maddpgx/backends.py
       - src/maddpgx/cli.py
       - src/maddpgx/config.py
-      - src/maddpgx/crossplay.py
-      - src/maddpgx/env.py
+      - src/maddpgx/envs/__init__.py
+      - src/maddpgx/envs/adversary.py
+      - src/maddpgx/envs/base.py
+      - src/maddpgx/envs/crypto.py
+      - src/maddpgx/envs/mpe2_tag.py
+      - src/maddpgx/envs/physics.py
+      - src/maddpgx/envs/push.py
+      - src/maddpgx/envs/tag.py
       - src/maddpgx/errors.py
-      - src/maddpgx/extra_report.py
       - src/maddpgx/extra_runs.py
-      - src/maddpgx/games/__init__.py
-      - src/maddpgx/games/adversary.py
-      - src/maddpgx/games/base.py
-      - src/maddpgx/games/crypto.py
-      - src/maddpgx/games/params.py
-      - src/maddpgx/games/physics.py
-      - src/maddpgx/games/push.py
-      - src/maddpgx/games/reading.py
-      - src/maddpgx/games/report.py
+      - src/maddpgx/games_params.py
       - src/maddpgx/grids.py
-      - src/maddpgx/history.py
-      - src/maddpgx/learner.py
       - src/maddpgx/logs.py
-      - src/maddpgx/metrics.py
-      - src/maddpgx/networks.py
-      - src/maddpgx/plots.py
-      - src/maddpgx/power.py
-      - src/maddpgx/probe.py
-      - src/maddpgx/probe_report.py
-      - src/maddpgx/replay.py
-      - src/maddpgx/report.py
+      - src/maddpgx/pages/__init__.py
+      - src/maddpgx/pages/approximator.py
+      - src/maddpgx/pages/common.py
+      - src/maddpgx/pages/games.py
+      - src/maddpgx/pages/plots.py
+      - src/maddpgx/rl/__init__.py
+      - src/maddpgx/rl/approximator.py
+      - src/maddpgx/rl/history.py
+      - src/maddpgx/rl/learner.py
+      - src/maddpgx/rl/networks.py
+      - src/maddpgx/rl/replay.py
+      - src/maddpgx/rl/rollout.py
       - src/maddpgx/rng.py
-      - src/maddpgx/rollout.py
       - src/maddpgx/summary.py
-      - src/maddpgx/tables.py
-      - src/maddpgx/vector_env.py
       - data/games_plan.md
       - data/games/findings.md
       - data/games/summary
@@ -1188,7 +1189,9 @@ stages:
       - src/maddpgx/config.py
       - src/maddpgx/errors.py
       - src/maddpgx/logs.py
-      - src/maddpgx/report.py
+      - src/maddpgx/pages/__init__.py
+      - src/maddpgx/pages/common.py
+      - src/maddpgx/pages/readme.py
       - src/maddpgx/summary.py
       - reports/tables
       - reports/claims.md
@@ -1209,16 +1212,18 @@ stages:
     deps:
       - stages/reproduction.py
       - src/maddpgx/__init__.py
+      - src/maddpgx/analysis/__init__.py
+      - src/maddpgx/analysis/metrics.py
+      - src/maddpgx/analysis/tables.py
       - src/maddpgx/atomic.py
       - src/maddpgx/cli.py
       - src/maddpgx/config.py
       - src/maddpgx/errors.py
       - src/maddpgx/logs.py
-      - src/maddpgx/metrics.py
-      - src/maddpgx/report.py
-      - src/maddpgx/reproduction.py
+      - src/maddpgx/pages/__init__.py
+      - src/maddpgx/pages/common.py
+      - src/maddpgx/pages/reproduction.py
       - src/maddpgx/summary.py
-      - src/maddpgx/tables.py
       - data/paper/tables.csv
       - data/summary/episodes
       - data/grid/findings.md
@@ -1240,39 +1245,41 @@ stages:
     deps:
       - stages/grids.py
       - src/maddpgx/__init__.py
-      - src/maddpgx/approximator.py
+      - src/maddpgx/analysis/__init__.py
+      - src/maddpgx/analysis/claims.py
+      - src/maddpgx/analysis/crossplay.py
+      - src/maddpgx/analysis/metrics.py
+      - src/maddpgx/analysis/power.py
+      - src/maddpgx/analysis/tables.py
       - src/maddpgx/atomic.py
-      - src/maddpgx/backends.py
-      - src/maddpgx/claims.py
       - src/maddpgx/cli.py
-      - src/maddpgx/comparison.py
       - src/maddpgx/config.py
-      - src/maddpgx/crossplay.py
-      - src/maddpgx/env.py
+      - src/maddpgx/envs/__init__.py
+      - src/maddpgx/envs/adversary.py
+      - src/maddpgx/envs/base.py
+      - src/maddpgx/envs/crypto.py
+      - src/maddpgx/envs/mpe2_tag.py
+      - src/maddpgx/envs/physics.py
+      - src/maddpgx/envs/push.py
+      - src/maddpgx/envs/tag.py
       - src/maddpgx/errors.py
-      - src/maddpgx/extra_report.py
       - src/maddpgx/extra_runs.py
-      - src/maddpgx/games/__init__.py
-      - src/maddpgx/games/adversary.py
-      - src/maddpgx/games/base.py
-      - src/maddpgx/games/crypto.py
-      - src/maddpgx/games/physics.py
-      - src/maddpgx/games/push.py
       - src/maddpgx/grids.py
-      - src/maddpgx/history.py
-      - src/maddpgx/learner.py
       - src/maddpgx/logs.py
-      - src/maddpgx/metrics.py
-      - src/maddpgx/networks.py
-      - src/maddpgx/power.py
-      - src/maddpgx/replay.py
-      - src/maddpgx/report.py
-      - src/maddpgx/reproduction.py
+      - src/maddpgx/pages/__init__.py
+      - src/maddpgx/pages/common.py
+      - src/maddpgx/pages/extra_runs.py
+      - src/maddpgx/pages/grids.py
+      - src/maddpgx/pages/reproduction.py
+      - src/maddpgx/rl/__init__.py
+      - src/maddpgx/rl/approximator.py
+      - src/maddpgx/rl/history.py
+      - src/maddpgx/rl/learner.py
+      - src/maddpgx/rl/networks.py
+      - src/maddpgx/rl/replay.py
+      - src/maddpgx/rl/rollout.py
       - src/maddpgx/rng.py
-      - src/maddpgx/rollout.py
       - src/maddpgx/summary.py
-      - src/maddpgx/tables.py
-      - src/maddpgx/vector_env.py
       - data/paper/tables.csv
       - reports/counts.csv
       - reports/maddpg/counts.csv

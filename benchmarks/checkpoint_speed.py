@@ -18,9 +18,9 @@ from pathlib import Path
 
 import torch
 
-from maddpgx import checkpoint
-from maddpgx.replay import ReplayBuffer
-from maddpgx.train import configure_process
+from maddpgx.rl import checkpoint
+from maddpgx.rl.replay import ReplayBuffer
+from maddpgx.rl.train import configure_process
 
 OBS_DIMS = [16, 16, 16, 14]  # simple_tag: 3 predators, 1 prey
 SEEDS, EPISODES, STEPS, EVERY = 8, 25_000, 25, 500

@@ -14,11 +14,11 @@ import argparse
 import platform
 import time
 
-from maddpgx import crossplay
-from maddpgx.backends import make_batched_env
+from maddpgx.analysis import crossplay
 from maddpgx.config import load_params
-from maddpgx.learner import EnvSpec, Learner
-from maddpgx.train import configure_process
+from maddpgx.envs import make_batched_env
+from maddpgx.rl.learner import EnvSpec, Learner
+from maddpgx.rl.train import configure_process
 
 
 def main() -> None:

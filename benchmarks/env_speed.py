@@ -14,8 +14,8 @@ import time
 import numpy as np
 
 from maddpgx.config import EnvParams
-from maddpgx.env import BatchedTagEnv
-from maddpgx.vector_env import VectorTagEnv
+from maddpgx.envs.mpe2_tag import BatchedTagEnv
+from maddpgx.envs.tag import VectorTagEnv
 
 
 def steps_per_second(env, batch: int, seconds: float) -> float:

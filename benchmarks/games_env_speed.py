@@ -1,12 +1,12 @@
 """mpe2's competitive games as mpe2 ships them: their teams and sizes, and world steps per second.
 
 Groundwork for #42 (the MADDPG paper's other competitive games): whether a game needs a vector twin
-(as simple_tag has, maddpgx.vector_env) depends on what stepping mpe2 itself costs. Each game's
+(as simple_tag has, maddpgx.envs.tag) depends on what stepping mpe2 itself costs. Each game's
 parallel env (25-step episodes, discrete actions) is stepped in ``--worlds`` copies, one after
 another as maddpgx's mpe2 backend steps its worlds, with uniform random actions; a figure is the best
 of ``--repeats`` timings. The last column is what stepping alone would cost one configuration of the
 paper's schedule (8 seeds x 25,000 episodes x 25 steps), before any network runs. Where maddpgx has a
-vector twin of the game (maddpgx.games; simple_tag's maddpgx.vector_env), the twin is timed too: the
+vector twin of the game (maddpgx.envs; simple_tag's maddpgx.envs.tag), the twin is timed too: the
 same worlds stepped as one batch of arrays, with the same random actions' distribution.
 
 python benchmarks/games_env_speed.py --worlds 8
@@ -21,8 +21,8 @@ import time
 import numpy as np
 
 from maddpgx.config import EnvParams
-from maddpgx.games import GAMES as TWINS
-from maddpgx.vector_env import VectorTagEnv
+from maddpgx.envs import GAMES as TWINS
+from maddpgx.envs.tag import VectorTagEnv
 
 GAMES = ("simple_tag_v3", "simple_adversary_v3", "simple_push_v3", "simple_crypto_v3", "simple_world_comm_v3")
 RUN_WORLD_STEPS = 8 * 25_000 * 25  # one configuration of the paper's grid

@@ -23,8 +23,8 @@ from games_env_speed import RUN_WORLD_STEPS, make_worlds, steps_per_second
 from train_speed import rollout, updates
 
 from maddpgx.config import SIDES, load_params
-from maddpgx.games.params import game_params_file
-from maddpgx.train import configure_process
+from maddpgx.games_params import game_params_file
+from maddpgx.rl.train import configure_process
 
 
 def main() -> None:

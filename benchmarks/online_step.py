@@ -16,10 +16,10 @@ import time
 import torch
 import torch.nn.functional as F
 
-from maddpgx.backends import make_batched_env
 from maddpgx.config import load_params
-from maddpgx.learner import EnvSpec, Learner
-from maddpgx.train import configure_process
+from maddpgx.envs import make_batched_env
+from maddpgx.rl.learner import EnvSpec, Learner
+from maddpgx.rl.train import configure_process
 
 
 def best_ms(fn, calls: int = 300, repeats: int = 3) -> float:

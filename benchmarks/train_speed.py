@@ -26,7 +26,7 @@ import time
 import torch
 
 from maddpgx.config import Params, load_params
-from maddpgx.train import configure_process, train_config
+from maddpgx.rl.train import configure_process, train_config
 
 
 def with_backend(params: Params, backend: str) -> Params:

@@ -14,11 +14,11 @@ import time
 import torch
 from torch.utils.flop_counter import FlopCounterMode
 
-from maddpgx.backends import make_batched_env
 from maddpgx.config import load_params
-from maddpgx.learner import EnvSpec, Learner
-from maddpgx.replay import ReplayBuffer
-from maddpgx.train import configure_process
+from maddpgx.envs import make_batched_env
+from maddpgx.rl.learner import EnvSpec, Learner
+from maddpgx.rl.replay import ReplayBuffer
+from maddpgx.rl.train import configure_process
 
 
 def matmul_peak(n: int = 2048, repeats: int = 5) -> float:

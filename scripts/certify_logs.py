@@ -28,7 +28,11 @@ from maddpgx.cli import guarded
 from maddpgx.config import load_params, parse_params
 from maddpgx.errors import ParamsError
 from maddpgx.logs import write_log
-from maddpgx.train import configure_process, train_config
+
+try:
+    from maddpgx.rl.train import configure_process, train_config
+except ModuleNotFoundError:  # a --before tree from before the wings (#52), whose trainer was maddpgx.train
+    from maddpgx.train import configure_process, train_config  # type: ignore[no-redef]
 
 
 def _sha(path: Path) -> str:

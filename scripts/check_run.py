@@ -13,11 +13,11 @@ from __future__ import annotations
 import argparse
 import sys
 
-from maddpgx.calibration import binned_summary
+from maddpgx.analysis.calibration import binned_summary
 from maddpgx.cli import guarded
 from maddpgx.config import load_params
 from maddpgx.errors import LogError
-from maddpgx.reproduction import COLLAPSED_BELOW
+from maddpgx.pages.reproduction import COLLAPSED_BELOW
 from maddpgx.summary import read_episodes
 
 

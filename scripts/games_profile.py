@@ -6,7 +6,7 @@ of every game's params file, trained as the train stage trains it, then read wit
 In the smoke copy the params files are the smoke profile's (stage games_params writes them from its
 params.maddpg.yaml), so a profile takes seconds per configuration. Per game and configuration it writes
 the train stage's two files under ``--out-dir/<game>`` and prints the episodes' measures (the two counts
-and the game's outcome, maddpgx.games.measures) beside greedy play's (maddpgx.rollout.greedy_measures).
+and the game's outcome, maddpgx.analysis.measures) beside greedy play's (maddpgx.rl.rollout.greedy_measures).
 """
 
 from __future__ import annotations
@@ -18,12 +18,12 @@ from pathlib import Path
 import pandas as pd
 
 from maddpgx import summary
+from maddpgx.analysis.measures import episode_measures
 from maddpgx.cli import guarded
 from maddpgx.config import load_params
 from maddpgx.errors import ParamsError
-from maddpgx.games.measures import episode_measures
-from maddpgx.rollout import greedy_measures
-from maddpgx.train import configure_process, train_config
+from maddpgx.rl.rollout import greedy_measures
+from maddpgx.rl.train import configure_process, train_config
 
 
 @guarded

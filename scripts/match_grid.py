@@ -23,7 +23,7 @@ from maddpgx.cli import guarded
 from maddpgx.config import load_params
 from maddpgx.errors import ParamsError
 from maddpgx.grids import GRIDS, grid
-from maddpgx.train import configure_process, train_config
+from maddpgx.rl.train import configure_process, train_config
 
 BLOCK = 500
 

@@ -24,18 +24,19 @@ import pandas as pd
 import torch
 from ruamel.yaml import YAML
 
-from maddpgx import plots
+from maddpgx.analysis.calibration import binned_summary
 from maddpgx.atomic import atomic_path, check_writable, write_text
-from maddpgx.backends import make_batched_env
-from maddpgx.calibration import binned_summary, pilot_params
+from maddpgx.calibration import pilot_params
 from maddpgx.cli import guarded
 from maddpgx.config import Params, read_yaml
+from maddpgx.envs import make_batched_env
 from maddpgx.errors import LogError
-from maddpgx.learner import EnvSpec
 from maddpgx.logs import read_log, write_log
-from maddpgx.rollout import greedy_stats, play_episode
+from maddpgx.pages import plots
+from maddpgx.rl.learner import EnvSpec
+from maddpgx.rl.rollout import greedy_stats, play_episode
+from maddpgx.rl.train import CHECKPOINT_FILE, _as_frame, configure_process, train_config
 from maddpgx.summary import episode_table, load_models
-from maddpgx.train import CHECKPOINT_FILE, _as_frame, configure_process, train_config
 
 
 @guarded

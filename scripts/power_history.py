@@ -20,10 +20,10 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from maddpgx.analysis.power import runs_for_power, tost_runs
 from maddpgx.cli import guarded
 from maddpgx.extra_runs import load_extra
-from maddpgx.history_report import run_measures
-from maddpgx.power import runs_for_power, tost_runs
+from maddpgx.pages.history import run_measures
 from maddpgx.summary import read_episodes
 
 PROXIES = (("prey", "normal"), ("pred", "normal"), ("prey_online", "prey"))
@@ -32,7 +32,7 @@ DELTA = {"prey_above_zero": 500.0, "prey_above_predator_sum": 500.0, "touches": 
 
 def per_seed(config: str) -> pd.DataFrame:
     """Every run of ``config`` (the maddpg grid's seeds and params.extra.yaml's blocks of it): index seed,
-    columns the two counts and mean touches (maddpgx.history_report.run_measures)."""
+    columns the two counts and mean touches (maddpgx.pages.history.run_measures)."""
     extra, _ = load_extra()
     files = [Path(f"{extra.grid_spec().episodes_dir}/{config}.parquet")]
     files += [Path(f"data/extra/summary/{name}/episodes/{config}.parquet")

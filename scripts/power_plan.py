@@ -11,10 +11,10 @@ from __future__ import annotations
 import argparse
 import sys
 
+from maddpgx.analysis.metrics import METRICS, read_counts
+from maddpgx.analysis.power import paired_power, runs_for_power
 from maddpgx.cli import guarded
 from maddpgx.errors import LogError
-from maddpgx.metrics import METRICS, read_counts
-from maddpgx.power import paired_power, runs_for_power
 
 # (treated, baseline): the plan's targets, both on the prey's side (higher counts are better).
 TARGETS = (("prey_online", "prey"), ("prey", "normal"))

@@ -37,7 +37,7 @@ from pathlib import Path
 from ruamel.yaml import YAML
 
 from maddpgx.config import load_params
-from maddpgx.games.params import GAMES_DIR
+from maddpgx.games_params import GAMES_DIR
 from maddpgx.grids import GRIDS
 
 ROOT = Path(__file__).resolve().parents[1]

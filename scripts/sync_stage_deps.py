@@ -22,7 +22,7 @@ PROBE = (
 
 
 def _file(module: str) -> str:
-    """A module's source file; a package's is its ``__init__.py`` (maddpgx, maddpgx.games)."""
+    """A module's source file; a package's is its ``__init__.py`` (maddpgx, maddpgx.envs)."""
     path = f"src/{module.replace('.', '/')}"
     return f"{path}/__init__.py" if (ROOT / path).is_dir() else f"{path}.py"
 

@@ -18,11 +18,11 @@ import numpy as np
 import pandas as pd
 import torch
 
-from maddpgx.backends import make_batched_env
 from maddpgx.cli import guarded
 from maddpgx.config import load_params
+from maddpgx.envs import make_batched_env
 from maddpgx.errors import ParamsError
-from maddpgx.rollout import greedy_play, load_learner, prey_outside, unused_resets
+from maddpgx.rl.rollout import greedy_play, load_learner, prey_outside, unused_resets
 from maddpgx.summary import load_models
 
 

@@ -2,7 +2,7 @@
 
 Reads both grids' final policies (data/summary/policies, data/maddpg/summary/policies) of every
 configuration with a MADDPGX side, and every block of params.extra.yaml's own configurations with one
-(#43's history approximators; data/extra/summary/<block>/policies), and plays them (maddpgx.probe:
+(#43's history approximators; data/extra/summary/<block>/policies), and plays them (maddpgx.analysis.probe:
 crossplay.episodes per seed and condition, from cross-play's same-seed resets); writes reports/approximator_quality.csv,
 reports/approximator_use.csv, reports/approximator.png and reports/approximator.md, which ends with
 the findings written by hand (data/approximator/findings.md).
@@ -15,15 +15,15 @@ import sys
 import pandas as pd
 import torch
 
-from maddpgx import plots
+from maddpgx.analysis.probe import maddpgx_side, probe
 from maddpgx.atomic import write_text
 from maddpgx.cli import guarded, stage_args
 from maddpgx.config import load_params
 from maddpgx.extra_runs import block_params_file, load_extra
 from maddpgx.grids import GRIDS
-from maddpgx.probe import maddpgx_side, probe
-from maddpgx.probe_report import plot_links, probed_configs, quality_table, render, use_table, variant
-from maddpgx.report import read_upstream
+from maddpgx.pages import plots
+from maddpgx.pages.approximator import plot_links, probed_configs, quality_table, render, use_table, variant
+from maddpgx.pages.common import read_upstream
 from maddpgx.summary import load_models
 
 

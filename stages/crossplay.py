@@ -11,10 +11,11 @@ import sys
 
 import torch
 
-from maddpgx import crossplay, plots
+from maddpgx.analysis import crossplay
 from maddpgx.atomic import write_text
 from maddpgx.cli import guarded, stage_args
 from maddpgx.config import load_params
+from maddpgx.pages import plots
 from maddpgx.summary import load_models
 
 

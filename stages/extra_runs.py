@@ -13,14 +13,14 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from maddpgx import plots
 from maddpgx.atomic import write_text
 from maddpgx.cli import guarded, stage_args
 from maddpgx.config import load_params
 from maddpgx.errors import LogError
-from maddpgx.extra_report import plot_differences, pooled_counts, readings_frame, render
 from maddpgx.extra_runs import load_extra
-from maddpgx.report import read_block_machine, read_stage_episodes, read_upstream
+from maddpgx.pages import plots
+from maddpgx.pages.common import read_block_machine, read_stage_episodes, read_upstream
+from maddpgx.pages.extra_runs import plot_differences, pooled_counts, readings_frame, render
 
 
 @guarded

@@ -18,18 +18,18 @@ from pathlib import Path
 
 import pandas as pd
 
-from maddpgx import plots
+from maddpgx.analysis.games import all_measures, favoured_side, paper_agreement, readings
 from maddpgx.atomic import write_text
 from maddpgx.cli import guarded, stage_args
 from maddpgx.config import load_params
 from maddpgx.errors import ParamsError
 from maddpgx.extra_runs import load_extra
-from maddpgx.games.params import load_games, stage_key
-from maddpgx.games.reading import all_measures, favoured_side, paper_agreement, readings
-from maddpgx.games.report import plot_curves, plot_outcomes, plot_thresholds, probe_outcomes, render
+from maddpgx.games_params import load_games, stage_key
 from maddpgx.grids import grid
-from maddpgx.probe_report import quality_table, use_table
-from maddpgx.report import read_machine, read_stage_episodes, read_upstream, read_upstream_csv
+from maddpgx.pages import plots
+from maddpgx.pages.approximator import quality_table, use_table
+from maddpgx.pages.common import read_machine, read_stage_episodes, read_upstream, read_upstream_csv
+from maddpgx.pages.games import plot_curves, plot_outcomes, plot_thresholds, probe_outcomes, render
 
 GREEDY_COLUMNS = ["game", "config", "seed", "measure", "threshold", "value"]
 

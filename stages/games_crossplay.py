@@ -2,7 +2,7 @@
 
 Reads params.games.yaml (the trained configurations, the grid runs the plan reads, `crossplay`) and their
 final policies; writes reports/games_crossplay.csv: one row per game, adversary configuration and seed,
-good configuration and seed, greedy (maddpgx.crossplay.play). A configuration whose agents read a history
+good configuration and seed, greedy (maddpgx.analysis.crossplay.play). A configuration whose agents read a history
 (#43's windows) is left out: cross-play feeds each agent its current observation.
 """
 
@@ -14,14 +14,14 @@ from pathlib import Path
 import pandas as pd
 
 from maddpgx import summary
+from maddpgx.analysis.crossplay import Team, play
 from maddpgx.atomic import write_text
 from maddpgx.cli import guarded, stage_args
 from maddpgx.config import RunConfig, load_params
-from maddpgx.crossplay import Team, play
 from maddpgx.errors import ParamsError
-from maddpgx.games.params import game_params_file, load_games
+from maddpgx.games_params import game_params_file, load_games
 from maddpgx.grids import grid
-from maddpgx.train import configure_process
+from maddpgx.rl.train import configure_process
 
 
 def reads_history(config: RunConfig) -> bool:

@@ -7,7 +7,7 @@ plan, greedy play of final policies.
 
 Plays the configuration's final policies (data/games/summary/<game>/policies/<config>.pt; a grid run's
 from its grid's summary) greedily for plan.greedy_episodes episodes a run, from resets no training
-episode used, and writes every run's measures (maddpgx.games.reading.run_measures over all of them)
+episode used, and writes every run's measures (maddpgx.analysis.games.run_measures over all of them)
 to data/games/greedy/<game>-<config>.csv (an extension's: data/games/greedy/<key>.csv).
 """
 
@@ -18,12 +18,12 @@ import sys
 from pathlib import Path
 
 from maddpgx import summary
+from maddpgx.analysis.games import run_measures
 from maddpgx.atomic import write_text
 from maddpgx.cli import guarded
 from maddpgx.config import load_params
 from maddpgx.errors import ParamsError
-from maddpgx.games.greedy import greedy_episodes
-from maddpgx.games.params import (
+from maddpgx.games_params import (
     GAMES_DIR,
     GAMES_FILE,
     GamesPlan,
@@ -32,9 +32,9 @@ from maddpgx.games.params import (
     load_games,
     stage_key,
 )
-from maddpgx.games.reading import run_measures
 from maddpgx.grids import grid
-from maddpgx.train import configure_process
+from maddpgx.rl.greedy import greedy_episodes
+from maddpgx.rl.train import configure_process
 
 
 def measured(plan: GamesPlan, game: str, config: str, policies: Path, params_file: str) -> str:

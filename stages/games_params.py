@@ -3,7 +3,7 @@
     python stages/games_params.py      # writes data/games/params/<game>.yaml for every game
 
 Each is the grid's params file (params.maddpg.yaml: original MADDPG's recipe) with the game's env and
-params.games.yaml's configurations (maddpgx.games.params), so that a game trains with the stage script
+params.games.yaml's configurations (maddpgx.games_params), so that a game trains with the stage script
 the grids use; and per extension of the plan's internal pilot, data/games/params/<game>-seeds<a>-<b>.yaml,
 its game's file with train.seeds a..b:
 
@@ -17,7 +17,7 @@ import sys
 from pathlib import Path
 
 from maddpgx.cli import guarded
-from maddpgx.games.params import (
+from maddpgx.games_params import (
     GAMES_DIR,
     GAMES_FILE,
     extension_params_file,

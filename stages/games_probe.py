@@ -4,7 +4,7 @@ its enemies' actions, and does its actor use the predictions? (issue #51)
 Reads params.games.yaml (the trained configurations and extensions, `probe`, the plan's thresholds),
 each game's params file (stage games_params) and the final policies of every trained configuration
 with a MADDPGX side (data/games/summary/<game>/policies/<config>.pt; an extension's under
-data/games/summary/<game>/seeds<a>-<b>/), plays each (maddpgx.probe: probe.episodes per seed and
+data/games/summary/<game>/seeds<a>-<b>/), plays each (maddpgx.analysis.probe: probe.episodes per seed and
 condition, greedy and exploring) and writes reports/games_probe_quality.csv (link 1: one row per game,
 configuration, seed, play, side agent and tracked agent) and reports/games_probe_use.csv (link 2: one
 row per game, configuration, seed and input condition: the game's measures at its stated threshold and
@@ -19,13 +19,13 @@ from pathlib import Path
 import pandas as pd
 
 from maddpgx import summary
+from maddpgx.analysis.probe import maddpgx_side, probe
 from maddpgx.atomic import write_text
 from maddpgx.cli import guarded, stage_args
 from maddpgx.config import load_params
 from maddpgx.errors import ParamsError
-from maddpgx.games.params import GAMES_DIR, extension_params_file, game_params_file, load_games
-from maddpgx.probe import maddpgx_side, probe
-from maddpgx.train import configure_process
+from maddpgx.games_params import GAMES_DIR, extension_params_file, game_params_file, load_games
+from maddpgx.rl.train import configure_process
 
 KEYS = ["game", "config", "side"]
 QUALITY_COLUMNS = [*KEYS, "seed", "mode", "agent", "tracked", "relation", "loglik", "accuracy", "confidence",

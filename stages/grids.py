@@ -14,18 +14,20 @@ import sys
 
 import pandas as pd
 
-from maddpgx import comparison, crossplay, reproduction
+from maddpgx.analysis import crossplay
+from maddpgx.analysis.claims import CLAIMS
+from maddpgx.analysis.metrics import read_counts
+from maddpgx.analysis.tables import our_table, paper_table, read_paper_tables
 from maddpgx.atomic import write_text
-from maddpgx.claims import CLAIMS
 from maddpgx.cli import guarded, stage_args
 from maddpgx.config import load_params
-from maddpgx.extra_report import render_claims_at_n
 from maddpgx.grids import GRIDS
-from maddpgx.metrics import read_counts
-from maddpgx.report import read_upstream, read_upstream_csv
-from maddpgx.rollout import random_play
+from maddpgx.pages import grids as grids_page
+from maddpgx.pages import reproduction
+from maddpgx.pages.common import read_upstream, read_upstream_csv
+from maddpgx.pages.extra_runs import render_claims_at_n
+from maddpgx.rl.rollout import random_play
 from maddpgx.summary import read_episodes
-from maddpgx.tables import our_table, paper_table, read_paper_tables
 
 RANDOM_PLAY_EPISODES = 100  # per seed: touches per episode to ±0.03
 
@@ -52,10 +54,10 @@ def main() -> None:
     tables = {"paper": {t.number: paper_table(paper, t) for t in report.tables}}
     for name, p in grids.items():
         tables[name] = {t.number: our_table(counts[name], t, p.train.seeds) for t in report.tables}
-    claims = comparison.claims_by_source(tables, report.bootstrap_resamples, report.bootstrap_seed)
+    claims = grids_page.claims_by_source(tables, report.bootstrap_resamples, report.bootstrap_seed)
     modes = {name: reproduction.mode_table(counts[name], paper, list(p.configs)) for name, p in grids.items()}
     collapse = {name: reproduction.collapse_table(episodes[name]) for name in grids}
-    touches = {name: comparison.late_touches(episodes[name]) for name in grids}
+    touches = {name: grids_page.late_touches(episodes[name]) for name in grids}
     random_touches = float(random_play(first, RANDOM_PLAY_EPISODES)["greedy_touches"].mean())
     blocks = crossplay.grid_blocks(
         crossplay.read_results(f"{args.out_dir}/grids_crossplay.csv"), report.bootstrap_resamples, report.bootstrap_seed
@@ -63,7 +65,7 @@ def main() -> None:
     metric_of_table = {t.number: t.metric for t in report.tables}
     more_runs = render_claims_at_n(claims, extra_readings, metric_of_table, {c.key: c.statement for c in CLAIMS})
     findings = read_upstream(args.findings)
-    page = comparison.render_markdown(
+    page = grids_page.render_markdown(
         grids, claims, modes, collapse, touches, random_touches, blocks, findings, more_runs
     )
     write_text(f"{args.out_dir}/grids_claims.csv", claims.to_csv(index=False))

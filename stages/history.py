@@ -15,15 +15,16 @@ from pathlib import Path
 
 import pandas as pd
 
-from maddpgx import plots
+from maddpgx.analysis.history_probe import COLUMNS
 from maddpgx.atomic import write_text
 from maddpgx.cli import guarded, stage_args
 from maddpgx.config import load_params
 from maddpgx.errors import LogError
-from maddpgx.extra_report import GRID_SOURCE
 from maddpgx.extra_runs import load_extra
-from maddpgx.history_probe import COLUMNS
-from maddpgx.history_report import (
+from maddpgx.pages import plots
+from maddpgx.pages.common import read_block_machine, read_stage_episodes, read_upstream, read_upstream_csv
+from maddpgx.pages.extra_runs import GRID_SOURCE
+from maddpgx.pages.history import (
     cpu_check,
     cpu_check_markdown,
     links_markdown,
@@ -33,7 +34,6 @@ from maddpgx.history_report import (
     render,
     run_measures,
 )
-from maddpgx.report import read_block_machine, read_stage_episodes, read_upstream, read_upstream_csv
 
 
 @guarded

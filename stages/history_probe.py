@@ -2,7 +2,7 @@
 
 Plays params.extra.yaml's ``history_probe.config`` (the grid's final policies, both sides reading one
 observation), and fits and scores fresh approximators of each side's enemies for every window of
-``history_probe.histories`` (src/maddpgx/history_probe.py); writes reports/history_probe.csv, one row
+``history_probe.histories`` (src/maddpgx/analysis/history_probe.py); writes reports/history_probe.csv, one row
 per mode, side, window, seed and enemy. With no ``history_probe`` it writes the header alone.
 """
 
@@ -13,11 +13,11 @@ import sys
 import pandas as pd
 import torch
 
+from maddpgx.analysis.history_probe import COLUMNS, history_probe
 from maddpgx.atomic import write_text
 from maddpgx.cli import guarded, stage_args
 from maddpgx.config import load_params
 from maddpgx.extra_runs import load_extra
-from maddpgx.history_probe import COLUMNS, history_probe
 from maddpgx.summary import load_models
 
 

@@ -9,14 +9,14 @@ import sys
 
 import torch
 
-from maddpgx import plots
+from maddpgx.analysis.metrics import read_counts
+from maddpgx.analysis.tables import our_table, paper_table, read_paper_tables
 from maddpgx.atomic import write_text
 from maddpgx.cli import guarded, stage_args
 from maddpgx.config import load_params
-from maddpgx.metrics import read_counts
-from maddpgx.rollout import play_episode
+from maddpgx.pages import plots
+from maddpgx.rl.rollout import play_episode
 from maddpgx.summary import load_models, read_episodes
-from maddpgx.tables import our_table, paper_table, read_paper_tables
 
 
 @guarded

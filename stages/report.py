@@ -8,7 +8,8 @@ from pathlib import Path
 from maddpgx.atomic import write_text
 from maddpgx.cli import guarded, stage_args
 from maddpgx.config import load_params
-from maddpgx.report import build_report, read_upstream
+from maddpgx.pages.common import read_upstream
+from maddpgx.pages.readme import build_report
 
 
 @guarded

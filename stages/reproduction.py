@@ -11,15 +11,15 @@ import json
 import sys
 from pathlib import Path
 
-from maddpgx import reproduction
+from maddpgx.analysis.metrics import read_counts
+from maddpgx.analysis.tables import read_paper_tables
 from maddpgx.atomic import write_text
 from maddpgx.cli import guarded, stage_args
 from maddpgx.config import load_params
 from maddpgx.errors import LogError
-from maddpgx.metrics import read_counts
-from maddpgx.report import read_upstream
+from maddpgx.pages import reproduction
+from maddpgx.pages.common import read_upstream
 from maddpgx.summary import read_episodes
-from maddpgx.tables import read_paper_tables
 
 
 @guarded

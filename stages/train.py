@@ -17,7 +17,7 @@ from maddpgx import summary
 from maddpgx.atomic import check_writable
 from maddpgx.cli import guarded, stage_args
 from maddpgx.config import load_params
-from maddpgx.train import configure_process, train_config
+from maddpgx.rl.train import configure_process, train_config
 
 
 @guarded

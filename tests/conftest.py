@@ -147,7 +147,7 @@ def run_main(path: Path, cwd: Path, *args: str) -> subprocess.CompletedProcess[s
     finally:
         os.chdir(here)
         sys.argv = argv
-        # The train stage sets the process up for training (maddpgx.train.configure_process): undo what
+        # The train stage sets the process up for training (maddpgx.rl.train.configure_process): undo what
         # would outlive this call and change other tests' arithmetic.
         torch.set_flush_denormal(False)
         torch.set_num_threads(1)

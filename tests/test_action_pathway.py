@@ -9,15 +9,15 @@ import numpy as np
 import pytest
 import torch
 
-from maddpgx.approximator import OpponentApproximator, SharedApproximators, tracked_agents
-from maddpgx.backends import make_batched_env
 from maddpgx.config import ApproximatorParams, EnvParams, Params, parse_params
-from maddpgx.env import env_seeds, make_env
+from maddpgx.envs import make_batched_env
+from maddpgx.envs.mpe2_tag import env_seeds, make_env
+from maddpgx.envs.tag import PREDATOR_ACCEL, PREY_ACCEL, VectorTagEnv
 from maddpgx.errors import ParamsError
-from maddpgx.learner import EnvSpec, Learner
-from maddpgx.networks import init_generators
-from maddpgx.train import run
-from maddpgx.vector_env import PREDATOR_ACCEL, PREY_ACCEL, VectorTagEnv
+from maddpgx.rl.approximator import OpponentApproximator, SharedApproximators, tracked_agents
+from maddpgx.rl.learner import EnvSpec, Learner
+from maddpgx.rl.networks import init_generators
+from maddpgx.rl.train import run
 
 from .conftest import tiny_params, tiny_raw
 

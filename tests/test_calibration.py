@@ -9,15 +9,15 @@ import pandas as pd
 import pytest
 import torch
 
-from maddpgx.calibration import (
+from maddpgx.analysis.calibration import (
     binned_summary,
     counts_from_summary,
     log_count_distance,
     mode_shares,
-    pilot_params,
     projected_counts,
     starting_low,
 )
+from maddpgx.calibration import pilot_params
 from maddpgx.config import read_yaml
 from maddpgx.errors import ParamsError
 from maddpgx.summary import episode_table
@@ -185,7 +185,7 @@ def test_an_unfinished_pilot_is_summarised_from_its_last_checkpoint(tmp_path):
     """scripts/pilot.py --from-checkpoint: the checkpoint's episodes are the run's first episodes, exactly."""
     import importlib.util
 
-    from maddpgx.train import CHECKPOINT_FILE, train_config
+    from maddpgx.rl.train import CHECKPOINT_FILE, train_config
 
     from .conftest import tiny_params
 
@@ -231,8 +231,8 @@ def test_tanh_saturation_reads_a_pilots_folder_and_plays_greedy_stats_episodes(t
     from ruamel.yaml import YAML
 
     from maddpgx.config import parse_params
-    from maddpgx.rollout import greedy_stats
-    from maddpgx.train import train_config
+    from maddpgx.rl.rollout import greedy_stats
+    from maddpgx.rl.train import train_config
 
     from .conftest import tiny_raw
 

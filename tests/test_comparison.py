@@ -1,11 +1,11 @@
-"""Both grids beside the paper (maddpgx.comparison), on hand-made numbers."""
+"""Both grids beside the paper (maddpgx.pages.grids), on hand-made numbers."""
 
 from __future__ import annotations
 
 import pandas as pd
 import pytest
 
-from maddpgx.comparison import claims_by_source, late_touches, runs_needed, supported
+from maddpgx.pages.grids import claims_by_source, late_touches, runs_needed, supported
 
 
 def test_runs_needed_shrinks_the_observed_interval_as_one_over_root_n():
@@ -62,12 +62,13 @@ def test_late_touches_reads_the_last_episodes_of_each_run():
 
 def test_the_page_renders_every_section_for_two_grids():
     """On the committed grid's numbers, standing in for both grids (the layout, not the findings)."""
-    from maddpgx import crossplay, reproduction
-    from maddpgx.comparison import render_markdown
+    from maddpgx.analysis import crossplay
+    from maddpgx.analysis.metrics import read_counts
+    from maddpgx.analysis.tables import our_table, paper_table, read_paper_tables
     from maddpgx.config import load_params
-    from maddpgx.metrics import read_counts
+    from maddpgx.pages import reproduction
+    from maddpgx.pages.grids import render_markdown
     from maddpgx.summary import read_episodes
-    from maddpgx.tables import our_table, paper_table, read_paper_tables
 
     from .conftest import ROOT
 

@@ -6,13 +6,13 @@ import pandas as pd
 import pytest
 import yaml
 
-from maddpgx import crossplay
+from maddpgx.analysis import crossplay
 from maddpgx.config import parse_params
 from maddpgx.errors import LogError
 from maddpgx.grids import maddpg_raw
-from maddpgx.rollout import greedy_stats
+from maddpgx.rl.rollout import greedy_stats
+from maddpgx.rl.train import train_config
 from maddpgx.summary import policies_only, write_policies
-from maddpgx.train import train_config
 
 from .conftest import run_stage, tiny_raw
 

@@ -8,7 +8,7 @@ from mpe2 import simple_tag_v3
 from pettingzoo.test import parallel_api_test
 
 from maddpgx.config import EnvParams
-from maddpgx.env import BatchedTagEnv, make_env
+from maddpgx.envs.mpe2_tag import BatchedTagEnv, make_env
 
 
 def _random_actions(env, rng):

@@ -1,5 +1,5 @@
 """Extra seeds of a grid (issue #35): params.extra.yaml's checks, the blocks' params files, the machine
-record, and the plan's reading of the pooled runs (maddpgx.extra_runs, maddpgx.extra_report)."""
+record, and the plan's reading of the pooled runs (maddpgx.extra_runs, maddpgx.pages.extra_runs)."""
 
 from __future__ import annotations
 
@@ -15,9 +15,11 @@ import yaml
 from matplotlib.collections import PathCollection
 from matplotlib.figure import Figure
 
+from maddpgx.analysis.power import EQUIVALENT, HOLDS, REVERSED
 from maddpgx.config import read_yaml
 from maddpgx.errors import ParamsError
-from maddpgx.extra_report import (
+from maddpgx.extra_runs import block_raw, load_extra, parse_extra
+from maddpgx.pages.extra_runs import (
     NO_SPREAD,
     claims_at_n,
     complete,
@@ -30,8 +32,6 @@ from maddpgx.extra_report import (
     render,
     render_claims_at_n,
 )
-from maddpgx.extra_runs import block_raw, load_extra, parse_extra
-from maddpgx.power import EQUIVALENT, HOLDS, REVERSED
 
 from .conftest import ROOT, run_stage
 

@@ -9,11 +9,11 @@ import pytest
 from mpe2 import simple_adversary_v3, simple_crypto_v3, simple_push_v3
 from pettingzoo.test import api_test, parallel_api_test
 
-from maddpgx.games import GAMES, VectorAdversary, VectorCrypto, VectorPush, physics, push
-from maddpgx.games.measures import team_counts
-from maddpgx.metrics import counts_per_seed
+from maddpgx.analysis.measures import team_counts
+from maddpgx.analysis.metrics import counts_per_seed
+from maddpgx.envs import GAMES, VectorAdversary, VectorCrypto, VectorPush, physics, push
+from maddpgx.rl.train import run
 from maddpgx.summary import episode_table
-from maddpgx.train import run
 
 from .conftest import tiny_params
 

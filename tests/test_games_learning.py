@@ -11,8 +11,8 @@ import pytest
 import torch
 
 from maddpgx.config import parse_params
+from maddpgx.rl.train import run
 from maddpgx.summary import episode_table
-from maddpgx.train import run
 
 SCHEDULE = {"seeds": [0, 1, 2, 3], "batch_size": 256, "update_every": 25, "warmup_steps": 2500}
 EPISODES, LAST = 2000, 500

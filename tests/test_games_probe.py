@@ -1,4 +1,4 @@
-"""#36's two links on the games grid (stage games_probe, maddpgx.probe on another game): its unchanged play
+"""#36's two links on the games grid (stage games_probe, maddpgx.analysis.probe on another game): its unchanged play
 is the runs' greedy self-play in cross-play, it probes the MADDPGX side alone, the page shows both links,
 and bad input fails in one line with nothing written."""
 
@@ -8,14 +8,14 @@ import pandas as pd
 import pytest
 from ruamel.yaml import YAML
 
-from maddpgx import crossplay
+from maddpgx.analysis import crossplay
+from maddpgx.analysis.games import MEASURES
+from maddpgx.analysis.probe import CONDITIONS
 from maddpgx.config import load_params, parse_params, read_yaml
-from maddpgx.games.reading import MEASURES
-from maddpgx.games.report import probe_markdown, probe_outcomes
-from maddpgx.probe import CONDITIONS
-from maddpgx.probe_report import quality_table, use_table
+from maddpgx.pages.approximator import quality_table, use_table
+from maddpgx.pages.games import probe_markdown, probe_outcomes
+from maddpgx.rl.train import train_config
 from maddpgx.summary import load_models, policies_only, write_policies
-from maddpgx.train import train_config
 
 from .conftest import ROOT, games_trained, run_stage
 

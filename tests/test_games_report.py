@@ -1,4 +1,4 @@
-"""Issue #51's reading of the games grid (maddpgx.games.reading) and its page (stage games), on synthetic
+"""Issue #51's reading of the games grid (maddpgx.analysis.games) and its page (stage games), on synthetic
 episodes files whose effects are known."""
 
 from __future__ import annotations
@@ -10,9 +10,7 @@ import pandas as pd
 import pytest
 from ruamel.yaml import YAML
 
-from maddpgx.config import read_yaml
-from maddpgx.games.params import load_games, parse_games
-from maddpgx.games.reading import (
+from maddpgx.analysis.games import (
     AGREES,
     DISAGREES,
     EXTEND,
@@ -23,7 +21,9 @@ from maddpgx.games.reading import (
     readings,
     run_measures,
 )
-from maddpgx.power import EQUIVALENT, HOLDS, REVERSED, read
+from maddpgx.analysis.power import EQUIVALENT, HOLDS, REVERSED, read
+from maddpgx.config import read_yaml
+from maddpgx.games_params import load_games, parse_games
 from maddpgx.summary import write_episodes
 
 from .conftest import ROOT, games_trained, run_stage
@@ -251,8 +251,8 @@ def test_games_crossplay_plays_every_one_step_team_of_a_game(tmp_path):
     """Stage games_crossplay on two tiny trained simple_push configurations and a history one: the two
     play every pairing of their seeds; the history configuration, which cross-play cannot feed, is left out."""
     from maddpgx.config import parse_params
+    from maddpgx.rl.train import train_config
     from maddpgx.summary import policies_only, write_policies
-    from maddpgx.train import train_config
 
     raw = read_yaml(ROOT / "data/games/params/simple_push.yaml")
     raw["train"] |= {"episodes": 4, "seeds": [0, 1], "batch_size": 32, "warmup_steps": 50, "update_every": 10}

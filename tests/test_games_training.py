@@ -15,20 +15,20 @@ import torch
 from pettingzoo.test import parallel_api_test
 from ruamel.yaml import YAML
 
-from maddpgx import crossplay
-from maddpgx.backends import make_batched_env
+from maddpgx.analysis import crossplay
+from maddpgx.analysis.measures import episode_measures, team_counts
+from maddpgx.analysis.metrics import counts_per_seed
 from maddpgx.config import parse_params, read_yaml
-from maddpgx.env import make_env
+from maddpgx.envs import make_batched_env
+from maddpgx.envs.mpe2_tag import make_env
 from maddpgx.errors import ParamsError
-from maddpgx.games.measures import episode_measures, team_counts
-from maddpgx.games.params import extension_params_file, game_params_file, game_raw, load_games, parse_games
-from maddpgx.learner import EnvSpec, Learner
+from maddpgx.games_params import extension_params_file, game_params_file, game_raw, load_games, parse_games
 from maddpgx.logs import GAME_SCHEMA, SCHEMA, read_log, write_log
-from maddpgx.metrics import counts_per_seed
-from maddpgx.replay import ReplayBuffer
-from maddpgx.rollout import greedy_actions, greedy_measures
+from maddpgx.rl.learner import EnvSpec, Learner
+from maddpgx.rl.replay import ReplayBuffer
+from maddpgx.rl.rollout import greedy_actions, greedy_measures
+from maddpgx.rl.train import run, train_config
 from maddpgx.summary import GAME_EPISODES_SCHEMA, episode_table, read_episodes, write_episodes
-from maddpgx.train import run, train_config
 
 from .conftest import ROOT, TINY_PIPELINE_TRAIN, run_stage, tiny_params
 
@@ -81,7 +81,7 @@ def test_each_episodes_end_distances_are_the_outcomes_at_any_threshold(game):
 
 
 def test_a_twins_distances_are_measured_from_its_goal():
-    from maddpgx.games import VectorAdversary, VectorCrypto, VectorPush
+    from maddpgx.envs import VectorAdversary, VectorCrypto, VectorPush
 
     push = VectorPush(2)
     push.pos[:] = [[[0.0, 0.0], [0.3, 0.4]], [[1.0, 1.0], [0.0, 0.0]]]
@@ -343,10 +343,10 @@ def test_the_twin_is_bit_identical_to_mpe2_under_trained_play(game):
 
 @pytest.mark.parametrize("game", ["simple_push", "simple_tag"])
 def test_greedy_episodes_are_greedy_evaluation_and_history_agents_play_too(game):
-    """maddpgx.games.greedy plays as rollout.greedy_measures does (the same resets and shares), and a
+    """maddpgx.rl.greedy plays as rollout.greedy_measures does (the same resets and shares), and a
     configuration whose adversary reads a history window plays there, where greedy_measures refuses it."""
-    from maddpgx.games.greedy import greedy_episodes
-    from maddpgx.games.reading import run_measures
+    from maddpgx.analysis.games import run_measures
+    from maddpgx.rl.greedy import greedy_episodes
 
     params = parse_params(_tiny(game))
     result = train_config(params, "adversary_maddpg", progress=False)

@@ -11,16 +11,17 @@ import torch
 import yaml
 from scipy import stats
 
-from maddpgx import crossplay, history_probe, history_report
+from maddpgx.analysis import crossplay, history_probe
+from maddpgx.analysis.probe import probe
 from maddpgx.config import parse_params
-from maddpgx.env import BatchedTagEnv, env_seeds
+from maddpgx.envs.mpe2_tag import BatchedTagEnv, env_seeds
 from maddpgx.errors import ParamsError
 from maddpgx.extra_runs import Comparison, Plan, parse_extra
-from maddpgx.history import ObsWindows, latest
-from maddpgx.learner import EnvSpec, Learner, window_lengths
-from maddpgx.probe import probe
-from maddpgx.replay import ReplayBuffer
-from maddpgx.train import run, train_config
+from maddpgx.pages import history as history_page
+from maddpgx.rl.history import ObsWindows, latest
+from maddpgx.rl.learner import EnvSpec, Learner, window_lengths
+from maddpgx.rl.replay import ReplayBuffer
+from maddpgx.rl.train import run, train_config
 
 from .conftest import TINY_EXTRA, tiny_raw
 
@@ -335,14 +336,14 @@ def test_readings_follow_the_plan_direction_and_wait_for_n():
     plan = Plan(runs=4, comparisons=[Comparison(treated="t", baseline="b", better="lower")], delta=500, alpha=0.05)
     base = [1000.0, 2000.0, 3000.0, 4000.0]
     lower = _measures({"t": [b - 900 + 10 * i for i, b in enumerate(base)], "b": base})
-    row = history_report.readings(lower, plan).iloc[0]
+    row = history_page.readings(lower, plan).iloc[0]
     assert row.verdict == "holds" and row.better == "lower" and row["mean"] < 0 and row.p_holm == row.p
     early = _measures({"t": [0.0, 5.0, 9.0], "b": [1.0, 2.0, 3.0]})  # 3 of 4 runs: no verdict yet
-    assert history_report.readings(early, plan).iloc[0].verdict == "incomplete"
+    assert history_page.readings(early, plan).iloc[0].verdict == "incomplete"
     # Touches go the other way from the prey's counts, with their own delta.
     touch_plan = plan.model_copy(update={"touches_delta": 0.25})
     touches = _measures({"t": [1.0, 1.2, 1.1, 1.3], "b": [0.5, 0.6, 0.4, 0.5]}, "touches")
-    rows = history_report.readings(touches, touch_plan).set_index("measure")
+    rows = history_page.readings(touches, touch_plan).set_index("measure")
     assert rows.loc["touches"].better == "higher" and rows.loc["touches"].verdict == "holds"
 
 
@@ -355,14 +356,14 @@ def test_the_cpu_check_tests_only_configurations_trained_on_two_kinds_of_cpu():
         + [("b", s, "grid" if s < 4 else "b_04_07", "AVX2") for s in range(8)],
         columns=["config", "seed", "source", "vector_capability"],
     )
-    check = history_report.cpu_check(measures, runs)
+    check = history_page.cpu_check(measures, runs)
     assert list(check.config) == ["a"] and (check.grid_runs.item(), check.new_runs.item()) == (4, 4)
     expected = stats.mannwhitneyu([900, 950, 990, 1000], [100, 120, 140, 160], alternative="two-sided").pvalue
     assert check.p.item() == pytest.approx(expected) and check.grid_median.item() == 970.0
-    lines = history_report.cpu_check_markdown(check, runs, alpha=0.05)
+    lines = history_page.cpu_check_markdown(check, runs, alpha=0.05)
     assert "| `a` | 4 (AVX-512) | 4 (AVX2) | 970 / 130 | 0.03 |" in lines
     assert lines[-1] == "At α = 0.05 the two CPUs' runs differ for `a`: a reading that pools them says so."
-    same = history_report.cpu_check(measures, runs.assign(vector_capability="AVX2"))
-    assert history_report.cpu_check_markdown(same, runs, alpha=0.05) == [
+    same = history_page.cpu_check(measures, runs.assign(vector_capability="AVX2"))
+    assert history_page.cpu_check_markdown(same, runs, alpha=0.05) == [
         "Every configuration read here was trained on one kind of CPU: there is nothing to check."
     ]

@@ -6,12 +6,12 @@ import numpy as np
 import torch
 import torch.nn.functional as F
 
-from maddpgx.approximator import OpponentApproximator, SharedApproximators, tracked_agents
 from maddpgx.config import ApproximatorParams
-from maddpgx.env import BatchedTagEnv, env_seeds
-from maddpgx.learner import EnvSpec, Learner
-from maddpgx.networks import StackedMLP, init_generators
-from maddpgx.replay import ReplayBuffer, RowLayout
+from maddpgx.envs.mpe2_tag import BatchedTagEnv, env_seeds
+from maddpgx.rl.approximator import OpponentApproximator, SharedApproximators, tracked_agents
+from maddpgx.rl.learner import EnvSpec, Learner
+from maddpgx.rl.networks import StackedMLP, init_generators
+from maddpgx.rl.replay import ReplayBuffer, RowLayout
 
 from .conftest import tiny_params
 
@@ -325,7 +325,7 @@ def test_softmax_noise_explores_less_than_gumbel_once_logits_grow():
 
 
 def test_grad_clip_null_leaves_gradients_unclipped(monkeypatch):
-    import maddpgx.learner as learner_module
+    import maddpgx.rl.learner as learner_module
 
     calls = []
     monkeypatch.setattr(learner_module, "clip_grad_norm_per_seed", lambda params, norm: calls.append(norm))

@@ -12,7 +12,7 @@ import pytest
 import torch
 
 from maddpgx.config import parse_params
-from maddpgx.train import run
+from maddpgx.rl.train import run
 
 # Four seeds: with two, one change of random streams moved the prey's figure from 0.34 to
 # 0.38 touches per episode, across the 0.85 x random line.

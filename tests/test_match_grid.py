@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import yaml
 
+from maddpgx.rl.train import run
 from maddpgx.summary import episode_table, write_episodes
-from maddpgx.train import run
 
 from .conftest import run_script, tiny_params, tiny_raw
 

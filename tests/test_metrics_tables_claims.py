@@ -8,10 +8,9 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from maddpgx.claims import CLAIMS, Comparison, dominance, score, score_all, uncertainty, wins
-from maddpgx.claims import render_markdown as render_claims
-from maddpgx.config import load_params
-from maddpgx.metrics import (
+from maddpgx.analysis.claims import CLAIMS, Comparison, dominance, score, score_all, uncertainty, wins
+from maddpgx.analysis.claims import render_markdown as render_claims
+from maddpgx.analysis.metrics import (
     counts_per_seed,
     escaped_per_seed,
     headline_metrics,
@@ -22,8 +21,9 @@ from maddpgx.metrics import (
     tidy_counts,
     wilson_interval,
 )
+from maddpgx.analysis.tables import our_table, paper_table, read_paper_tables, render_markdown
+from maddpgx.config import load_params
 from maddpgx.summary import episode_table, read_episodes
-from maddpgx.tables import our_table, paper_table, read_paper_tables, render_markdown
 
 ROOT = Path(__file__).resolve().parents[1]
 AGENTS = [("adversary_0", "predator"), ("adversary_1", "predator"), ("adversary_2", "predator"), ("agent_0", "prey")]

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import torch
 
-from maddpgx.networks import StackedMLP, adam, clip_grad_norm_per_seed, init_generators
+from maddpgx.rl.networks import StackedMLP, adam, clip_grad_norm_per_seed, init_generators
 from maddpgx.rng import CounterRNG, open_unit
 
 

@@ -11,7 +11,7 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
-from maddpgx.metrics import HEADLINE_NAMES, counts_per_seed, escaped_per_seed, read_counts
+from maddpgx.analysis.metrics import HEADLINE_NAMES, counts_per_seed, escaped_per_seed, read_counts
 from maddpgx.summary import read_episodes
 
 from .conftest import copy_repo, edit_params, sh, stages_run

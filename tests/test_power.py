@@ -1,4 +1,4 @@
-"""The plan's power analysis and reading (maddpgx.power)."""
+"""The plan's power analysis and reading (maddpgx.analysis.power)."""
 
 from __future__ import annotations
 
@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from scipy import stats
 
-from maddpgx.power import EQUIVALENT, HOLDS, REVERSED, UNDECIDED, paired_power, read, runs_for_power
+from maddpgx.analysis.power import EQUIVALENT, HOLDS, REVERSED, UNDECIDED, paired_power, read, runs_for_power
 
 
 def test_power_is_the_textbook_matched_pairs_figure():

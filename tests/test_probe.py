@@ -10,13 +10,13 @@ import pandas as pd
 import pytest
 import torch
 
-from maddpgx import crossplay
+from maddpgx.analysis import crossplay
+from maddpgx.analysis.probe import CONDITIONS, _replace, derangement, maddpgx_side, probe
 from maddpgx.config import load_params, parse_params
 from maddpgx.errors import ParamsError
 from maddpgx.extra_runs import load_extra
-from maddpgx.probe import CONDITIONS, _replace, derangement, maddpgx_side, probe
-from maddpgx.probe_report import quality_table, render, use_table
-from maddpgx.train import train_config
+from maddpgx.pages.approximator import quality_table, render, use_table
+from maddpgx.rl.train import train_config
 
 from .conftest import run_stage, tiny_raw
 

@@ -15,11 +15,11 @@ import pytest
 import torch
 import yaml
 
-from maddpgx import checkpoint
 from maddpgx.atomic import atomic_path, write_folder, write_text
-from maddpgx.env import BatchedTagEnv
+from maddpgx.envs.mpe2_tag import BatchedTagEnv
 from maddpgx.errors import NumericsError, ParamsError
-from maddpgx.train import train_config
+from maddpgx.rl import checkpoint
+from maddpgx.rl.train import train_config
 
 from .conftest import run_stage, tiny_params, tiny_raw
 
@@ -273,7 +273,7 @@ def test_nan_reward_stops_naming_where(monkeypatch):
 
 
 def test_nan_loss_stops_naming_agent_and_quantity(monkeypatch, tmp_path):
-    from maddpgx.learner import Learner
+    from maddpgx.rl.learner import Learner
 
     original = Learner.critic_step
 

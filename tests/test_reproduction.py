@@ -8,8 +8,8 @@ import numpy as np
 import pandas as pd
 import yaml
 
-from maddpgx.reproduction import claims_summary, collapse_table, final_entropy, mode_table, paper_runs
-from maddpgx.tables import read_paper_tables
+from maddpgx.analysis.tables import read_paper_tables
+from maddpgx.pages.reproduction import claims_summary, collapse_table, final_entropy, mode_table, paper_runs
 
 from .conftest import ROOT, run_stage
 

@@ -10,8 +10,8 @@ import pytest
 import torch
 import yaml
 
+from maddpgx.analysis.metrics import tidy_counts
 from maddpgx.logs import SCHEMA, write_log
-from maddpgx.metrics import tidy_counts
 from maddpgx.summary import episode_table, write_episodes
 
 from .conftest import edit_params, run_stage, tiny_raw

@@ -11,12 +11,12 @@ import pandas as pd
 import pytest
 import torch
 
-from maddpgx import crossplay
+from maddpgx.analysis import crossplay
+from maddpgx.analysis.metrics import counts_per_seed
 from maddpgx.config import parse_params
 from maddpgx.errors import LogError
-from maddpgx.metrics import counts_per_seed
+from maddpgx.rl.train import run, train_config
 from maddpgx.summary import episode_table, policies_only, read_episodes, write_episodes, write_policies
-from maddpgx.train import run, train_config
 
 from .conftest import tiny_params, tiny_raw
 
@@ -76,7 +76,7 @@ def _bytes(obj: object) -> bytes:
 
 
 def test_learning_curves_are_the_mean_of_the_seeds_rolling_curves():
-    from maddpgx.plots import learning_curves, seed_curves
+    from maddpgx.pages.plots import learning_curves, seed_curves
 
     rng = np.random.default_rng(0)
     episodes = pd.DataFrame({"seed": np.repeat([0, 1], 50), "episode": np.tile(np.arange(50), 2),
@@ -93,5 +93,8 @@ def test_learning_curves_are_the_mean_of_the_seeds_rolling_curves():
 def test_reading_episodes_does_not_import_torch():
     # The stages that read only episodes (counts, tables, claims, report, reproduction) start without
     # torch's 1-3 s import; load_models and write_policies import it when called.
-    code = "import sys, maddpgx.summary, maddpgx.metrics, maddpgx.report\nassert 'torch' not in sys.modules\n"
+    code = (
+        "import sys, maddpgx.summary, maddpgx.analysis.metrics, maddpgx.pages.readme\n"
+        "assert 'torch' not in sys.modules\n"
+    )
     subprocess.run([sys.executable, "-c", code], check=True)

@@ -10,8 +10,8 @@ import torch
 import yaml
 
 from maddpgx.logs import read_log, write_log
+from maddpgx.rl.train import run
 from maddpgx.summary import read_episodes
-from maddpgx.train import run
 
 from .conftest import run_stage, tiny_params, tiny_raw
 
@@ -99,8 +99,8 @@ def test_stage_writes_what_the_two_step_path_wrote(tmp_path):
     policies from those files); the train stage now writes the last two itself, from memory. Both
     paths give the same bytes, on a configuration with every kind of network (dropout, online
     approximators of all agents): what let the grids' lock entries be re-recorded without retraining."""
+    from maddpgx.rl.train import train_config
     from maddpgx.summary import episode_table, load_models, policies_only, write_episodes, write_policies
-    from maddpgx.train import train_config
 
     for name in ("pred_online_all", "prey_dropout_critic"):
         params = tiny_params(episodes=6)
@@ -126,7 +126,7 @@ def test_stage_script_unknown_config(tmp_path):
 
 def test_progress_lines_when_not_a_terminal():
     """Under pytest stderr is no TTY: progress=None writes lines (episode, elapsed, ETA)."""
-    from maddpgx.train import train_config
+    from maddpgx.rl.train import train_config
 
     lines: list[str] = []
     train_config(tiny_params(), "normal", progress_line=lines.append, progress_every_s=0.0)

@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 
 from maddpgx.config import EnvParams
-from maddpgx.env import BatchedTagEnv
-from maddpgx.train import run
-from maddpgx.vector_env import VectorTagEnv
+from maddpgx.envs.mpe2_tag import BatchedTagEnv
+from maddpgx.envs.tag import VectorTagEnv
+from maddpgx.rl.train import run
 
 from .conftest import tiny_params
 

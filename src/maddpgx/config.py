@@ -52,11 +52,11 @@ TAG_ONLY = ("num_predators", "num_prey", "num_obstacles", "shaped_reward", "rewa
 
 class EnvParams(_Strict):
     """The MPE game (mpe2 1.1.1) and simple_tag's settings. The keys besides ``scenario`` and
-    ``backend`` are exactly the arguments of ``maddpgx.env.make_env``."""
+    ``backend`` are exactly the arguments of ``maddpgx.envs.mpe2_tag.make_env``."""
 
     # simple_tag: the paper's predator-prey game. The MADDPG paper's other competitive games
     # (issue #42; docs/games.md): simple_adversary (physical deception), simple_push (keep-away),
-    # simple_crypto (covert communication), each on its vector twin (maddpgx.games), with mpe2's
+    # simple_crypto (covert communication), each on its vector twin (maddpgx.envs), with mpe2's
     # default sizes and discrete actions.
     scenario: Scenario = "simple_tag"
     num_predators: PositiveInt = 3
@@ -181,7 +181,7 @@ class ApproximatorParams(_Strict):
     input: Literal["own", "tracked"] = "own"
     # How many of that agent's latest observations it reads (issue #43), newest first; 1: the
     # current one only (the paper's approximator). Before an episode's k-th step the window repeats
-    # the episode's first observation (maddpgx.history).
+    # the episode's first observation (maddpgx.rl.history).
     history: PositiveInt = 1
 
 
@@ -192,7 +192,7 @@ class SideParams(_Strict):
     dropout: Dropout = "none"
     dropout_p: Annotated[float, Field(ge=0.0, lt=1.0)] = 0.5
     approximator: ApproximatorParams = ApproximatorParams()
-    # How many of its own latest observations the actor reads (newest first; maddpgx.history). 1: the
+    # How many of its own latest observations the actor reads (newest first; maddpgx.rl.history). 1: the
     # current one (MADDPG). Above 1 with algo maddpg: the memory-only control of a history
     # approximator (issue #43), the same history without the approximator between it and the actor.
     actor_history: PositiveInt = 1
@@ -288,7 +288,7 @@ class Params(_Strict):
         # make_env builds mpe2's own env of any game (PettingZoo's API); the trainer steps the twin.
         if self.env.scenario != "simple_tag" and self.env.backend != "vector":
             raise ValueError(
-                f"env.backend: {self.env.scenario} trains on its vector twin (maddpgx.games, bit-identical to "
+                f"env.backend: {self.env.scenario} trains on its vector twin (maddpgx.envs, bit-identical to "
                 "mpe2): set env.backend: vector"
             )
         return self

@@ -55,7 +55,7 @@ class Comparison(BaseModel):
 
 
 class Plan(BaseModel):
-    """The reading fixed before the runs trained (data/plan.md; maddpgx.power.read)."""
+    """The reading fixed before the runs trained (data/plan.md; maddpgx.analysis.power.read)."""
 
     model_config = ConfigDict(extra="forbid", strict=True, frozen=True)
     runs: Annotated[int, Field(ge=2)]
@@ -72,7 +72,7 @@ class Plan(BaseModel):
 
 
 class HistoryProbe(BaseModel):
-    """Stage history_probe (issue #43, maddpgx.history_probe): which trained runs it plays, how long, and
+    """Stage history_probe (issue #43, maddpgx.analysis.history_probe): which trained runs it plays, how long, and
     which windows it fits."""
 
     model_config = ConfigDict(extra="forbid", strict=True, frozen=True)

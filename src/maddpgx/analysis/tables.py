@@ -1,0 +1,85 @@
+"""The paper's six tables, laid out from params (``report.tables``), ours beside the paper's.
+
+Rows are seeds in ``train.seeds`` order ("No. 1..S"); the same seed number shares
+its env reset sequence across configurations, so a row is a paired comparison.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from maddpgx.analysis.metrics import read_checked_csv
+from maddpgx.config import TableSpec
+from maddpgx.errors import LogError
+
+CAPTIONS = {
+    "prey_above_zero": "Episodes (of each run) in which the prey's reward was above zero.",
+    "prey_above_predator_sum": "Episodes (of each run) in which the prey's reward was above the predators' sum.",
+}
+PAPER_COLUMNS = ["table", "metric", "row", "column", "value"]
+
+
+def read_paper_tables(path: str | Path) -> pd.DataFrame:
+    """The transcribed paper tables (data/paper/tables.csv), checked."""
+    return read_checked_csv(path, PAPER_COLUMNS, "the paper's tables file")
+
+
+def paper_table(paper: pd.DataFrame, spec: TableSpec) -> pd.DataFrame:
+    """The paper's printed table ``spec.number``: index No. (1-based), columns as the spec; NaN = blank."""
+    t = paper[paper.table == spec.number]
+    wide = t.pivot(index="row", columns="column", values="value")
+    wide = wide.reindex(columns=spec.columns)
+    wide.index.name = "No."
+    return wide
+
+
+def our_table(tidy: pd.DataFrame, spec: TableSpec, seeds: Sequence[int]) -> pd.DataFrame:
+    """Our counts for table ``spec``: index No. 1..S (seed order), columns the spec's configs."""
+    t = tidy[tidy.metric == spec.metric]
+    wide = t.pivot(index="seed", columns="config", values="value")
+    missing = [c for c in spec.columns if c not in wide.columns]
+    if missing:
+        raise LogError(f"table {spec.number}: no counts for configuration(s) {missing}")
+    wide = wide.reindex(index=list(seeds), columns=spec.columns)
+    wide.index = pd.RangeIndex(1, len(seeds) + 1, name="No.")
+    return wide
+
+
+def side_by_side(ours: pd.DataFrame, paper: pd.DataFrame) -> pd.DataFrame:
+    """Tidy: No., seed column order kept; one row per (No., config) with ours and the paper's."""
+    index = ours.index.union(paper.index)
+    o = ours.reindex(index).stack(future_stack=True).rename("ours")
+    p = paper.reindex(index).stack(future_stack=True).rename("paper")
+    out = pd.concat([o, p], axis=1).reset_index()
+    out.columns = ["No.", "config", "ours", "paper"]
+    return out
+
+
+def _cell(ours: float, paper: float) -> str:
+    o = "" if np.isnan(ours) else f"{int(ours)}"
+    p = "—" if np.isnan(paper) else f"{int(paper)}"
+    return f"{o} ({p})" if o else f"({p})"
+
+
+def render_markdown(ours: pd.DataFrame, paper: pd.DataFrame, spec: TableSpec, seeds: Sequence[int]) -> str:
+    index = ours.index.union(paper.index)
+    o, p = ours.reindex(index), paper.reindex(index)
+    lines = [
+        f"### Table {spec.number}",
+        "",
+        f"{CAPTIONS[spec.metric]} Each cell: **ours (paper)**; a row is one seed of ours "
+        f"(No. k = seed {', '.join(f'{k + 1}→{s}' for k, s in enumerate(seeds))}) and one printed row of the paper.",
+        "",
+        "| No. | " + " | ".join(spec.columns) + " |",
+        "|---|" + "---|" * len(spec.columns),
+    ]
+    for no in index:
+        cells = [_cell(float(o.at[no, c]), float(p.at[no, c])) for c in spec.columns]
+        lines.append(f"| {no} | " + " | ".join(cells) + " |")
+    means = [f"{o[c].mean():.0f} ({p[c].mean():.0f})" for c in spec.columns]
+    lines.append("| mean | " + " | ".join(means) + " |")
+    return "\n".join(lines) + "\n"

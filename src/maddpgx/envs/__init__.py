@@ -1,0 +1,43 @@
+"""The games as B worlds behind one interface: what the trainer steps.
+
+Every game is a vector twin of its mpe2 1.1.1 scenario, bit-identical to it (positions, float32
+observations, float64 rewards, resets): :mod:`.tag` (simple_tag, the paper's benchmark, with
+``env.backend: vector``), :mod:`.adversary` (physical deception, ``simple_adversary``), :mod:`.push`
+(keep-away, ``simple_push``) and :mod:`.crypto` (covert communication, ``simple_crypto``, issue #42);
+:mod:`.physics` and :mod:`.base` hold what mpe2's World does for the last three. :mod:`.mpe2_tag` is
+mpe2's own simple_tag with the paper's reward shaping (``make_env``, a PettingZoo ParallelEnv) and B
+of it batched (``env.backend: mpe2``, the reference). :func:`make_batched_env` picks the batched
+env for ``env.scenario`` and ``env.backend``.
+"""
+
+from __future__ import annotations
+
+from maddpgx.config import EnvParams
+from maddpgx.envs.adversary import VectorAdversary
+from maddpgx.envs.base import VectorGame
+from maddpgx.envs.crypto import VectorCrypto
+from maddpgx.envs.mpe2_tag import BatchedTagEnv
+from maddpgx.envs.push import VectorPush
+from maddpgx.envs.tag import VectorTagEnv
+
+GAMES: dict[str, type[VectorGame]] = {
+    "simple_adversary": VectorAdversary,
+    "simple_push": VectorPush,
+    "simple_crypto": VectorCrypto,
+}
+BatchedEnv = BatchedTagEnv | VectorTagEnv | VectorGame
+
+
+def make_batched_env(params: EnvParams, batch: int) -> BatchedEnv:
+    """B worlds behind one interface; a game's backends give bit-identical numbers.
+
+    simple_tag's ``step`` also returns each world's touches; another game's ``outcome()`` says who
+    succeeded (``maddpgx.rl.train`` logs each)."""
+    if params.scenario != "simple_tag":
+        return GAMES[params.scenario](batch)
+    if params.backend == "vector":
+        return VectorTagEnv(params, batch)
+    return BatchedTagEnv(params, batch)
+
+
+__all__ = ["GAMES", "BatchedEnv", "VectorAdversary", "VectorCrypto", "VectorGame", "VectorPush", "make_batched_env"]

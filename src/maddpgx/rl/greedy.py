@@ -1,0 +1,62 @@
+"""Greedy play of a games-grid configuration's final policies (issue #51's secondary window).
+
+Each agent plays its argmax action; an agent whose actor or approximator reads a history keeps its own
+window (maddpgx.rl.history), so every configuration of the grid plays, #43's included. Episodes start from
+resets no training episode used (``rollout.unused_resets``). The result has the columns of the train
+stage's episodes file that ``maddpgx.analysis.games.run_measures`` reads, so both windows are read alike.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+import torch
+
+from maddpgx.config import Params
+from maddpgx.envs import make_batched_env
+from maddpgx.rl.history import ObsWindows
+from maddpgx.rl.rollout import load_learner, unused_resets
+
+
+@torch.no_grad()
+def greedy_episodes(params: Params, config: str, models: dict[str, object], episodes: int) -> pd.DataFrame:
+    """One row per seed and episode of greedy play: the teams' summed rewards, the two counts, and (another
+    game) each team's outcome at the game's threshold and distance from it at the episode's end, or
+    (simple_tag) touches, in the episodes file's column names."""
+    seeds = list(models["seeds"])  # type: ignore[call-overload]
+    env = make_batched_env(params.env, len(seeds))
+    learner = load_learner(params, config, models, env, windows=True)
+    windows = ObsWindows(learner.windows.lengths, env.obs_dims)
+    adversaries, good = params.env.sides
+    good_idx = [i for i, t in enumerate(env.teams) if t == good]
+    adversary_idx = [i for i, t in enumerate(env.teams) if t == adversaries]
+    tag = params.env.scenario == "simple_tag"
+    frames = []
+    obs = env.reset(unused_resets(seeds))
+    for episode in range(episodes):
+        if episode:
+            obs = env.reset()
+        reward = np.zeros((len(seeds), len(env.agents)))
+        touches = np.zeros(len(seeds), dtype=np.int64)
+        for t in range(params.env.max_cycles):
+            current = [torch.from_numpy(o).unsqueeze(1) for o in obs]
+            read = windows.start(current) if t == 0 else windows.push(current)
+            actions = torch.stack([a.greedy(read).squeeze(1) for a in learner.agents], dim=1).argmax(-1).numpy()
+            stepped = env.step(actions)
+            obs = stepped[0]
+            reward += stepped[1]
+            if tag:
+                touches += stepped[2]
+        good_sum, adversary_sum = reward[:, good_idx].sum(1), reward[:, adversary_idx].sum(1)
+        frame = {"seed": seeds, "episode": episode}
+        if tag:
+            frame |= {"prey": good_sum, "predator_sum": adversary_sum, "prey_above_zero": good_sum > 0,
+                      "prey_above_predator_sum": good_sum > adversary_sum, "touches": touches}  # fmt: skip
+        else:
+            success, distance = env.outcome(), env.distances()  # type: ignore[union-attr]
+            frame |= {"good": good_sum, "adversary_sum": adversary_sum, "good_above_zero": good_sum > 0,
+                      "good_above_adversaries": good_sum > adversary_sum, "good_success": success[0],
+                      "adversary_success": success[1], "good_distance": distance[0],
+                      "adversary_distance": distance[1]}  # fmt: skip
+        frames.append(pd.DataFrame(frame))
+    return pd.concat(frames, ignore_index=True).sort_values(["seed", "episode"], ignore_index=True)

@@ -490,6 +490,8 @@ stages:
       - src/maddpgx/cli.py
       - src/maddpgx/config.py
       - src/maddpgx/errors.py
+      - src/maddpgx/pages/__init__.py
+      - src/maddpgx/pages/tables.py
       - data/paper/tables.csv
       - reports/counts.csv
     params:
@@ -512,6 +514,8 @@ stages:
       - src/maddpgx/cli.py
       - src/maddpgx/config.py
       - src/maddpgx/errors.py
+      - src/maddpgx/pages/__init__.py
+      - src/maddpgx/pages/claims.py
       - data/paper/tables.csv
       - reports/counts.csv
     params:
@@ -597,6 +601,7 @@ stages:
       - src/maddpgx/errors.py
       - src/maddpgx/logs.py
       - src/maddpgx/pages/__init__.py
+      - src/maddpgx/pages/crossplay.py
       - src/maddpgx/pages/plots.py
       - src/maddpgx/rl/__init__.py
       - src/maddpgx/rl/approximator.py
@@ -647,6 +652,7 @@ stages:
       - src/maddpgx/grids.py
       - src/maddpgx/logs.py
       - src/maddpgx/pages/__init__.py
+      - src/maddpgx/pages/crossplay.py
       - src/maddpgx/pages/plots.py
       - src/maddpgx/rl/__init__.py
       - src/maddpgx/rl/approximator.py
@@ -1268,6 +1274,7 @@ stages:
       - src/maddpgx/logs.py
       - src/maddpgx/pages/__init__.py
       - src/maddpgx/pages/common.py
+      - src/maddpgx/pages/crossplay.py
       - src/maddpgx/pages/extra_runs.py
       - src/maddpgx/pages/grids.py
       - src/maddpgx/pages/reproduction.py

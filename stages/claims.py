@@ -8,12 +8,13 @@ from __future__ import annotations
 import json
 import sys
 
-from maddpgx.analysis.claims import render_markdown, score_all
+from maddpgx.analysis.claims import score_all
 from maddpgx.analysis.metrics import read_counts
 from maddpgx.analysis.tables import our_table, paper_table, read_paper_tables
 from maddpgx.atomic import write_text
 from maddpgx.cli import guarded, stage_args
 from maddpgx.config import load_params
+from maddpgx.pages.claims import render_markdown
 
 
 @guarded

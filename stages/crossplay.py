@@ -15,6 +15,7 @@ from maddpgx.analysis import crossplay
 from maddpgx.atomic import write_text
 from maddpgx.cli import guarded, stage_args
 from maddpgx.config import load_params
+from maddpgx.pages import crossplay as crossplay_page
 from maddpgx.pages import plots
 from maddpgx.summary import load_models
 
@@ -29,7 +30,7 @@ def main() -> None:
     models = {name: load_models(f"{args.policies_dir}/{name}.pt") for name in params.configs}  # all, before writing
     results = crossplay.play(crossplay.teams_of(params, models), settings.episodes, settings.seed)
     write_text(f"{args.out_dir}/crossplay.csv", results.to_csv(index=False))
-    page = crossplay.render_markdown(results, report.bootstrap_resamples, report.bootstrap_seed)
+    page = crossplay_page.render_markdown(results, report.bootstrap_resamples, report.bootstrap_seed)
     write_text(f"{args.out_dir}/crossplay.md", page)
     plots.save(plots.plot_crossplay(crossplay.matrix(results, "touches")), f"{args.out_dir}/crossplay.png")
 

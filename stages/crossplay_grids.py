@@ -17,6 +17,7 @@ from maddpgx.atomic import write_text
 from maddpgx.cli import guarded, stage_args
 from maddpgx.config import load_params
 from maddpgx.grids import GRIDS
+from maddpgx.pages import crossplay as crossplay_page
 from maddpgx.pages import plots
 from maddpgx.summary import load_models
 
@@ -37,7 +38,7 @@ def main() -> None:
     resamples, seed = report.bootstrap_resamples, report.bootstrap_seed
     blocks = crossplay.grid_blocks(results, resamples, seed)
     write_text(f"{args.out_dir}/grids_crossplay.csv", results.to_csv(index=False))
-    write_text(f"{args.out_dir}/grids_crossplay.md", crossplay.render_markdown(results, resamples, seed, blocks))
+    write_text(f"{args.out_dir}/grids_crossplay.md", crossplay_page.render_markdown(results, resamples, seed, blocks))
     plots.save(plots.plot_crossplay(crossplay.matrix(results, "touches")), f"{args.out_dir}/grids_crossplay.png")
 
 

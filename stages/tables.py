@@ -8,10 +8,11 @@ from __future__ import annotations
 import sys
 
 from maddpgx.analysis.metrics import read_counts
-from maddpgx.analysis.tables import our_table, paper_table, read_paper_tables, render_markdown, side_by_side
+from maddpgx.analysis.tables import our_table, paper_table, read_paper_tables, side_by_side
 from maddpgx.atomic import write_text
 from maddpgx.cli import guarded, stage_args
 from maddpgx.config import load_params
+from maddpgx.pages.tables import render_markdown
 
 
 @guarded

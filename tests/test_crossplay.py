@@ -10,6 +10,7 @@ from maddpgx.analysis import crossplay
 from maddpgx.config import parse_params
 from maddpgx.errors import LogError
 from maddpgx.grids import maddpg_raw
+from maddpgx.pages import crossplay as crossplay_page
 from maddpgx.rl.rollout import greedy_stats
 from maddpgx.rl.train import train_config
 from maddpgx.summary import policies_only, write_policies
@@ -138,7 +139,7 @@ def test_grid_blocks_measure_which_predators_touch_more():
     assert a.touches_low < a.touches < a.touches_high
     assert a.vs_other == pytest.approx(1.05) and 0.9 < a.vs_other_low < 1.05 < a.vs_other_high < 1.2
     assert b.vs_other_high < 0
-    assert "| `a` | `a` | 6 | 2.11 (" in "\n".join(crossplay.render_grid_blocks(blocks.reset_index()))
+    assert "| `a` | `a` | 6 | 2.11 (" in "\n".join(crossplay_page.render_grid_blocks(blocks.reset_index()))
 
 
 def test_teams_of_other_games_do_not_meet():

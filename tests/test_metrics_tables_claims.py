@@ -9,7 +9,6 @@ import pandas as pd
 import pytest
 
 from maddpgx.analysis.claims import CLAIMS, Comparison, dominance, score, score_all, uncertainty, wins
-from maddpgx.analysis.claims import render_markdown as render_claims
 from maddpgx.analysis.metrics import (
     counts_per_seed,
     escaped_per_seed,
@@ -21,8 +20,10 @@ from maddpgx.analysis.metrics import (
     tidy_counts,
     wilson_interval,
 )
-from maddpgx.analysis.tables import our_table, paper_table, read_paper_tables, render_markdown
+from maddpgx.analysis.tables import our_table, paper_table, read_paper_tables
 from maddpgx.config import load_params
+from maddpgx.pages.claims import render_markdown as render_claims
+from maddpgx.pages.tables import render_markdown
 from maddpgx.summary import episode_table, read_episodes
 
 ROOT = Path(__file__).resolve().parents[1]

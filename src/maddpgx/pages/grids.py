@@ -21,9 +21,9 @@ import numpy as np
 import pandas as pd
 
 from maddpgx.analysis.claims import CLAIMS, compares_within, score, uncertainty, verdict
-from maddpgx.analysis.crossplay import render_grid_blocks
 from maddpgx.analysis.metrics import HIGH_MODE_ABOVE, LOW_MODE_BELOW
 from maddpgx.config import Params
+from maddpgx.pages.crossplay import render_grid_blocks
 from maddpgx.pages.reproduction import COLLAPSED_BELOW, FINAL_EPISODES
 
 RUNS_NEEDED_CAP = 10_000  # beyond this, "> 10,000": the comparison is a tie for any practical grid

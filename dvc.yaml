@@ -439,6 +439,8 @@ stages:
       - src/maddpgx/config.py
       - src/maddpgx/errors.py
       - src/maddpgx/logs.py
+      - src/maddpgx/pages/__init__.py
+      - src/maddpgx/pages/outcomes.py
       - src/maddpgx/summary.py
       - data/summary/episodes
     params:
@@ -464,6 +466,8 @@ stages:
       - src/maddpgx/config.py
       - src/maddpgx/errors.py
       - src/maddpgx/logs.py
+      - src/maddpgx/pages/__init__.py
+      - src/maddpgx/pages/outcomes.py
       - src/maddpgx/summary.py
       - data/maddpg/summary/episodes
     params:

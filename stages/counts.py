@@ -11,10 +11,11 @@ from __future__ import annotations
 import json
 import sys
 
-from maddpgx.analysis.metrics import headline_metrics, outcome_markdown, outcome_shares, tidy_counts
+from maddpgx.analysis.metrics import headline_metrics, outcome_shares, tidy_counts
 from maddpgx.atomic import write_folder, write_text
 from maddpgx.cli import guarded, stage_args
 from maddpgx.config import load_params
+from maddpgx.pages.outcomes import outcome_markdown
 from maddpgx.summary import read_episodes
 
 

@@ -14,7 +14,6 @@ from maddpgx.analysis.metrics import (
     escaped_per_seed,
     headline_metrics,
     mode_counts,
-    outcome_markdown,
     outcome_shares,
     run_modes,
     tidy_counts,
@@ -23,6 +22,7 @@ from maddpgx.analysis.metrics import (
 from maddpgx.analysis.tables import our_table, paper_table, read_paper_tables
 from maddpgx.config import load_params
 from maddpgx.pages.claims import render_markdown as render_claims
+from maddpgx.pages.outcomes import outcome_markdown
 from maddpgx.pages.tables import render_markdown
 from maddpgx.summary import episode_table, read_episodes
 

@@ -91,22 +91,6 @@ def outcome_shares(tidy: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame(rows, columns=["config", "runs", "escaped", "share", "low", "high"])
 
 
-def outcome_markdown(shares: pd.DataFrame) -> str:
-    lines = [
-        "## Outcome modes: runs whose prey escaped",
-        "",
-        f"A run's prey escaped when the run is in the paper's high mode: prey reward > 0 in more than "
-        f"{HIGH_MODE_ABOVE:,} of {PAPER_EPISODES:,} episodes ({HIGH_MODE_ABOVE / PAPER_EPISODES:.0%} of a run's "
-        "episodes; the rule of every table here). Interval: Wilson 95 %.",
-        "",
-        "| configuration | escaped / runs | share | 95 % interval |",
-        "|---|---|---|---|",
-    ]
-    for r in shares.itertuples():
-        lines.append(f"| `{r.config}` | {r.escaped} / {r.runs} | {r.share:.0%} | {r.low:.0%}–{r.high:.0%} |")
-    return "\n".join(lines) + "\n"
-
-
 # What the headline calls each count: the metric's own name less what every one of them says (the
 # prey's reward is above ...), so that `dvc metrics show --md` fits a screen.
 HEADLINE_NAMES = {"prey_above_zero": "above_zero", "prey_above_predator_sum": "above_predators"}

@@ -55,6 +55,7 @@ trained:
   simple_crypto-adversary_maddpgx: {game: simple_crypto, config: adversary_maddpgx}
   simple_tag-ddpg: {game: simple_tag, config: ddpg}
   simple_tag-good_maddpg: {game: simple_tag, config: good_maddpg}
+  simple_tag-adversary_maddpg: {game: simple_tag, config: adversary_maddpg}
 # Seeds beyond train.seeds of a trained configuration (dvc.yaml: train_games_extension@<key>, outputs under
 # data/games/summary/<game>/seeds<first>-<last>/), for the comparisons the plan's internal pilot extends to
 # plan.max_runs runs; one line added as each trains, as with trained.

@@ -199,15 +199,9 @@ def test_an_unfinished_pilot_is_summarised_from_its_last_checkpoint(tmp_path):
     assert set(models["agents"]["adversary_0"]) >= {"actor", "approximator"} and models["seeds"] == [0, 1]
 
 
-def test_order_agreement_needs_three_configurations_and_an_order(monkeypatch):
+def test_order_agreement_needs_three_configurations_and_an_order():
     """The pattern's Spearman line: none under three configurations; undefined when a side is flat."""
-    import importlib.util
-    import sys
-
-    spec = importlib.util.spec_from_file_location("calibration_report", ROOT / "scripts/calibration_report.py")
-    report = importlib.util.module_from_spec(spec)
-    monkeypatch.setitem(sys.modules, spec.name, report)  # its dataclass looks its module up there
-    spec.loader.exec_module(report)
+    from maddpgx.pages import calibration as report
 
     def pattern(starting: dict[str, tuple[int, int] | None]):
         paper = {"normal": (4, 8), "pred": (5, 8), "prey": (8, 8), "pred_online": (0, 2)}

@@ -74,6 +74,7 @@ extensions:
   simple_crypto-good_maddpgx-seeds8-15: {game: simple_crypto, config: good_maddpgx, first: 8, last: 15}
   simple_crypto-adversary_maddpgx-seeds8-15: {game: simple_crypto, config: adversary_maddpgx, first: 8, last: 15}
   simple_tag-ddpg-seeds8-15: {game: simple_tag, config: ddpg, first: 8, last: 15}
+  simple_tag-good_maddpg-seeds8-15: {game: simple_tag, config: good_maddpg, first: 8, last: 15}
 # Issue #51's reading (data/games_plan.md; stage games): N and its cap, the windows, δ per kind of measure,
 # each game's thresholds (the stated one first), and the comparisons, each read on every game that trains
 # both configurations (simple_tag's maddpg is the maddpg grid's normal).

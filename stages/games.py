@@ -88,7 +88,7 @@ def main() -> None:
     greedy_measures = (
         pd.concat(greedy, ignore_index=True)[GREEDY_COLUMNS] if greedy else pd.DataFrame(columns=GREEDY_COLUMNS)
     )
-    greedy_table = readings(greedy_measures, plan, trained)
+    greedy_table = readings(greedy_measures, plan, trained, pilot=measures)  # at the primary window's N
     agreement = paper_agreement(table)
     favoured = favoured_side(measures, plan, trained)
     if favoured.empty:

@@ -135,6 +135,25 @@ def test_a_reading_waits_for_n_runs_and_the_pilot_extends_a_noisy_comparison():
     assert row.verdict == EXTEND and row.runs == plan.max_runs
 
 
+def test_a_secondary_window_is_read_at_the_n_the_primary_windows_pilot_decided():
+    """Greedy play's readings follow the primary window's pilot: a comparison the plan read at 8 runs
+    is not asked to extend because its greedy differences are noisier (and one it extended is read at 16)."""
+    plan = _plan()
+    quiet = _grid({"ddpg": 0.0, "good_maddpg": 0.3})
+    rng = np.random.default_rng(3)
+    noisy = {("simple_push", c): fake_episodes(range(8), rng, good_reward=-5.0) for c in ("ddpg", "good_maddpg")}
+    for seed in range(8):
+        frame = noisy[("simple_push", "good_maddpg")]
+        frame.loc[frame.seed == seed, "good"] += np.float16(3.0 * (-1) ** seed)
+    games = {"simple_push": ["ddpg", "good_maddpg"]}
+    primary, secondary = all_measures(quiet, plan), all_measures(noisy, plan)
+    assert _row(readings(secondary, plan, games), "good_maddpg", "ddpg", "good_reward").verdict == EXTEND
+    row = _row(readings(secondary, plan, games, pilot=primary), "good_maddpg", "ddpg", "good_reward")
+    assert row.runs == plan.runs and row.verdict not in (EXTEND, INCOMPLETE)
+    extended = _row(readings(primary, plan, games, pilot=secondary), "good_maddpg", "ddpg", "good_reward")
+    assert extended.runs == plan.max_runs and extended.verdict == EXTEND  # 8 runs of the 16 it asks
+
+
 def test_equivalence_wins_over_a_small_effect_in_this_plan():
     d = np.array([0.010, 0.012, 0.011, 0.009, 0.010, 0.011, 0.012, 0.010])  # off zero, far inside ±0.05
     assert read(d, 1, 0.05).verdict == HOLDS  # #43's order

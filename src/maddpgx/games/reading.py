@@ -149,22 +149,27 @@ def extension_needed(d: np.ndarray, delta: float, plan: GamesPlan) -> bool:
     return needed is None or needed > plan.runs
 
 
-def readings(measures: pd.DataFrame, plan: GamesPlan, games: Mapping[str, list[str]]) -> pd.DataFrame:
+def readings(
+    measures: pd.DataFrame, plan: GamesPlan, games: Mapping[str, list[str]], pilot: pd.DataFrame | None = None
+) -> pd.DataFrame:
     """One row per game, planned comparison, measure and threshold whose two configurations are in
     ``games`` (each game's configurations, its grid's runs included): the pairs, the mean difference
     (treated minus baseline), its 95 % and 90 % t intervals, p, the verdict and Holm p over the primary
     readings that have one. Only the stated threshold gets a verdict (the others: ``–``). The verdict is
     *incomplete* until both configurations have seeds 0..N-1, *extend* where the pilot asks for seeds up
-    to ``max_runs`` and they have not trained yet, *no spread* where the differences do not vary."""
+    to ``max_runs`` and they have not trained yet, *no spread* where the differences do not vary.
+    The pilot reads ``pilot`` (default ``measures``): the primary window's measures, so that a secondary
+    window (greedy play) is read at the N the plan decided, not at one of its own."""
     rows = []
     for game, configs in games.items():
         for c in plan.comparisons:
             if not {c.treated, c.baseline} <= set(configs):
                 continue
             primary = PRIMARY[game][c.side]
-            pilot = _pairs(measures, game, c, primary, _stated(plan, game, primary))
-            d_pilot = (pilot[c.treated] - pilot[c.baseline]).to_numpy()[: plan.runs]
-            have = min(len(_seeds(measures, game, c.treated)), len(_seeds(measures, game, c.baseline)))
+            decides = measures if pilot is None else pilot
+            first = _pairs(decides, game, c, primary, _stated(plan, game, primary))
+            d_pilot = (first[c.treated] - first[c.baseline]).to_numpy()[: plan.runs]
+            have = min(len(_seeds(decides, game, c.treated)), len(_seeds(decides, game, c.baseline)))
             extend = (
                 have >= plan.runs
                 and np.ptp(d_pilot) > 0

@@ -19,12 +19,21 @@ params.maddpg.yaml, train_maddpg@) the extra blocks (train_extra@) and the games
    game's params file;
 2. if any file differs, stops with exit status 1 and leaves dvc.lock alone;
 3. if all are byte-identical, records the new dependency and params hashes of every train stage
-   that dvc.lock holds, with its committed outputs' hashes (DVC's own save: what `dvc commit` writes).
+   that dvc.lock holds, with its committed outputs' hashes (DVC's own save: what `dvc commit` writes);
+4. then the downstream stages (every other stage whose only change is its code deps, in dependency
+   order, two at a time): each one's command runs with this tree's code; outputs equal to git's are
+   recorded as they are. Outputs that differ are the CPU's or the change's: greedy play and float32
+   sums part across vector widths (AVX2 against AVX-512), so the same command runs with ``--before``'s
+   code on this CPU, and where both trees' outputs are byte-identical the change kept the behaviour:
+   git's outputs (another CPU's sample of the same code) are restored and recorded. Any other stage
+   stops the script with exit status 1, git's outputs restored and dvc.lock left alone
+   (``--steps train`` or ``--steps downstream`` runs one half).
 """
 
 from __future__ import annotations
 
 import argparse
+import filecmp
 import os
 import re
 import subprocess
@@ -33,12 +42,17 @@ import tempfile
 from collections.abc import Iterable
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
+from threading import Lock
+from typing import TYPE_CHECKING
 
 from ruamel.yaml import YAML
 
 from maddpgx.config import load_params
 from maddpgx.games_params import GAMES_DIR
 from maddpgx.grids import GRIDS
+
+if TYPE_CHECKING:
+    from dvc.stage import Stage
 
 ROOT = Path(__file__).resolve().parents[1]
 CERTIFY = ROOT / "scripts" / "certify_logs.py"
@@ -128,11 +142,15 @@ def games_params_files(tree: Path, games: dict[str, list[str]], out_dir: Path, l
     return files
 
 
+def _add_worktree(worktree: Path, before: str) -> None:
+    subprocess.run(["git", "worktree", "add", "--detach", str(worktree), before], cwd=ROOT, check=True,
+                   capture_output=True)  # fmt: skip
+
+
 def recertified_stages(before: str, episodes: int, seeds: list[str], jobs: int = 2) -> list[str]:
     with tempfile.TemporaryDirectory() as tmp:
         worktree, hashes = Path(tmp) / "before", Path(tmp)
-        subprocess.run(["git", "worktree", "add", "--detach", str(worktree), before], cwd=ROOT, check=True,
-                       capture_output=True)  # fmt: skip
+        _add_worktree(worktree, before)
         try:
             # Every (tree, params file, hashes) to run: both trees' grids and extra configurations.
             runs = []
@@ -173,16 +191,19 @@ def recertified_stages(before: str, episodes: int, seeds: list[str], jobs: int =
     return commit_lock_entries()
 
 
-def commit_lock_entries() -> list[str]:
-    """Record every locked train stage's current dependency, params and output hashes in dvc.lock."""
+def commit_lock_entries(renew: Iterable[str] | None = None) -> list[str]:
+    """Record the current dependency, params and output hashes in dvc.lock of ``renew`` (default: every
+    locked train stage)."""
     from dvc.repo import Repo
 
     repo = Repo(str(ROOT))
     done = []
     with repo.lock:
         stages = repo.index.stages
-        locked = YAML(typ="safe").load((ROOT / "dvc.lock").read_text())["stages"]
-        renew = set(certified((s.addressing for s in stages), locked))
+        if renew is None:
+            locked = YAML(typ="safe").load((ROOT / "dvc.lock").read_text())["stages"]
+            renew = certified((s.addressing for s in stages), locked)
+        renew = set(renew)
         for stage in stages:
             if stage.addressing not in renew:
                 continue
@@ -193,15 +214,134 @@ def commit_lock_entries() -> list[str]:
     return done
 
 
+CODE_DEPS = ("src/", "stages/")  # a downstream stage is certified only where its code alone changed
+
+
+def code_only(changes: list) -> bool:
+    """Whether a stage's ``dvc status`` entries change nothing but its code dependencies."""
+    return bool(changes) and all(
+        isinstance(c, dict) and set(c) == {"changed deps"} and all(p.startswith(CODE_DEPS) for p in c["changed deps"])
+        for c in changes
+    )
+
+
+def _out_files(tree: Path, outs: list[str]) -> dict[str, Path]:
+    files = {}
+    for out in outs:
+        path = tree / out
+        for f in sorted(path.rglob("*")) if path.is_dir() else [path] if path.exists() else []:
+            if f.is_file():
+                files[str(f.relative_to(tree))] = f
+    return files
+
+
+def same_outputs(a: Path, b: Path, outs: list[str]) -> bool:
+    """Whether trees ``a`` and ``b`` hold byte-identical files under ``outs``."""
+    fa, fb = _out_files(a, outs), _out_files(b, outs)
+    return fa.keys() == fb.keys() and all(filecmp.cmp(fa[k], fb[k], shallow=False) for k in fa)
+
+
+def downstream_verdict(after_is_git: bool, after_is_before: bool | None) -> str:
+    """A downstream stage's certification: ``identical`` (this tree's code rewrote git's outputs),
+    ``cpu`` (git's outputs differ from this CPU's, but both trees' code write the same here), or
+    ``changed`` (the code's behaviour changed, or could not be told apart from the CPU's)."""
+    if after_is_git:
+        return "identical"
+    return "cpu" if after_is_before else "changed"
+
+
+class _Trees:
+    """This tree and a worktree of ``--before``, with git's outputs restored one stage at a time."""
+
+    def __init__(self, worktree: Path) -> None:
+        self.worktree, self.git = worktree, Lock()  # git's index lock: one git command at a time
+        self.env = {**os.environ, "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}"}
+
+    def run(self, tree: Path, cmd: str | list[str]) -> None:
+        env = {**self.env, "PYTHONPATH": str(tree / "src")}  # that tree's maddpgx
+        for line in cmd if isinstance(cmd, list) else [cmd]:
+            subprocess.run(line, shell=True, cwd=tree, env=env, check=True, stdout=subprocess.DEVNULL)
+
+    def is_git(self, tree: Path, outs: list[str]) -> bool:
+        with self.git:
+            status = subprocess.run(["git", "status", "--porcelain", "--untracked-files=all", "--", *outs],
+                                    cwd=tree, check=True, capture_output=True, text=True).stdout  # fmt: skip
+        return status == ""
+
+    def restore(self, tree: Path, outs: list[str]) -> None:
+        with self.git:
+            subprocess.run(["git", "restore", "--source=HEAD", "--worktree", "--", *outs], cwd=tree, check=True)
+            subprocess.run(["git", "clean", "-fdq", "--", *outs], cwd=tree, check=True)
+
+    def certify(self, stage: Stage) -> str:
+        outs = [o.def_path for o in stage.outs]
+        self.run(ROOT, stage.cmd)
+        if self.is_git(ROOT, outs):
+            return downstream_verdict(True, None)
+        self.run(self.worktree, stage.cmd)
+        verdict = downstream_verdict(False, same_outputs(ROOT, self.worktree, outs))
+        self.restore(ROOT, outs)
+        self.restore(self.worktree, outs)
+        return verdict
+
+
+def recertified_downstream(before: str, jobs: int = 2) -> list[str]:
+    """Certify every stale downstream stage (step 4 of the docstring) and record them; exit 1 if any
+    changed."""
+    import networkx as nx
+    from dvc.repo import Repo
+
+    repo = Repo(str(ROOT))
+    status = repo.status()
+    train = stage_prefixes()
+    stale = {s for s in repo.index.stages if s.addressing in status and not s.addressing.startswith(train)}
+    blocked = sorted(s.addressing for s in stale if not code_only(status[s.addressing]))
+    if blocked:
+        sys.exit(f"error: {', '.join(blocked)}: more than code deps changed (outputs, data or params); "
+                 "restore or `dvc repro` them first")  # fmt: skip
+    outs = [o.def_path for s in stale for o in s.outs]
+    unchanged = subprocess.run(["git", "diff", "--quiet", before, "HEAD", "--", *outs], cwd=ROOT).returncode == 0
+    if not unchanged:
+        sys.exit(f"error: the downstream stages' committed outputs differ between {before} and HEAD: "
+                 "--before must be the commit whose lock they were recorded at")  # fmt: skip
+    # repo.index.graph's edges run from a stage to the stages it reads: generations of the reverse.
+    order = list(nx.topological_generations(repo.index.graph.reverse().subgraph(stale)))
+    verdicts: dict[str, str] = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        worktree = Path(tmp) / "before"
+        _add_worktree(worktree, before)
+        try:
+            trees = _Trees(worktree)
+            for generation in order:
+                with ThreadPoolExecutor(jobs) as pool:
+                    for stage, verdict in zip(generation, pool.map(trees.certify, generation), strict=True):
+                        verdicts[stage.addressing] = verdict
+                        print(f"{stage.addressing}: {verdict}", flush=True)
+        finally:
+            subprocess.run(["git", "worktree", "remove", "--force", str(worktree)], cwd=ROOT, check=True)
+    changed = sorted(a for a, v in verdicts.items() if v == "changed")
+    if changed:
+        print(f"error: {', '.join(changed)}: outputs changed with the code on this CPU; git's outputs restored, "
+              "dvc.lock left as it was: `dvc repro` them", file=sys.stderr)  # fmt: skip
+        sys.exit(1)
+    return commit_lock_entries(verdicts)
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--before", required=True, help="the commit whose code produced the locked grid")
     parser.add_argument("--episodes", type=int, default=200)
     parser.add_argument("--seeds", nargs="+", default=[str(s) for s in range(8)])
     parser.add_argument("--jobs", type=int, default=2, help="short runs side by side (one per core)")
+    parser.add_argument("--steps", nargs="+", choices=["train", "downstream"], default=["train", "downstream"],
+                        help="the train stages (short runs), the others (their commands), or both")  # fmt: skip
     args = parser.parse_args()
-    stages = recertified_stages(args.before, args.episodes, args.seeds, args.jobs)
-    print(f"re-certified {len(stages)} stages in dvc.lock: {', '.join(stages)}")
+    if "train" in args.steps:
+        stages = recertified_stages(args.before, args.episodes, args.seeds, args.jobs)
+        print(f"re-certified {len(stages)} train stages in dvc.lock: {', '.join(stages)}")
+    if "downstream" in args.steps:
+        stages = recertified_downstream(args.before, args.jobs)
+        print(f"re-certified {len(stages)} downstream stages in dvc.lock: {', '.join(stages)}")
     return 0
 
 

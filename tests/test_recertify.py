@@ -18,9 +18,12 @@ from certify_logs import hashes  # noqa: E402
 from recertify import (  # noqa: E402
     certified,
     certify_warmup,
+    code_only,
+    downstream_verdict,
     extra_configs_params,
     games_params_files,
     locked_games,
+    same_outputs,
     stage_prefixes,
 )
 from sync_stage_deps import stage_scripts  # noqa: E402
@@ -97,3 +100,34 @@ def test_the_games_grids_stages_are_certified_on_their_games_params(tmp_path):
         assert "lacks good_maddpg" in str(stop.code)
     else:
         raise AssertionError("a --before without the trained configuration must stop")
+
+
+def test_a_downstream_stage_is_certified_only_where_its_code_alone_changed():
+    moved = [{"changed deps": {"src/maddpgx/analysis/games.py": "modified", "stages/games.py": "modified"}}]
+    assert code_only(moved)
+    assert not code_only([{"changed deps": {"data/games/greedy": "modified"}}])  # new data: a real re-run
+    assert not code_only([{"changed deps": {"src/maddpgx/config.py": "modified"}}, {"changed params": {"x": "y"}}])
+    assert not code_only([{"changed outs": {"reports/GAMES.md": "modified"}}])
+    assert not code_only(["changed checksum"])
+    assert not code_only([])
+
+
+def test_a_downstream_stage_passes_on_git_s_outputs_or_on_both_trees_agreeing_on_this_cpu():
+    assert downstream_verdict(after_is_git=True, after_is_before=None) == "identical"
+    assert downstream_verdict(after_is_git=False, after_is_before=True) == "cpu"  # another CPU's sample
+    assert downstream_verdict(after_is_git=False, after_is_before=False) == "changed"
+
+
+def test_outputs_compare_byte_for_byte_and_file_for_file(tmp_path):
+    a, b = tmp_path / "a", tmp_path / "b"
+    for tree in (a, b):
+        (tree / "reports" / "games").mkdir(parents=True)
+        (tree / "reports" / "games" / "x.png").write_bytes(b"\x89PNG 1")
+        (tree / "reports" / "GAMES.md").write_text("same")
+    outs = ["reports/games", "reports/GAMES.md"]
+    assert same_outputs(a, b, outs)
+    (b / "reports" / "games" / "x.png").write_bytes(b"\x89PNG 2")
+    assert not same_outputs(a, b, outs)
+    (b / "reports" / "games" / "x.png").write_bytes(b"\x89PNG 1")
+    (b / "reports" / "games" / "y.png").write_bytes(b"new")  # a file only one tree wrote
+    assert not same_outputs(a, b, outs)

@@ -11,7 +11,7 @@ import torch
 import yaml
 from scipy import stats
 
-from maddpgx import crossplay, history_probe, history_report
+from maddpgx import crossplay, history_probe, history_report, machine
 from maddpgx.config import parse_params
 from maddpgx.env import BatchedTagEnv, env_seeds
 from maddpgx.errors import ParamsError
@@ -284,8 +284,10 @@ def test_history_stages_read_the_plan_and_probe_the_trained_blocks(full_pipeline
     assert sorted(set(measures[measures.config == "prey_history"].seed)) == [0, 1, 2]
     page = (reports / "history.md").read_text()
     assert "incomplete (2 of 3)" in page and "block `prey_history_00_02`" in page
-    # The grid's runs (a made-up CPU, "test") beside blocks trained here: the plan's check before pooling.
-    assert "| `prey` | 2 (test) | 1 (AVX2) |" in page and "\n| `pred` | 2 (" not in page  # pred: one CPU
+    # The grid's runs (a made-up CPU, "test") beside blocks trained here, on this CPU's vector capability
+    # (AVX2 on the project's EPYC, AVX512 on a Xeon): the plan's check before pooling.
+    here = machine.describe()["vector_capability"]
+    assert f"| `prey` | 2 (test) | 1 ({here}) |" in page and "\n| `pred` | 2 (" not in page  # pred: one CPU
     assert (reports / "history.png").read_bytes()[:4] == b"\x89PNG"
     # Stage approximator probed the trained history block beside the one-step configurations.
     quality = pd.read_csv(reports / "approximator_quality.csv")

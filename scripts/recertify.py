@@ -26,7 +26,8 @@ params.maddpg.yaml, train_maddpg@) the extra blocks (train_extra@) and the games
    sums part across vector widths (AVX2 against AVX-512), so the same command runs with ``--before``'s
    code on this CPU, and where both trees' outputs are byte-identical the change kept the behaviour:
    git's outputs (another CPU's sample of the same code) are restored and recorded. Any other stage
-   stops the script with exit status 1, git's outputs restored and dvc.lock left alone
+   keeps git's outputs and its old lock entry, and the script exits with status 1 naming it, after
+   recording the rest, so that `dvc repro` reruns only it and what reads it
    (``--steps train`` or ``--steps downstream`` runs one half).
 """
 
@@ -319,12 +320,20 @@ def recertified_downstream(before: str, jobs: int = 2) -> list[str]:
                         print(f"{stage.addressing}: {verdict}", flush=True)
         finally:
             subprocess.run(["git", "worktree", "remove", "--force", str(worktree)], cwd=ROOT, check=True)
+    # The certified stages are recorded even where others changed, so that `dvc repro` reruns the
+    # changed ones and what reads them, not every stale stage (the greedy stages alone take ~30 min).
+    done = commit_lock_entries(certified_downstream(verdicts))
     changed = sorted(a for a, v in verdicts.items() if v == "changed")
     if changed:
         print(f"error: {', '.join(changed)}: outputs changed with the code on this CPU; git's outputs restored, "
-              "dvc.lock left as it was: `dvc repro` them", file=sys.stderr)  # fmt: skip
+              "their lock entries left as they were: `dvc repro` them", file=sys.stderr)  # fmt: skip
         sys.exit(1)
-    return commit_lock_entries(verdicts)
+    return done
+
+
+def certified_downstream(verdicts: dict[str, str]) -> list[str]:
+    """The stages whose lock entries may be renewed: all but those whose outputs changed."""
+    return [stage for stage, verdict in verdicts.items() if verdict != "changed"]
 
 
 def main() -> int:

@@ -17,6 +17,7 @@ sys.path.insert(0, str(ROOT / "scripts"))
 from certify_logs import hashes  # noqa: E402
 from recertify import (  # noqa: E402
     certified,
+    certified_downstream,
     certify_warmup,
     code_only,
     downstream_verdict,
@@ -116,6 +117,11 @@ def test_a_downstream_stage_passes_on_git_s_outputs_or_on_both_trees_agreeing_on
     assert downstream_verdict(after_is_git=True, after_is_before=None) == "identical"
     assert downstream_verdict(after_is_git=False, after_is_before=True) == "cpu"  # another CPU's sample
     assert downstream_verdict(after_is_git=False, after_is_before=False) == "changed"
+
+
+def test_the_certified_stages_are_recorded_beside_a_changed_one():
+    verdicts = {"games_greedy@simple_tag-ddpg": "identical", "approximator": "changed", "games_crossplay": "cpu"}
+    assert certified_downstream(verdicts) == ["games_greedy@simple_tag-ddpg", "games_crossplay"]
 
 
 def test_outputs_compare_byte_for_byte_and_file_for_file(tmp_path):

@@ -4,14 +4,17 @@ FLOPs are counted by torch.utils.flop_counter (matmuls, forward and backward) ov
 round at the paper's batch of 1024; the peak is a 2048^3 single-thread matmul.
 
     python benchmarks/update_flops.py --seeds 1 8 --configs normal pred
+    python benchmarks/update_flops.py --seeds 8 --configs normal --ops    # and where a round's CPU time goes
 """
 
 from __future__ import annotations
 
 import argparse
 import time
+from collections.abc import Callable
 
 import torch
+from torch.profiler import ProfilerActivity, profile
 from torch.utils.flop_counter import FlopCounterMode
 
 from maddpgx.config import load_params
@@ -19,6 +22,8 @@ from maddpgx.envs import make_batched_env
 from maddpgx.rl.learner import EnvSpec, Learner
 from maddpgx.rl.replay import ReplayBuffer
 from maddpgx.rl.train import configure_process
+
+MATMULS = ("aten::bmm", "aten::baddbmm", "aten::mm", "aten::addmm")
 
 
 def matmul_peak(n: int = 2048, repeats: int = 5) -> float:
@@ -34,11 +39,25 @@ def _time(fn) -> float:
     return time.perf_counter() - t0
 
 
+def print_ops(round_fn: Callable[[], object], rounds: int, top: int = 8) -> None:
+    """The ops with the most self CPU time over ``rounds`` rounds, as shares of their sum."""
+    with profile(activities=[ProfilerActivity.CPU]) as prof:
+        for _ in range(rounds):
+            round_fn()
+    events = prof.key_averages()
+    total = sum(e.self_cpu_time_total for e in events)
+    matmuls = sum(e.self_cpu_time_total for e in events if e.key in MATMULS)
+    print(f"#   under torch.profiler: {total / rounds / 1e3:.0f} ms a round, batched matmuls {matmuls / total:.0%}; "
+          + ", ".join(f"{e.key} {e.self_cpu_time_total / total:.0%}"
+                      for e in sorted(events, key=lambda e: -e.self_cpu_time_total)[:top]))  # fmt: skip
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--seeds", type=int, nargs="+", default=[1, 8])
     parser.add_argument("--configs", nargs="+", default=["normal", "pred"])
     parser.add_argument("--rounds", type=int, default=10)
+    parser.add_argument("--ops", action="store_true", help="also print the ops taking most of a round (torch.profiler)")
     args = parser.parse_args()
     configure_process()
     params = load_params()
@@ -65,6 +84,8 @@ def main() -> None:
             seconds = min(_time(lambda lrn=learner, buf=buffer: lrn.update(buf)) for _ in range(args.rounds))
             print(f"| {config} | {n} | {flops:.2f} | {seconds:.3f} | {flops / seconds:.1f} "
                   f"| {100 * flops / seconds / peak:.0f} % |", flush=True)  # fmt: skip
+            if args.ops:
+                print_ops(lambda lrn=learner, buf=buffer: lrn.update(buf), args.rounds)
 
 
 if __name__ == "__main__":

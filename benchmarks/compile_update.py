@@ -1,7 +1,7 @@
 """torch.compile on an update round (issue #53): its speed and whether it keeps the results bit-identical.
 
 Two learners of one configuration start from the same state and update on the same replay buffer
-(random rows, as benchmarks/update_flops.py fills it); in one, every agent's four networks' forwards
+(update_flops.py's: random rows); in one, every agent's four networks' forwards
 are compiled (``torch.compile(dynamic=False)``). Prints the first compiled round's time (the
 compilation), whether the actors' parameters are still bit-identical after ``--rounds`` rounds, and
 both learners' best round time.
@@ -15,26 +15,14 @@ import argparse
 import time
 
 import torch
+from update_flops import learner_and_buffer  # this folder's: the same learner and buffer
 
-from maddpgx.config import Params, load_params
-from maddpgx.envs import make_batched_env
-from maddpgx.rl.learner import EnvSpec, Learner
+from maddpgx.config import load_params
+from maddpgx.rl.learner import Learner
 from maddpgx.rl.replay import ReplayBuffer
 from maddpgx.rl.train import configure_process
 
 NETS = ("actor", "critic", "target_actor", "target_critic")
-
-
-def learner_and_buffer(params: Params, config: str, seeds: int) -> tuple[Learner, ReplayBuffer]:
-    tp = params.train.model_copy(update={"seeds": list(range(seeds))})
-    spec = EnvSpec.of(make_batched_env(params.env, seeds), params.env)
-    learner = Learner(params.config(config), tp, spec, tp.seeds)
-    buffer = ReplayBuffer(seeds, 4096, spec.obs_dims, spec.act_dim, "cpu")
-    buffer.rows.normal_(generator=torch.Generator().manual_seed(0))
-    buffer.size = 4096
-    for a in buffer.stored().actions:
-        a.zero_()[..., 0] = 1.0
-    return learner, buffer
 
 
 def best_round(learner: Learner, buffer: ReplayBuffer, repeats: int = 10) -> float:

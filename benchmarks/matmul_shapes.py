@@ -18,6 +18,7 @@ import time
 from collections.abc import Callable
 
 import torch
+from update_flops import matmul_peak  # this folder's: the same peak
 
 from maddpgx.config import load_params
 from maddpgx.envs import make_batched_env
@@ -34,11 +35,6 @@ def best_seconds(fn: Callable[[], object], repeats: int) -> float:
             fn()
         best = min(best, (time.perf_counter() - t0) / repeats)
     return best
-
-
-def matmul_peak(n: int = 2048) -> float:
-    a, b = torch.randn(n, n), torch.randn(n, n)
-    return 2 * n**3 / best_seconds(lambda: a @ b, 3) / 1e9
 
 
 def shape_throughput(stack: int, batch: int, fan_in: int, fan_out: int, repeats: int) -> dict[str, float]:

@@ -17,7 +17,7 @@ import torch
 from torch.profiler import ProfilerActivity, profile
 from torch.utils.flop_counter import FlopCounterMode
 
-from maddpgx.config import load_params
+from maddpgx.config import Params, load_params
 from maddpgx.envs import make_batched_env
 from maddpgx.rl.learner import EnvSpec, Learner
 from maddpgx.rl.replay import ReplayBuffer
@@ -37,6 +37,19 @@ def _time(fn) -> float:
     t0 = time.perf_counter()
     fn()
     return time.perf_counter() - t0
+
+
+def learner_and_buffer(params: Params, config: str, seeds: int) -> tuple[Learner, ReplayBuffer]:
+    """A fresh learner of ``config`` at ``seeds`` seeds and a full buffer of random rows (one-hot actions)."""
+    tp = params.train.model_copy(update={"seeds": list(range(seeds))})
+    spec = EnvSpec.of(make_batched_env(params.env, seeds), params.env)
+    learner = Learner(params.config(config), tp, spec, tp.seeds)
+    buffer = ReplayBuffer(seeds, 4096, spec.obs_dims, spec.act_dim, "cpu")
+    buffer.rows.normal_(generator=torch.Generator().manual_seed(0))
+    buffer.size = 4096
+    for a in buffer.stored().actions:
+        a.zero_()[..., 0] = 1.0
+    return learner, buffer
 
 
 def print_ops(round_fn: Callable[[], object], rounds: int, top: int = 8) -> None:
@@ -67,16 +80,7 @@ def main() -> None:
     print("|---|---|---|---|---|---|")
     for config in args.configs:
         for n in args.seeds:
-            tp = params.train.model_copy(update={"seeds": list(range(n))})
-            env = make_batched_env(params.env, n)
-            spec = EnvSpec.of(env, params.env)
-            learner = Learner(params.config(config), tp, spec, tp.seeds)
-            buffer = ReplayBuffer(n, 4096, spec.obs_dims, spec.act_dim, "cpu")
-            g = torch.Generator().manual_seed(0)
-            buffer.rows.normal_(generator=g)
-            buffer.size = 4096
-            for a in buffer.stored().actions:
-                a.zero_()[..., 0] = 1.0
+            learner, buffer = learner_and_buffer(params, config, n)
             learner.update(buffer)  # warm-up
             with FlopCounterMode(display=False) as counter:
                 learner.update(buffer)

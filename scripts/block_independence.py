@@ -14,6 +14,8 @@ from __future__ import annotations
 import argparse
 import sys
 
+import pandas as pd
+
 from maddpgx.config import load_params
 from maddpgx.rl.train import configure_process, run
 
@@ -32,7 +34,7 @@ def main() -> int:
     configure_process()
     params = load_params(args.params)
 
-    def log(seeds: int):  # type: ignore[no-untyped-def]
+    def log(seeds: int) -> pd.DataFrame:
         train = params.train.model_copy(update={"seeds": list(range(seeds)), "episodes": args.episodes,
                                                 "warmup_steps": args.warmup_steps, "checkpoint_every": 0})  # fmt: skip
         return run(params.model_copy(update={"train": train}), args.config)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 import torch
 import torch.nn.functional as F
 
@@ -228,7 +229,8 @@ def test_stacked_approximator_equals_separate_networks():
         torch.testing.assert_close(predicted[..., 10:15], torch.softmax(separate[2](obs[3]), -1), rtol=1e-4, atol=1e-4)
 
 
-def test_shared_online_approximators_step_as_separate_ones():
+@pytest.mark.parametrize("batch", [1, 3])  # one transition a seed (the env step's) and a minibatch
+def test_shared_online_approximators_step_as_separate_ones(batch):
     """Three predators' approximators stacked into one network and optimizer take exactly the
     steps they would take each with its own."""
     rng = np.random.default_rng(2)
@@ -247,8 +249,8 @@ def test_shared_online_approximators_step_as_separate_ones():
     alone, members = approximators(), approximators()
     shared = SharedApproximators(members)
     for _ in range(30):
-        obs = [torch.from_numpy(rng.normal(size=(s, 1, d)).astype(np.float32)) for d in obs_dims]
-        actions = [F.one_hot(torch.from_numpy(rng.integers(0, 5, (s, 1))), 5).float() for _ in obs_dims]
+        obs = [torch.from_numpy(rng.normal(size=(s, batch, d)).astype(np.float32)) for d in obs_dims]
+        actions = [F.one_hot(torch.from_numpy(rng.integers(0, 5, (s, batch))), 5).float() for _ in obs_dims]
         losses = shared.step(obs, actions)
         for a, loss in zip(alone, losses, strict=True):
             assert torch.equal(a.update(obs, actions), loss)

@@ -59,6 +59,16 @@ def test_counter_rng_is_per_seed_and_uniform():
     assert int(counts.min()) > 19_000
 
 
+def test_normal_draws_two_calls_in_one_pass():
+    """normal_np hashes its Box-Muller pair at once: the numbers of two consecutive uniform calls."""
+    at_once, one_by_one = (CounterRNG([3, 4], "explore", per_agent=4) for _ in range(2))
+    for _ in range(3):
+        u1, u2 = one_by_one.uniform_np(5), one_by_one.uniform_np(5)
+        expected = np.sqrt(np.float32(-2.0) * np.log(u1)) * np.cos(np.float32(2.0 * np.pi) * u2)
+        assert np.array_equal(at_once.normal_np(5), expected)
+    assert at_once.counter == one_by_one.counter == 6
+
+
 def test_grad_clip_is_per_seed():
     w = torch.nn.Parameter(torch.zeros(2, 3))
     w.grad = torch.tensor([[3.0, 4.0, 0.0], [0.03, 0.04, 0.0]])
@@ -68,12 +78,13 @@ def test_grad_clip_is_per_seed():
     assert torch.allclose(w.grad[1], torch.tensor([0.03, 0.04, 0.0]))  # under the limit: untouched
 
 
+@pytest.mark.parametrize("shapes", [[(3, 7, 5), (3, 1, 5), (11,)], [(4001,)]], ids=["foreach", "one tensor"])
 @pytest.mark.parametrize("flush_denormal", [False, True])
-def test_adam_matches_torch_adam_bit_for_bit(flush_denormal):
-    """networks.Adam takes sqrt of max(v, smallest normal) for speed; its steps stay torch's exactly,
-    with gradients that are exactly zero for some weights (never moved) or tiny (denormal moments)."""
+def test_adam_matches_torch_adam_bit_for_bit(flush_denormal, shapes):
+    """networks.Adam takes sqrt of max(v, smallest normal) for speed, and steps one tensor (the online
+    approximators' flat one) op by op into a kept buffer; its steps stay torch's exactly, with gradients
+    that are exactly zero for some weights (never moved) or tiny (denormal moments)."""
     gen = torch.Generator().manual_seed(0)
-    shapes = [(3, 7, 5), (3, 1, 5), (11,)]
     ours = [torch.randn(s, generator=gen) for s in shapes]
     theirs = [p.clone() for p in ours]
     opt_ours = adam(ours, 0.01)

@@ -242,14 +242,17 @@ class SharedApproximators:
                 loss = -(log_p.mT * taken).sum(-1).mean(-1)
                 grad = (taken * (-1.0 / batch)).mT
                 dz = torch._log_softmax_backward_data(grad, log_p, -2, log_p.dtype).mT
-            # Backward through the three baddbmm layers and the in-place ReLUs, as autograd does.
-            torch.bmm(h2.mT, dz, out=gw3)
+            # Backward through the three baddbmm layers and the in-place ReLUs, as autograd does. A weight's
+            # gradient over a batch of one is an outer product: one product an entry, which bmm (a sum of
+            # one term) and a broadcast multiply round alike, the multiply without bmm's per-matrix calls.
+            outer = torch.mul if batch == 1 else torch.bmm
+            outer(h2.mT, dz, out=gw3)
             torch.sum(dz, 1, keepdim=True, out=gb3)
             d2 = torch.ops.aten.threshold_backward(torch.bmm(dz, w3.mT), h2, 0)
-            torch.bmm(h1.mT, d2, out=gw2)
+            outer(h1.mT, d2, out=gw2)
             torch.sum(d2, 1, keepdim=True, out=gb2)
             d1 = torch.ops.aten.threshold_backward(torch.bmm(d2, w2.mT), h1, 0)
-            torch.bmm(x.mT, d1, out=gw1)
+            outer(x.mT, d1, out=gw1)
             torch.sum(d1, 1, keepdim=True, out=gb1)
         self.optimizer.step()
         k = len(self.members[0].tracked)

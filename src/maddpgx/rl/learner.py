@@ -67,6 +67,7 @@ class ActingTeam:
     members: list[Agent]
     actor: StackedMLP
     approximators: StackedMLP | None  # the members' approximators stacked in member order, if they stack
+    columns: slice | list[int]  # the members' places in the agent order (a slice where they are contiguous)
 
 
 @dataclass(frozen=True)
@@ -302,7 +303,7 @@ class Learner:
         self._episode_start = False
         batched = [o.unsqueeze(1) for o in obs]
         s = obs[0].shape[0]
-        out_t = torch.zeros(s, len(self.agents), self.spec.act_dim, device=obs[0].device)
+        out = np.zeros((s, len(self.agents), self.spec.act_dim), dtype=np.float32)  # [S, N, act_dim]
         for team in self._acting_teams():
             x = torch.cat([m.own_input(batched) for m in team.members])  # [G * S, 1, obs_dim]
             approximators = [m.approximator for m in team.members if m.approximator is not None]
@@ -311,8 +312,7 @@ class Learner:
             elif approximators:  # online ones that share no single network: each predicts itself
                 x = torch.cat([x, torch.cat([a.predict(batched) for a in approximators])], dim=-1)
             y = team.actor(x)  # [G * S, 1, act_dim]
-            out_t[:, [m.index for m in team.members]] = y.view(len(team.members), s, -1).transpose(0, 1)
-        out = out_t.cpu().numpy()  # [S, N, act_dim]
+            out[:, team.columns] = y.view(len(team.members), s, -1).transpose(0, 1).cpu().numpy()
         if self.spec.continuous:
             action = self._continuous_action(out)
             return Acting(action, action, np.full(action.shape[:2], np.nan))
@@ -377,7 +377,9 @@ class Learner:
                         stack = shared.net
                     elif all(a.params.update == "replay" for a in approximators):
                         stack = StackedMLP.concat([a.net for a in approximators], max(approximators[0].in_dims))
-                self._acting.append(ActingTeam(members, actor, stack))
+                index = [m.index for m in members]
+                columns = slice(index[0], index[-1] + 1) if index == list(range(index[0], index[-1] + 1)) else index
+                self._acting.append(ActingTeam(members, actor, stack, columns))
         return self._acting
 
     def observe(self, obs: Sequence[torch.Tensor], actions: Sequence[torch.Tensor]) -> None:

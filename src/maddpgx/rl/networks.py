@@ -196,6 +196,7 @@ class Adam(torch.optim.Adam):
         beta2, eps = self.defaults["betas"][1], self.defaults["eps"]
         if _SMALLEST_NORMAL**0.5 / (1.0 - beta2) ** 0.5 >= eps * 2.0**-25:  # half an ulp of eps, at least
             raise ValueError("Adam: eps too small for the zero-moment shortcut to be exact")
+        self._denom: torch.Tensor | None = None  # the one-tensor step's denominator, kept between steps
 
     @torch.no_grad()
     def step(self, closure: None = None) -> None:  # type: ignore[override]
@@ -214,6 +215,9 @@ class Adam(torch.optim.Adam):
             exp_avg_sqs = [st["exp_avg_sq"] for st in states]
             steps = [st["step"] for st in states]
             (beta1, beta2), lr, eps = group["betas"], group["lr"], group["eps"]
+            if len(self.param_groups) == 1 and len(params) == 1:
+                self._step_one(params[0], states[0], beta1, beta2, lr, eps)
+                continue
             # The ops and their order are torch's _multi_tensor_adam (capturable=False).
             torch._foreach_add_(steps, torch.tensor(1.0), alpha=1.0)
             torch._foreach_lerp_(exp_avgs, grads, 1 - beta1)
@@ -226,6 +230,21 @@ class Adam(torch.optim.Adam):
             torch._foreach_div_(denom, bias_correction2_sqrt)
             torch._foreach_add_(denom, eps)
             torch._foreach_addcdiv_(params, exp_avgs, denom, step_size)
+
+    def _step_one(self, p: torch.Tensor, state: dict, beta1: float, beta2: float, lr: float, eps: float) -> None:
+        """The same ops on one tensor (the online approximators' flat one, stepped at every env step),
+        each the kernel its ``_foreach_`` form runs on a CPU, with the denominator written into a buffer
+        kept between steps instead of a fresh one: a fresh 1.6 MB tensor a step is a page fault a page."""
+        if self._denom is None or self._denom.shape != p.shape:
+            self._denom = torch.empty_like(p)
+        grad, exp_avg, exp_avg_sq, step = p.grad, state["exp_avg"], state["exp_avg_sq"], state["step"]
+        step.add_(torch.tensor(1.0), alpha=1.0)
+        exp_avg.lerp_(grad, 1 - beta1)
+        exp_avg_sq.mul_(beta2).addcmul_(grad, grad, value=1 - beta2)
+        t = step.item()
+        denom = torch.clamp_min(exp_avg_sq, _SMALLEST_NORMAL, out=self._denom).sqrt_()
+        denom.div_((1 - beta2**t) ** 0.5).add_(eps)
+        p.addcdiv_(exp_avg, denom, value=(lr / (1 - beta1**t)) * -1)
 
 
 def adam(params: Iterable[torch.Tensor], lr: float) -> Adam:

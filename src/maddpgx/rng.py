@@ -96,19 +96,31 @@ class CounterRNG:
         self.counter = 0
         self._index_hash: dict[int, np.ndarray] = {}
 
-    def _bits(self, shape: Sequence[int], calls: int = 1) -> np.ndarray:
-        """``[*lead, *shape]`` hashes of the next call; with ``calls`` > 1, ``[calls, *lead, *shape]``: the
-        next ``calls`` calls' hashes at once (the same numbers, in a third of the numpy ops for two)."""
-        n = int(np.prod(shape)) if len(shape) else 1
-        steps = range(self.counter, self.counter + calls)
-        self.counter += calls
-        call = np.array([_mix32_int(_mix32_int(t) ^ ((t >> 32) * _GOLDEN)) for t in steps], dtype=np.uint32)
-        base = _mix32(self.keys[None, :] ^ call[:, None])  # [calls, K]: one value per seed and call
+    def _call_hash(self) -> int:
+        """The next call's hash, which all seeds share (the counter moves on)."""
+        step = self.counter
+        self.counter += 1
+        return _mix32_int(_mix32_int(step) ^ ((step >> 32) * _GOLDEN))
+
+    def _index_hashes(self, n: int) -> np.ndarray:
         idx = self._index_hash.get(n)
         if idx is None:
             idx = self._index_hash[n] = _mix32(np.arange(n, dtype=np.uint32) * np.uint32(_GOLDEN))
-        bits = _mix32(idx[None, None, :] ^ base[:, :, None])
-        return bits.reshape(*((calls,) if calls > 1 else ()), *self.lead, *shape)
+        return idx
+
+    def _bits(self, shape: Sequence[int]) -> np.ndarray:
+        n = int(np.prod(shape)) if len(shape) else 1
+        base = _mix32(self.keys ^ np.uint32(self._call_hash()))  # [S]: one value per seed and call
+        bits = _mix32(self._index_hashes(n)[None, :] ^ base[:, None])
+        return bits.reshape(*self.lead, *shape)
+
+    def _bits_pair(self, shape: Sequence[int]) -> np.ndarray:
+        """``[2, *lead, *shape]``: the next two calls' ``_bits``, the same numbers in half the numpy ops."""
+        n = int(np.prod(shape)) if len(shape) else 1
+        calls = np.array([self._call_hash(), self._call_hash()], dtype=np.uint32)
+        base = _mix32(self.keys[None, :] ^ calls[:, None])  # [2, S]
+        bits = _mix32(self._index_hashes(n)[None, None, :] ^ base[:, :, None])
+        return bits.reshape(2, *self.lead, *shape)
 
     def _uniform(self, shape: Sequence[int]) -> np.ndarray:
         return open_unit(self._bits(shape))
@@ -132,7 +144,7 @@ class CounterRNG:
 
     def normal_np(self, *shape: int) -> np.ndarray:
         # Box-Muller on two independent draws (two consecutive calls' uniforms).
-        u1, u2 = open_unit(self._bits(shape, calls=2))
+        u1, u2 = open_unit(self._bits_pair(shape))
         return np.sqrt(np.float32(-2.0) * np.log(u1)) * np.cos(np.float32(2.0 * np.pi) * u2)
 
     def uniform_np(self, *shape: int) -> np.ndarray:

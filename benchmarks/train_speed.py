@@ -84,7 +84,10 @@ def main() -> None:
     parser.add_argument("--episodes", type=int, default=40)
     parser.add_argument("--ratio-config", default="normal", help="configuration whose rollout is timed on mpe2 too")
     parser.add_argument("--params", default="params.yaml")
+    parser.add_argument("--repeats", type=int, default=2, help="timings of each backend's rollout; the best counts")
     args = parser.parse_args()
+    if args.repeats < 1 or args.episodes < 1 or args.seeds < 1:
+        parser.error("--repeats, --episodes and --seeds must be at least 1")
     configure_process()
     params = load_params(args.params)
     configs = args.configs or list(params.configs)
@@ -99,9 +102,12 @@ def main() -> None:
     backends = {b: with_backend(params, b) for b in ("mpe2", "vector")}
     for p in backends.values():  # first calls pay for imports and allocations: not timed
         rollout(p, args.ratio_config, args.seeds, 2)
-    # Best of two each, so that one noisy moment on a shared machine does not decide the ratio.
-    timed = {b: min(rollout(backends[b], args.ratio_config, args.seeds, args.episodes)[0] for _ in range(2))
-             for b in backends}  # fmt: skip
+    # Best of --repeats each, the backends in turn, so that a slow spell of a shared machine falls on
+    # both alike and does not decide the ratio.
+    timed = dict.fromkeys(backends, float("inf"))
+    for _ in range(args.repeats):
+        for b in backends:
+            timed[b] = min(timed[b], rollout(backends[b], args.ratio_config, args.seeds, args.episodes)[0])
     mpe2_s, vec_s = timed["mpe2"], timed["vector"]
     print(f"\nRollout of `{args.ratio_config}`, s / 100 episodes: mpe2 {mpe2_s * scale:.2f}, "
           f"vector {vec_s * scale:.2f}, ratio {mpe2_s / vec_s:.1f}x\n")  # fmt: skip

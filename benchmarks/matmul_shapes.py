@@ -18,11 +18,9 @@ import time
 from collections.abc import Callable
 
 import torch
-from update_flops import matmul_peak  # this folder's: the same peak
+from update_flops import fresh_learner, matmul_peak  # this folder's: the same learner and peak
 
 from maddpgx.config import load_params
-from maddpgx.envs import make_batched_env
-from maddpgx.rl.learner import EnvSpec, Learner
 from maddpgx.rl.train import configure_process
 
 
@@ -60,9 +58,8 @@ def main() -> None:
     args = parser.parse_args()
     configure_process()
     params = load_params(args.params)
-    tp = params.train.model_copy(update={"seeds": list(range(args.seeds))})
-    spec = EnvSpec.of(make_batched_env(params.env, args.seeds), params.env)
-    learner = Learner(params.config(args.config), tp, spec, tp.seeds)
+    learner = fresh_learner(params, args.config, args.seeds)
+    tp = learner.train
     peak = matmul_peak()
     print(f"# large-matmul peak (2048^3, 1 thread): {peak:.1f} GFLOP/s; {args.params} `{args.config}`, "
           f"batch {tp.batch_size}; % of that peak, S = {args.seeds} seeds | S x {args.stack}")  # fmt: skip

@@ -5,12 +5,12 @@ random actions, in the same run.
 Each configuration trains ``--seeds`` seeds (0..S-1) for ``--episodes`` episodes from a copy of
 ``--params`` (train.warmup_steps ``--warmup-steps``, everything else as the file has it: batch, the
 update schedule) in a scratch folder: a whole process, imports and writing the outputs included.
-The reference steps ``mpe2.simple_tag_v3.parallel_env`` for seeds x episodes episodes with uniform
-random actions. The cost is the ratio of the two times. Each figure is the best of ``--repeats``
-rounds, and each round times the reference and every configuration in turn, so that a slow spell of a
-shared host falls on all of them alike. ``--compare-src`` times each configuration in each round with
-another tree's ``src`` too (e.g. a ``git archive`` of the commit before a change): before and after
-from the same rounds.
+The reference steps ``mpe2.simple_tag_v3.parallel_env`` (the params file's agents, obstacles and episode
+length) for seeds x episodes episodes with uniform random actions. The cost is the ratio of the two
+times. Each figure is the best of ``--repeats`` rounds, and each round times the reference and every
+configuration in turn, so that a slow spell of a shared host falls on all of them alike.
+``--compare-src`` times each configuration in each round with another tree's ``src`` too (e.g. a ``git
+archive`` of the commit before a change): before and after from the same rounds.
 
     python benchmarks/mpe2_cost.py                      # normal pred pred_online pred_online_all
     python benchmarks/mpe2_cost.py --configs normal --repeats 3
@@ -32,15 +32,20 @@ import numpy as np
 import yaml
 from mpe2 import simple_tag_v3
 
-from maddpgx.config import load_params
+from maddpgx.config import EnvParams, load_params
 from maddpgx.errors import ParamsError
 
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def mpe2_seconds(episodes: int, max_cycles: int) -> float:
-    """Wall time of ``episodes`` episodes of mpe2's simple_tag (3 predators, 1 prey, 2 obstacles), random actions."""
-    env = simple_tag_v3.parallel_env(max_cycles=max_cycles)
+def mpe2_seconds(episodes: int, env_params: EnvParams) -> float:
+    """Wall time of ``episodes`` episodes of mpe2's own simple_tag with ``env_params``' agents, obstacles and
+    episode length (mpe2's reward), random actions."""
+    env = simple_tag_v3.parallel_env(
+        num_good=env_params.num_prey, num_adversaries=env_params.num_predators,
+        num_obstacles=env_params.num_obstacles, max_cycles=env_params.max_cycles,
+    )  # fmt: skip
+    max_cycles = env_params.max_cycles
     rng = np.random.default_rng(0)
     t0 = time.perf_counter()
     for episode in range(episodes):
@@ -96,7 +101,7 @@ def main() -> None:
     ref = float("inf")
     best = {(tree, name): float("inf") for tree in trees for name in args.configs}
     for _ in range(args.repeats):
-        ref = min(ref, mpe2_seconds(args.seeds * args.episodes, params.env.max_cycles))
+        ref = min(ref, mpe2_seconds(args.seeds * args.episodes, params.env))
         for name in args.configs:
             for tree, src in trees.items():
                 with tempfile.TemporaryDirectory() as scratch:

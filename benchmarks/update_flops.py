@@ -39,11 +39,17 @@ def _time(fn) -> float:
     return time.perf_counter() - t0
 
 
-def learner_and_buffer(params: Params, config: str, seeds: int) -> tuple[Learner, ReplayBuffer]:
-    """A fresh learner of ``config`` at ``seeds`` seeds and a full buffer of random rows (one-hot actions)."""
+def fresh_learner(params: Params, config: str, seeds: int) -> Learner:
+    """A fresh learner of ``config`` for seeds 0..``seeds``-1 of ``params``' env."""
     tp = params.train.model_copy(update={"seeds": list(range(seeds))})
     spec = EnvSpec.of(make_batched_env(params.env, seeds), params.env)
-    learner = Learner(params.config(config), tp, spec, tp.seeds)
+    return Learner(params.config(config), tp, spec, tp.seeds)
+
+
+def learner_and_buffer(params: Params, config: str, seeds: int) -> tuple[Learner, ReplayBuffer]:
+    """A fresh learner of ``config`` at ``seeds`` seeds and a full buffer of random rows (one-hot actions)."""
+    learner = fresh_learner(params, config, seeds)
+    spec = learner.spec
     buffer = ReplayBuffer(seeds, 4096, spec.obs_dims, spec.act_dim, "cpu")
     buffer.rows.normal_(generator=torch.Generator().manual_seed(0))
     buffer.size = 4096

@@ -29,7 +29,7 @@ from maddpgx.summary import load_models
 
 @guarded
 def main() -> None:
-    args = stage_args(__doc__, out_dir="reports", findings="data/approximator/findings.md",
+    args = stage_args(__doc__, params=False, out_dir="reports", findings="data/approximator/findings.md",
                       extra="params.extra.yaml", blocks_dir="data/extra/summary")  # fmt: skip
     grids = [(g, load_params(g.params_file)) for g in GRIDS]
     first = grids[0][1]

@@ -24,7 +24,7 @@ from maddpgx.summary import load_models
 
 @guarded
 def main() -> None:
-    args = stage_args(__doc__, out_dir="reports")
+    args = stage_args(__doc__, params=False, out_dir="reports")
     grids = [(g, load_params(g.params_file)) for g in GRIDS]
     first = grids[0][1]
     settings, report = first.require_crossplay(), first.require_report()

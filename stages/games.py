@@ -18,7 +18,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from maddpgx.analysis.games import all_measures, favoured_side, paper_agreement, readings
+from maddpgx.analysis.games import all_measures, check_plan, favoured_side, paper_agreement, readings
 from maddpgx.atomic import write_text
 from maddpgx.cli import guarded, stage_args
 from maddpgx.config import load_params
@@ -36,7 +36,7 @@ GREEDY_COLUMNS = ["game", "config", "seed", "measure", "threshold", "value"]
 
 @guarded
 def main() -> None:
-    args = stage_args(__doc__, games="params.games.yaml", summary_dir="data/games/summary",
+    args = stage_args(__doc__, params=False, games="params.games.yaml", summary_dir="data/games/summary",
                       extra="params.extra.yaml", greedy_dir="data/games/greedy",
                       crossplay="reports/games_crossplay.csv", probe_quality="reports/games_probe_quality.csv",
                       probe_use="reports/games_probe_use.csv", findings="data/games/findings.md",
@@ -68,6 +68,7 @@ def main() -> None:
         runs[(ext.game, ext.config)] = pd.concat([runs[(ext.game, ext.config)], more], ignore_index=True)
         m = read_machine(folder / "machine" / f"{ext.config}.json", f"train_games_extension@{key}")
         machines[(ext.game, ext.config)] += f"; seeds {ext.first}–{ext.last}: {m['cpu']}, {m['vector_capability']}"
+    check_plan(plan, args.games, {run: int(episodes.episode.max()) + 1 for run, episodes in runs.items()})
     greedy = []
     for game, config in runs:
         key = stage_key(game, config)

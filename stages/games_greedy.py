@@ -18,7 +18,7 @@ import sys
 from pathlib import Path
 
 from maddpgx import summary
-from maddpgx.analysis.games import run_measures
+from maddpgx.analysis.games import check_plan, run_measures
 from maddpgx.atomic import write_text
 from maddpgx.cli import guarded
 from maddpgx.config import load_params
@@ -60,6 +60,7 @@ def main() -> None:
     plan = games.plan
     if plan is None:
         raise ParamsError(f"{args.games}: no plan: nothing says how many greedy episodes to play")
+    check_plan(plan, args.games)
     todo: dict[str, tuple[str, str, Path, str]] = {}  # key -> game, configuration, policies, params file
     summary_dir = Path(args.summary_dir)
     if args.grid_runs:

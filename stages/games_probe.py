@@ -19,6 +19,7 @@ from pathlib import Path
 import pandas as pd
 
 from maddpgx import summary
+from maddpgx.analysis.games import check_plan
 from maddpgx.analysis.probe import maddpgx_side, probe
 from maddpgx.atomic import write_text
 from maddpgx.cli import guarded, stage_args
@@ -40,6 +41,7 @@ def main() -> None:
     games, _ = load_games(args.games)
     if games.probe is None or games.plan is None:
         raise ParamsError(f"{args.games}: no probe (or plan) section: nothing says how to probe")
+    check_plan(games.plan, args.games)
     # Every run to probe, all loaded before anything plays or is written: (game, config, params, models).
     teams = []
     folders = [(r.game, r.config, game_params_file(r.game, args.params_dir), Path(r.game))

@@ -39,7 +39,7 @@ def _extra_readings(path: str) -> pd.DataFrame:
 
 @guarded
 def main() -> None:
-    args = stage_args(__doc__, out_dir="reports", findings="data/grids/findings.md",
+    args = stage_args(__doc__, params=False, out_dir="reports", findings="data/grids/findings.md",
                       extra_readings="reports/extra_readings.csv")  # fmt: skip
     grids = {g.name: load_params(g.params_file) for g in GRIDS}
     first = grids[GRIDS[0].name]

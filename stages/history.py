@@ -38,7 +38,7 @@ from maddpgx.pages.history import (
 
 @guarded
 def main() -> None:
-    args = stage_args(__doc__, extra="params.extra.yaml", blocks_dir="data/extra/summary",
+    args = stage_args(__doc__, params=False, extra="params.extra.yaml", blocks_dir="data/extra/summary",
                       probe="reports/history_probe.csv", quality="reports/approximator_quality.csv",
                       use="reports/approximator_use.csv", plan="data/history_plan.md",
                       findings="data/history/findings.md", out_dir="reports")  # fmt: skip

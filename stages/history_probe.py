@@ -23,7 +23,7 @@ from maddpgx.summary import load_models
 
 @guarded
 def main() -> None:
-    args = stage_args(__doc__, extra="params.extra.yaml", out="reports/history_probe.csv")
+    args = stage_args(__doc__, params=False, extra="params.extra.yaml", out="reports/history_probe.csv")
     extra, _ = load_extra(args.extra)
     settings = extra.history_probe
     table = pd.DataFrame(columns=COLUMNS)

@@ -16,6 +16,7 @@ from maddpgx.analysis.games import (
     EXTEND,
     INCOMPLETE,
     all_measures,
+    check_plan,
     favoured_side,
     paper_agreement,
     readings,
@@ -23,6 +24,7 @@ from maddpgx.analysis.games import (
 )
 from maddpgx.analysis.power import EQUIVALENT, HOLDS, REVERSED, read
 from maddpgx.config import read_yaml
+from maddpgx.errors import ParamsError
 from maddpgx.games_params import load_games, parse_games
 from maddpgx.summary import write_episodes
 
@@ -342,3 +344,36 @@ def test_an_extensions_seeds_join_their_configurations_reading(tmp_path):
     proc = run_stage("games", ROOT, *args[:-1], str(tmp_path / "none"))
     assert proc.returncode == 2 and "train_games_extension@simple_push-ddpg-seeds8-15" in proc.stderr
     assert len(proc.stderr.strip().splitlines()) == 1 and not (tmp_path / "none").exists()
+
+
+@pytest.mark.parametrize("game", ["simple_crypto", "simple_tag"])
+def test_thresholds_for_a_game_read_at_none_are_refused_by_name(game):
+    """simple_crypto's outcome is exact and simple_tag has touches: a threshold there would read nothing
+    (simple_crypto's reading crashed, simple_tag's page said "also .")."""
+    plan = _plan(thresholds={"simple_push": [0.1], game: [0.1]})
+    with pytest.raises(ParamsError, match=rf"^x\.yaml: plan\.thresholds\.{game}: {game} has no measure read at"):
+        check_plan(plan, "x.yaml")
+    check_plan(_plan(), "x.yaml", {("simple_push", "ddpg"): 20})  # the window fits the runs
+
+
+def test_a_window_longer_than_the_runs_stops_the_games_stage_in_one_line(tmp_path):
+    """The page would say "the last 30,000 training episodes" of 25,000; here 30 of fake runs' 40 fit and
+    41 do not: exit 2, the key named, nothing written."""
+    raw = games_trained(read_yaml(ROOT / "params.games.yaml"), "simple_push", ["ddpg"])
+    raw["plan"]["window"] = EPISODES + 1
+    raw["plan"]["grid_runs"] = {}
+    games_file = tmp_path / "params.games.yaml"
+    YAML(typ="safe", pure=True).dump(raw, games_file)
+    _write_trained(tmp_path / "summary" / "simple_push", "ddpg", fake_episodes(range(2), np.random.default_rng(0)))
+    proc = run_stage("games", ROOT, "--games", str(games_file), "--summary-dir", str(tmp_path / "summary"),
+                     "--out-dir", str(tmp_path / "reports"))  # fmt: skip
+    assert proc.returncode == 2, proc.stderr
+    assert proc.stderr.strip() == (f"error: {games_file}: plan.window (41 episodes) is longer than simple_push "
+                                   "ddpg's runs (40 episodes)")  # fmt: skip
+    assert not (tmp_path / "reports").exists()
+
+
+def test_a_stage_that_reads_no_params_file_refuses_params():
+    """Stage games reads params.games.yaml (--games): a --params given to it was silently ignored."""
+    proc = run_stage("games", ROOT, "--params", "params.yaml")
+    assert proc.returncode == 2 and "unrecognized arguments: --params" in proc.stderr

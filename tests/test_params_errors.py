@@ -8,6 +8,7 @@ from pathlib import Path
 from typing import Any
 
 import pytest
+import torch
 import yaml
 
 from .conftest import load_stage, run_stage, run_stage_process
@@ -111,3 +112,14 @@ def test_every_stage_validates_params_first(tmp_path, stage):
     proc = run_stage(stage, tmp_path)
     assert proc.returncode == 2 and "train.gamma" in proc.stderr and "Traceback" not in proc.stderr
     assert list(tmp_path.iterdir()) == [tmp_path / "params.yaml"]
+
+
+def test_a_params_file_that_is_not_text_is_one_line(tmp_path, monkeypatch, capsys):
+    """`--params` pointed at a policies file (torch's zip) or an episodes file (Parquet)."""
+    torch.save({"seeds": [0]}, tmp_path / "normal.pt")
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setattr(sys, "argv", ["train.py", "--params", "normal.pt", "--config", "pred"])
+    assert load_stage("train").main() == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("error: normal.pt: not a YAML text file (not UTF-8 at byte ") and "\n" not in err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["normal.pt"]

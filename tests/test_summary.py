@@ -8,6 +8,8 @@ import sys
 
 import numpy as np
 import pandas as pd
+import pyarrow as pa
+import pyarrow.parquet as pq
 import pytest
 import torch
 
@@ -15,6 +17,7 @@ from maddpgx.analysis import crossplay
 from maddpgx.analysis.metrics import counts_per_seed
 from maddpgx.config import parse_params
 from maddpgx.errors import LogError
+from maddpgx.logs import SCHEMA
 from maddpgx.rl.train import run, train_config
 from maddpgx.summary import episode_table, policies_only, read_episodes, write_episodes, write_policies
 
@@ -98,3 +101,25 @@ def test_reading_episodes_does_not_import_torch():
         "assert 'torch' not in sys.modules\n"
     )
     subprocess.run([sys.executable, "-c", code], check=True)
+
+
+@pytest.mark.parametrize(
+    ("change", "said"),
+    [
+        (lambda t: t.drop(["prey_above_zero"]), "missing column prey_above_zero"),
+        (lambda t: t.append_column("extra", pa.array(np.zeros(t.num_rows))), "unexpected column extra"),
+        (lambda t: t.set_column(1, "episode", pa.array(t["episode"].to_numpy().astype(np.int32))),
+         "column episode is int32, expected int64"),
+    ],
+    ids=["missing", "extra", "type"],
+)
+def test_a_foreign_episodes_file_names_the_column(tmp_path, change, said):
+    """A hand-edited episodes file: the error names the column, not two lists of twelve to compare."""
+    agents = [("adversary_0", "predator"), ("agent_0", "prey")]
+    log = pd.DataFrame([(0, e, a, t, 1.0, 0, 1.0) for e in range(3) for a, t in agents], columns=SCHEMA.names)
+    write_episodes(episode_table(log), tmp_path / "x.parquet")
+    table = pq.read_table(tmp_path / "x.parquet")
+    pq.write_table(pa.Table.from_arrays(change(table).columns, schema=pa.schema(
+        [f.with_nullable(False) for f in change(table).schema])), tmp_path / "x.parquet")  # fmt: skip
+    with pytest.raises(LogError, match=rf"x\.parquet: wrong schema for the episode summary: {said}$"):
+        read_episodes(tmp_path / "x.parquet")

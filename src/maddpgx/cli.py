@@ -30,14 +30,16 @@ def guarded(main: Callable[[], None]) -> Callable[[], int]:
     return wrapper
 
 
-def stage_args(doc: str | None, *, config: bool = False, **paths: str) -> argparse.Namespace:
-    """A stage's command line: ``--config`` (a per-configuration stage's, required), ``--params``,
-    and one ``--<name>`` per path it reads or writes, defaulting to where dvc.yaml puts it
-    (``episodes_dir="data/summary/episodes"`` is ``--episodes-dir``)."""
+def stage_args(doc: str | None, *, config: bool = False, params: bool = True, **paths: str) -> argparse.Namespace:
+    """A stage's command line: ``--config`` (a per-configuration stage's, required), ``--params``
+    (``params=False``: a stage that reads its grids' own params files has none, so that a ``--params``
+    given to it is refused, not ignored), and one ``--<name>`` per path it reads or writes, defaulting
+    to where dvc.yaml puts it (``episodes_dir="data/summary/episodes"`` is ``--episodes-dir``)."""
     parser = argparse.ArgumentParser(description=doc)
     if config:
         parser.add_argument("--config", required=True, help="a key of params.yaml's configs")
-    parser.add_argument("--params", default="params.yaml")
+    if params:
+        parser.add_argument("--params", default="params.yaml")
     for name, default in paths.items():
         parser.add_argument(f"--{name.replace('_', '-')}", default=default)
     return parser.parse_args()

@@ -417,9 +417,11 @@ def read_yaml(path: str | Path) -> Any:
     """Load a YAML file as YAML 1.2 (as DVC does: ``1e-3`` is a float)."""
     path = Path(path)
     try:
-        text = path.read_text()
+        text = path.read_text(encoding="utf-8")
     except OSError as exc:
         raise ParamsError(f"{path}: cannot be read ({exc.strerror})") from None
+    except UnicodeDecodeError as exc:  # a .pt or .parquet passed for a params file
+        raise ParamsError(f"{path}: not a YAML text file (not UTF-8 at byte {exc.start})") from None
     try:
         return YAML(typ="safe", pure=True).load(text)
     except MarkedYAMLError as exc:

@@ -78,12 +78,30 @@ def read_table(path: str | Path, schema: pa.Schema, what: str, missing_hint: str
         raise LogError(f"{path}: not a readable Parquet file ({exc})") from None
     got = table.schema.remove_metadata()
     if not got.equals(schema):
-        want = ", ".join(f"{f.name}: {f.type}" for f in schema)
-        have = ", ".join(f"{f.name}: {f.type}" for f in got)
-        raise LogError(f"{path}: wrong schema for the {what}; expected ({want}), found ({have})")
+        raise LogError(f"{path}: wrong schema for the {what}: {schema_difference(schema, got)}")
     if table.num_rows == 0:
         raise LogError(f"{path}: the {what} is empty")
     return table
+
+
+def schema_difference(want: pa.Schema, got: pa.Schema) -> str:
+    """What differs between the schema a file should have and the one it has, first things first: the
+    columns it lacks, those it has in excess, a column of the wrong type, or the order."""
+    missing = [n for n in want.names if n not in got.names]
+    extra = [n for n in got.names if n not in want.names]
+    parts = []
+    if missing:
+        parts.append(f"missing column{'s' * (len(missing) > 1)} {', '.join(missing)}")
+    if extra:
+        parts.append(f"unexpected column{'s' * (len(extra) > 1)} {', '.join(extra)}")
+    for f in want:
+        if f.name in got.names and got.field(f.name).type != f.type:
+            parts.append(f"column {f.name} is {got.field(f.name).type}, expected {f.type}")
+    if not parts:
+        nullable = [f.name for f in want if f.name in got.names and got.field(f.name).nullable != f.nullable]
+        parts.append(f"columns {', '.join(nullable)} must not be nullable" if nullable
+                     else f"columns in the order {', '.join(got.names)}, expected {', '.join(want.names)}")
+    return "; ".join(parts)
 
 
 def read_log(path: str | Path) -> pd.DataFrame:

@@ -19,6 +19,7 @@ import pandas as pd
 from scipy import stats
 
 from maddpgx.analysis.power import HOLDS, REVERSED, holm, read, tost_runs
+from maddpgx.errors import ParamsError
 from maddpgx.games_params import GamesPlan, PlannedComparison
 
 INCOMPLETE, EXTEND, NO_SPREAD = "incomplete", "extend", "no spread"
@@ -76,6 +77,21 @@ TAG_COLUMNS = {"prey_above_zero": "good_above_zero", "prey_above_predator_sum": 
 
 def measure(game: str, name: str) -> Measure:
     return next(m for m in MEASURES[game] if m.name == name)
+
+
+def check_plan(plan: GamesPlan, source: str, episodes: Mapping[tuple[str, str], int] | None = None) -> None:
+    """The plan's keys that its games and runs cannot honour, as one ParamsError naming the key: thresholds
+    for a game none of whose measures is read at a threshold, and a window longer than a run (``episodes``:
+    (game, configuration) -> its episodes)."""
+    for game in plan.thresholds:
+        if not any(m.thresholded for m in MEASURES[game]):
+            with_thresholds = ", ".join(g for g, ms in MEASURES.items() if any(m.thresholded for m in ms))
+            raise ParamsError(f"{source}: plan.thresholds.{game}: {game} has no measure read at a threshold "
+                              f"(only {with_thresholds} have); remove it")  # fmt: skip
+    for (game, config), n in (episodes or {}).items():
+        if plan.window > n:
+            raise ParamsError(f"{source}: plan.window ({plan.window:,} episodes) is longer than {game} {config}'s "
+                              f"runs ({n:,} episodes)")  # fmt: skip
 
 
 def run_measures(episodes: pd.DataFrame, game: str, window: int, thresholds: list[float]) -> pd.DataFrame:

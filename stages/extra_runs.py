@@ -25,8 +25,8 @@ from maddpgx.pages.extra_runs import plot_differences, pooled_counts, readings_f
 
 @guarded
 def main() -> None:
-    args = stage_args(__doc__, params=False, extra="params.extra.yaml", blocks_dir="data/extra/summary", plan="data/plan.md",
-                      findings="data/extra/findings.md", out_dir="reports")  # fmt: skip
+    args = stage_args(__doc__, params=False, extra="params.extra.yaml", blocks_dir="data/extra/summary",
+                      plan="data/plan.md", findings="data/extra/findings.md", out_dir="reports")  # fmt: skip
     extra, _ = load_extra(args.extra)
     # The grid's configurations' extra seeds only: blocks of params.extra.yaml's own configurations are
     # #43's (stage history).

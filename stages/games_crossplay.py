@@ -32,7 +32,9 @@ def reads_history(config: RunConfig) -> bool:
 
 @guarded
 def main() -> None:
-    args = stage_args(__doc__, params=False, games="params.games.yaml", summary_dir="data/games/summary", out_dir="reports")
+    args = stage_args(
+        __doc__, params=False, games="params.games.yaml", summary_dir="data/games/summary", out_dir="reports"
+    )
     games, _ = load_games(args.games)
     if games.crossplay is None or games.plan is None:
         raise ParamsError(f"{args.games}: no crossplay (or plan) section: nothing says how to play")

@@ -31,7 +31,7 @@ def _stack(obs: list[dict[str, np.ndarray]], agents: list[str]) -> list[np.ndarr
     return [np.stack([o[a] for o in obs]) for a in agents]
 
 
-@pytest.mark.parametrize("name", list(GAMES))
+@pytest.mark.parametrize("name", list(MPE2))
 def test_the_twin_is_bit_identical_to_mpe2_over_episodes_of_random_actions(name):
     seeds = [3, 17, 2024]
     envs, first = _mpe2_worlds(name, seeds)
@@ -75,7 +75,7 @@ def _chasing(twin) -> np.ndarray:
     return np.where(horizontal, np.where(gap[..., 0] < 0, 1, 2), np.where(gap[..., 1] < 0, 3, 4))
 
 
-@pytest.mark.parametrize("name", list(GAMES))
+@pytest.mark.parametrize("name", list(MPE2))
 def test_the_twin_is_bit_identical_to_mpe2_under_purposeful_play(name):
     """States random actions rarely reach: agents on their goals, the two keep-away agents in contact."""
     seeds = [8, 9, 10, 11]
@@ -137,7 +137,7 @@ def test_each_games_outcome_measures():
     assert bob.tolist() == [True, True] and eve.tolist() == [False, False]
 
 
-@pytest.mark.parametrize("name", list(GAMES))
+@pytest.mark.parametrize("name", list(MPE2))
 def test_mpe2s_env_for_each_game_passes_pettingzoos_api_tests(name):
     api_test(MPE2[name].env(max_cycles=STEPS), num_cycles=10)
     parallel_api_test(MPE2[name].parallel_env(max_cycles=STEPS), num_cycles=10)

@@ -3,7 +3,9 @@
 Every game is a vector twin of its mpe2 1.1.1 scenario, bit-identical to it (positions, float32
 observations, float64 rewards, resets): :mod:`.tag` (simple_tag, the paper's benchmark, with
 ``env.backend: vector``), :mod:`.adversary` (physical deception, ``simple_adversary``), :mod:`.push`
-(keep-away, ``simple_push``) and :mod:`.crypto` (covert communication, ``simple_crypto``, issue #42);
+(keep-away, ``simple_push``) and :mod:`.crypto` (covert communication, ``simple_crypto``, issue #42), and
+the one-team games of issue #61: :mod:`.spread` (cooperative navigation, ``simple_spread``, and ``simple``)
+and :mod:`.speaker_listener` (cooperative communication, ``simple_speaker_listener``);
 :mod:`.physics` and :mod:`.base` hold what mpe2's World does for the last three. :mod:`.mpe2_tag` is
 mpe2's own simple_tag with the paper's reward shaping (``make_env``, a PettingZoo ParallelEnv) and B
 of it batched (``env.backend: mpe2``, the reference). :func:`make_batched_env` picks the batched
@@ -18,12 +20,18 @@ from maddpgx.envs.base import VectorGame
 from maddpgx.envs.crypto import VectorCrypto
 from maddpgx.envs.mpe2_tag import BatchedTagEnv
 from maddpgx.envs.push import VectorPush
+from maddpgx.envs.speaker_listener import VectorSpeakerListener
+from maddpgx.envs.spread import VectorSimple, VectorSpread
 from maddpgx.envs.tag import VectorTagEnv
 
 GAMES: dict[str, type[VectorGame]] = {
     "simple_adversary": VectorAdversary,
     "simple_push": VectorPush,
     "simple_crypto": VectorCrypto,
+    # One-team (cooperative) games (issue #61): every agent is mpe2's good agent.
+    "simple": VectorSimple,
+    "simple_spread": VectorSpread,
+    "simple_speaker_listener": VectorSpeakerListener,
 }
 BatchedEnv = BatchedTagEnv | VectorTagEnv | VectorGame
 
@@ -40,4 +48,5 @@ def make_batched_env(params: EnvParams, batch: int) -> BatchedEnv:
     return BatchedTagEnv(params, batch)
 
 
-__all__ = ["GAMES", "BatchedEnv", "VectorAdversary", "VectorCrypto", "VectorGame", "VectorPush", "make_batched_env"]
+__all__ = ["GAMES", "BatchedEnv", "VectorAdversary", "VectorCrypto", "VectorGame", "VectorPush", "VectorSimple",
+           "VectorSpeakerListener", "VectorSpread", "make_batched_env"]

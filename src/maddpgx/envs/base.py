@@ -24,6 +24,11 @@ class VectorGame:
         self.batch = batch
         self.rngs = [seeding.np_random(None)[0] for _ in range(batch)]
 
+    @property
+    def act_dims(self) -> list[int]:
+        """Each agent's action size (its Discrete(n)); ``act_dim`` is the widest."""
+        return [self.act_dim] * len(self.agents)
+
     def reset(self, seeds: Sequence[int] | None = None) -> list[np.ndarray]:
         """Every world's first observations (``[B, d_i]`` float32 per agent); seeds as mpe2's reset(seed)."""
         if seeds is not None:

@@ -1,0 +1,109 @@
+"""The one-team (cooperative) games' vector twins (issue #61): bit-identical to mpe2 1.1.1, with agents of
+two action sizes (simple_speaker_listener), and mpe2's envs pass PettingZoo's API tests."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from mpe2 import simple_speaker_listener_v4, simple_spread_v3, simple_v3
+from pettingzoo.test import api_test, parallel_api_test
+
+from maddpgx.envs import GAMES, VectorSpeakerListener, VectorSpread, spread
+
+MPE2 = {"simple": simple_v3, "simple_spread": simple_spread_v3, "simple_speaker_listener": simple_speaker_listener_v4}
+STEPS = 25
+
+
+def _stack(obs, agents):
+    return [np.stack([o[a] for o in obs]) for a in agents]
+
+
+def _purposeful(twin) -> np.ndarray:
+    """Moves toward a target, the kind trained policies make: simple_spread's agents all head for landmark 0
+    (so they meet and collide), the listener for its goal while the speaker names it."""
+    if isinstance(twin, VectorSpeakerListener):
+        target, agents = twin.goal_position()[:, None], twin.pos
+    elif isinstance(twin, VectorSpread):
+        target, agents = twin.landmarks[:, :1], twin.pos
+    else:
+        target, agents = twin.landmark[:, None], twin.pos
+    gap = target - agents
+    horizontal = np.abs(gap[..., 0]) >= np.abs(gap[..., 1])
+    moves = np.where(horizontal, np.where(gap[..., 0] < 0, 1, 2), np.where(gap[..., 1] < 0, 3, 4))
+    if isinstance(twin, VectorSpeakerListener):
+        return np.stack([twin.goal, moves[:, 0]], axis=1)
+    return moves
+
+
+def play_against_mpe2(name: str, seeds: list[int], episodes: int, purposeful: bool) -> int:
+    """Both envs stepped side by side over ``episodes`` from ``seeds``; every observation, reward and
+    position compared exactly. Returns the steps on which agents overlapped (simple_spread)."""
+    envs = [MPE2[name].parallel_env(max_cycles=STEPS) for _ in seeds]
+    twin = GAMES[name](len(seeds))
+    assert twin.agents == envs[0].possible_agents and set(twin.teams) == {"good"}
+    assert [envs[0].observation_space(a).shape[0] for a in twin.agents] == twin.obs_dims
+    assert [envs[0].action_space(a).n for a in twin.agents] == twin.act_dims
+    rng = np.random.default_rng(0)
+    overlaps = 0
+    for episode in range(episodes):
+        theirs = [env.reset(seed=s)[0] for env, s in zip(envs, seeds, strict=True)] if episode == 0 else \
+            [env.reset()[0] for env in envs]  # fmt: skip
+        ours = twin.reset(seeds) if episode == 0 else twin.reset()
+        for o, t in zip(ours, _stack(theirs, twin.agents), strict=True):
+            assert o.dtype == np.float32 and np.array_equal(o, t), (episode, "reset")
+        for step in range(STEPS):
+            actions = _purposeful(twin) if purposeful else rng.integers(twin.act_dims, size=(len(seeds), len(twin.agents)))
+            stepped = twin.step(actions)
+            results = [env.step(dict(zip(twin.agents, a.tolist(), strict=True))) for env, a in zip(envs, actions,
+                                                                                                  strict=True)]
+            for o, t in zip(stepped[0], _stack([r[0] for r in results], twin.agents), strict=True):
+                assert np.array_equal(o, t), (episode, step)
+            want = np.array([[r[1][a] for a in twin.agents] for r in results])
+            assert stepped[1].dtype == np.float64 and np.array_equal(stepped[1], want), (episode, step)
+            positions = np.stack([[a.state.p_pos for a in env.unwrapped.world.agents if a.movable] for env in envs])
+            assert np.array_equal(twin.pos, positions), (episode, step)
+            if len(stepped) > 2:
+                overlaps += int(stepped[2].sum())
+    return overlaps
+
+
+@pytest.mark.parametrize("name", list(MPE2))
+def test_the_twin_is_bit_identical_to_mpe2_over_episodes_of_random_actions(name):
+    play_against_mpe2(name, [3, 17, 2024], episodes=2, purposeful=False)
+
+
+@pytest.mark.parametrize("name", list(MPE2))
+def test_the_twin_is_bit_identical_to_mpe2_under_purposeful_play(name):
+    """States random actions rarely reach: the listener on its goal, simple_spread's agents in contact."""
+    overlaps = play_against_mpe2(name, [8, 9, 10, 11], episodes=1, purposeful=True)
+    if name == "simple_spread":
+        assert overlaps > 0  # the contact force acted
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", list(MPE2))
+def test_the_twin_is_bit_identical_to_mpe2_over_thousands_of_world_steps(name):
+    """make test-slow: 8 worlds × 20 episodes × 25 steps = 4,000 world steps each way."""
+    play_against_mpe2(name, list(range(8)), episodes=10, purposeful=False)
+    play_against_mpe2(name, list(range(100, 108)), episodes=10, purposeful=True)
+
+
+@pytest.mark.parametrize("name", list(MPE2))
+def test_mpe2s_env_for_each_game_passes_pettingzoos_api_tests(name):
+    api_test(MPE2[name].env(max_cycles=STEPS), num_cycles=10)
+    parallel_api_test(MPE2[name].parallel_env(max_cycles=STEPS), num_cycles=10)
+
+
+def test_the_team_games_outcomes():
+    navigation = VectorSpread(1)
+    navigation.reset([0])
+    navigation.pos[0] = navigation.landmarks[0] + 0.05
+    assert navigation.outcome()[0].tolist() == [True]
+    assert navigation.distances()[0][0] == pytest.approx(3 * np.hypot(0.05, 0.05))
+    navigation.pos[0, 2] += spread.CAPTURE_RADIUS
+    assert navigation.outcome()[0].tolist() == [False]
+    communication = VectorSpeakerListener(2)
+    communication.reset([0, 1])
+    communication.pos[:, 0] = communication.goal_position() + [0.1, 0.0]
+    assert communication.outcome()[0].tolist() == [True, True]  # within 0.115: the two touch
+    assert communication.outcome(threshold=0.05)[0].tolist() == [False, False]

@@ -26,6 +26,8 @@ stages:
         - src/maddpgx/envs/mpe2_tag.py
         - src/maddpgx/envs/physics.py
         - src/maddpgx/envs/push.py
+        - src/maddpgx/envs/speaker_listener.py
+        - src/maddpgx/envs/spread.py
         - src/maddpgx/envs/tag.py
         - src/maddpgx/errors.py
         - src/maddpgx/logs.py
@@ -100,6 +102,8 @@ stages:
         - src/maddpgx/envs/mpe2_tag.py
         - src/maddpgx/envs/physics.py
         - src/maddpgx/envs/push.py
+        - src/maddpgx/envs/speaker_listener.py
+        - src/maddpgx/envs/spread.py
         - src/maddpgx/envs/tag.py
         - src/maddpgx/errors.py
         - src/maddpgx/logs.py
@@ -201,6 +205,8 @@ stages:
         - src/maddpgx/envs/mpe2_tag.py
         - src/maddpgx/envs/physics.py
         - src/maddpgx/envs/push.py
+        - src/maddpgx/envs/speaker_listener.py
+        - src/maddpgx/envs/spread.py
         - src/maddpgx/envs/tag.py
         - src/maddpgx/errors.py
         - src/maddpgx/logs.py
@@ -266,6 +272,8 @@ stages:
         - src/maddpgx/envs/mpe2_tag.py
         - src/maddpgx/envs/physics.py
         - src/maddpgx/envs/push.py
+        - src/maddpgx/envs/speaker_listener.py
+        - src/maddpgx/envs/spread.py
         - src/maddpgx/envs/tag.py
         - src/maddpgx/errors.py
         - src/maddpgx/logs.py
@@ -330,6 +338,8 @@ stages:
         - src/maddpgx/envs/mpe2_tag.py
         - src/maddpgx/envs/physics.py
         - src/maddpgx/envs/push.py
+        - src/maddpgx/envs/speaker_listener.py
+        - src/maddpgx/envs/spread.py
         - src/maddpgx/envs/tag.py
         - src/maddpgx/errors.py
         - src/maddpgx/logs.py
@@ -393,6 +403,8 @@ stages:
       - src/maddpgx/envs/mpe2_tag.py
       - src/maddpgx/envs/physics.py
       - src/maddpgx/envs/push.py
+      - src/maddpgx/envs/speaker_listener.py
+      - src/maddpgx/envs/spread.py
       - src/maddpgx/envs/tag.py
       - src/maddpgx/errors.py
       - src/maddpgx/extra_runs.py
@@ -549,6 +561,8 @@ stages:
       - src/maddpgx/envs/mpe2_tag.py
       - src/maddpgx/envs/physics.py
       - src/maddpgx/envs/push.py
+      - src/maddpgx/envs/speaker_listener.py
+      - src/maddpgx/envs/spread.py
       - src/maddpgx/envs/tag.py
       - src/maddpgx/errors.py
       - src/maddpgx/logs.py
@@ -601,6 +615,8 @@ stages:
       - src/maddpgx/envs/mpe2_tag.py
       - src/maddpgx/envs/physics.py
       - src/maddpgx/envs/push.py
+      - src/maddpgx/envs/speaker_listener.py
+      - src/maddpgx/envs/spread.py
       - src/maddpgx/envs/tag.py
       - src/maddpgx/errors.py
       - src/maddpgx/logs.py
@@ -651,6 +667,8 @@ stages:
       - src/maddpgx/envs/mpe2_tag.py
       - src/maddpgx/envs/physics.py
       - src/maddpgx/envs/push.py
+      - src/maddpgx/envs/speaker_listener.py
+      - src/maddpgx/envs/spread.py
       - src/maddpgx/envs/tag.py
       - src/maddpgx/errors.py
       - src/maddpgx/grids.py
@@ -710,6 +728,8 @@ stages:
       - src/maddpgx/envs/mpe2_tag.py
       - src/maddpgx/envs/physics.py
       - src/maddpgx/envs/push.py
+      - src/maddpgx/envs/speaker_listener.py
+      - src/maddpgx/envs/spread.py
       - src/maddpgx/envs/tag.py
       - src/maddpgx/errors.py
       - src/maddpgx/extra_runs.py
@@ -776,6 +796,8 @@ stages:
       - src/maddpgx/envs/mpe2_tag.py
       - src/maddpgx/envs/physics.py
       - src/maddpgx/envs/push.py
+      - src/maddpgx/envs/speaker_listener.py
+      - src/maddpgx/envs/spread.py
       - src/maddpgx/envs/tag.py
       - src/maddpgx/errors.py
       - src/maddpgx/extra_runs.py
@@ -826,6 +848,8 @@ stages:
       - src/maddpgx/envs/mpe2_tag.py
       - src/maddpgx/envs/physics.py
       - src/maddpgx/envs/push.py
+      - src/maddpgx/envs/speaker_listener.py
+      - src/maddpgx/envs/spread.py
       - src/maddpgx/envs/tag.py
       - src/maddpgx/errors.py
       - src/maddpgx/extra_runs.py
@@ -888,6 +912,8 @@ stages:
         - src/maddpgx/envs/mpe2_tag.py
         - src/maddpgx/envs/physics.py
         - src/maddpgx/envs/push.py
+        - src/maddpgx/envs/speaker_listener.py
+        - src/maddpgx/envs/spread.py
         - src/maddpgx/envs/tag.py
         - src/maddpgx/errors.py
         - src/maddpgx/games_params.py
@@ -938,6 +964,8 @@ stages:
         - src/maddpgx/envs/mpe2_tag.py
         - src/maddpgx/envs/physics.py
         - src/maddpgx/envs/push.py
+        - src/maddpgx/envs/speaker_listener.py
+        - src/maddpgx/envs/spread.py
         - src/maddpgx/envs/tag.py
         - src/maddpgx/errors.py
         - src/maddpgx/games_params.py
@@ -986,6 +1014,8 @@ stages:
       - src/maddpgx/envs/mpe2_tag.py
       - src/maddpgx/envs/physics.py
       - src/maddpgx/envs/push.py
+      - src/maddpgx/envs/speaker_listener.py
+      - src/maddpgx/envs/spread.py
       - src/maddpgx/envs/tag.py
       - src/maddpgx/errors.py
       - src/maddpgx/games_params.py
@@ -1037,6 +1067,8 @@ stages:
       - src/maddpgx/envs/mpe2_tag.py
       - src/maddpgx/envs/physics.py
       - src/maddpgx/envs/push.py
+      - src/maddpgx/envs/speaker_listener.py
+      - src/maddpgx/envs/spread.py
       - src/maddpgx/envs/tag.py
       - src/maddpgx/errors.py
       - src/maddpgx/games_params.py
@@ -1089,6 +1121,8 @@ stages:
       - src/maddpgx/envs/mpe2_tag.py
       - src/maddpgx/envs/physics.py
       - src/maddpgx/envs/push.py
+      - src/maddpgx/envs/speaker_listener.py
+      - src/maddpgx/envs/spread.py
       - src/maddpgx/envs/tag.py
       - src/maddpgx/errors.py
       - src/maddpgx/games_params.py
@@ -1142,6 +1176,8 @@ stages:
       - src/maddpgx/envs/mpe2_tag.py
       - src/maddpgx/envs/physics.py
       - src/maddpgx/envs/push.py
+      - src/maddpgx/envs/speaker_listener.py
+      - src/maddpgx/envs/spread.py
       - src/maddpgx/envs/tag.py
       - src/maddpgx/errors.py
       - src/maddpgx/extra_runs.py
@@ -1271,6 +1307,8 @@ stages:
       - src/maddpgx/envs/mpe2_tag.py
       - src/maddpgx/envs/physics.py
       - src/maddpgx/envs/push.py
+      - src/maddpgx/envs/speaker_listener.py
+      - src/maddpgx/envs/spread.py
       - src/maddpgx/envs/tag.py
       - src/maddpgx/errors.py
       - src/maddpgx/extra_runs.py

@@ -3,7 +3,8 @@
 #   scripts/pipeline_copy.sh DIR PARAMS_FILE [EXTRA_FILE]
 # The copy holds the working tree's tracked and untracked-but-not-ignored files except the trained
 # results (data/summary, data/maddpg/summary, data/extra/summary, data/games/summary and greedy: another
-# params file's runs; params.games.yaml's trained and extensions are emptied, its greedy window 10 episodes), PARAMS_FILE
+# params file's runs; params.games.yaml's trained and extensions are emptied, its greedy window 10 episodes, its training
+# window at most the copy's episodes), PARAMS_FILE
 # as its params.yaml and params.maddpg.yaml written from it, EXTRA_FILE as its params.extra.yaml (without
 # it, no extra blocks) and their params files, no dvc.lock, and a git repository of
 # its own (DVC needs one). Used by `make smoke` and by the end-to-end tests, so that both run
@@ -26,14 +27,18 @@ else
     >"$dir/params.extra.yaml"
 fi
 mkdir -p "$dir/data/extra/summary" && touch "$dir/data/extra/summary/.gitkeep"  # stage extra_runs reads the folder
-# No games-grid runs either (their stages would train at the committed scale), and a short greedy window.
-python - "$dir/params.games.yaml" <<'PY'
+# No games-grid runs either (their stages would train at the committed scale), a short greedy window, and a
+# training window no longer than the copy's runs (stage games refuses a window longer than the runs).
+python - "$dir/params.games.yaml" "$dir/params.yaml" <<'PY'
 import re, sys
-path = sys.argv[1]
+from ruamel.yaml import YAML
+path, params = sys.argv[1:]
+episodes = YAML(typ="safe", pure=True).load(open(params))["train"]["episodes"]
 text = open(path).read()
 for key in ("trained", "extensions"):
     text = re.sub(rf"^{key}:\n(?:  .*\n)*", f"{key}: {{}}\n", text, flags=re.M)
 text = re.sub(r"greedy_episodes: \d+", "greedy_episodes: 10", text)
+text = re.sub(r"(\n  window: )(\d+)", lambda m: m[1] + str(min(int(m[2]), episodes)), text)
 open(path, "w").write(text)
 PY
 for folder in data/games/summary data/games/greedy; do mkdir -p "$dir/$folder" && touch "$dir/$folder/.gitkeep"; done

@@ -123,7 +123,7 @@ def test_the_update_reads_the_windows_the_actors_acted_on():
     params = history_params(seeds=[0, 1])
     seeds = params.train.seeds
     env = BatchedTagEnv(params.env, len(seeds))
-    spec = EnvSpec(env.agents, env.teams, env.obs_dims, env.act_dim, False)
+    spec = EnvSpec(env.agents, env.teams, env.obs_dims, env.act_dims, False)
     learner = Learner(params.config("hist_tracked"), params.train, spec, seeds)
     assert learner.windows.lengths == [2, 2, 2, 2]  # the predators' approximators read every agent
     buffer = ReplayBuffer(len(seeds), 200, spec.obs_dims, spec.act_dim, "cpu", episode_length=25)
@@ -149,7 +149,7 @@ def test_the_update_reads_the_windows_the_actors_acted_on():
 
 def test_who_reads_whose_history():
     params = history_params()
-    spec = EnvSpec(["a0", "a1", "a2", "p"], ["predator"] * 3 + ["prey"], [16, 16, 16, 14], 5, False)
+    spec = EnvSpec(["a0", "a1", "a2", "p"], ["predator"] * 3 + ["prey"], [16, 16, 16, 14], [5] * 4, False)
     lengths = {
         name: window_lengths(Learner(params.config(name), params.train, spec, [0]).agents) for name in HISTORY_CONFIGS
     }

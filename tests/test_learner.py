@@ -20,7 +20,7 @@ from .conftest import tiny_params
 def _setup(config: str = "pred", steps: int = 200, seeds=(0, 1)):
     params = tiny_params(seeds=list(seeds))
     env = BatchedTagEnv(params.env, len(seeds))
-    spec = EnvSpec(env.agents, env.teams, env.obs_dims, env.act_dim, False)
+    spec = EnvSpec(env.agents, env.teams, env.obs_dims, env.act_dims, False)
     learner = Learner(params.config(config), params.train, spec, list(seeds))
     buffer = ReplayBuffer(len(seeds), steps, spec.obs_dims, spec.act_dim, "cpu")
     obs = [torch.from_numpy(o) for o in env.reset(env_seeds(list(seeds)))]
@@ -289,7 +289,7 @@ def test_update_round_uses_dropout_only_where_configured():
 def _learner(**train):
     params = tiny_params(**train)
     env = BatchedTagEnv(params.env, 2)
-    spec = EnvSpec(env.agents, env.teams, env.obs_dims, env.act_dim, False)
+    spec = EnvSpec(env.agents, env.teams, env.obs_dims, env.act_dims, False)
     learner = Learner(params.config("normal"), params.train, spec, [0, 1])
     return learner, [torch.from_numpy(o) for o in env.reset(env_seeds([0, 1]))]
 

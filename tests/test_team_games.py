@@ -52,7 +52,8 @@ def play_against_mpe2(name: str, seeds: list[int], episodes: int, purposeful: bo
         for o, t in zip(ours, _stack(theirs, twin.agents), strict=True):
             assert o.dtype == np.float32 and np.array_equal(o, t), (episode, "reset")
         for step in range(STEPS):
-            actions = _purposeful(twin) if purposeful else rng.integers(twin.act_dims, size=(len(seeds), len(twin.agents)))
+            n = (len(seeds), len(twin.agents))
+            actions = _purposeful(twin) if purposeful else rng.integers(twin.act_dims, size=n)
             stepped = twin.step(actions)
             results = [env.step(dict(zip(twin.agents, a.tolist(), strict=True))) for env, a in zip(envs, actions,
                                                                                                   strict=True)]
@@ -104,6 +105,6 @@ def test_the_team_games_outcomes():
     assert navigation.outcome()[0].tolist() == [False]
     communication = VectorSpeakerListener(2)
     communication.reset([0, 1])
-    communication.pos[:, 0] = communication.goal_position() + [0.1, 0.0]
+    communication.pos[:, 0] = communication.goal_position() + np.array([0.1, 0.0])
     assert communication.outcome()[0].tolist() == [True, True]  # within 0.115: the two touch
     assert communication.outcome(threshold=0.05)[0].tolist() == [False, False]

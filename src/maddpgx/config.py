@@ -36,16 +36,23 @@ PositiveInt = Annotated[int, Field(gt=0)]
 UnitOpen = Annotated[float, Field(gt=0.0, le=1.0)]
 
 
-Scenario = Literal["simple_tag", "simple_adversary", "simple_push", "simple_crypto"]
-# Each game's two sides as its configurations name them (and its reward log's ``team`` column holds),
-# adversaries first (mpe2's ``agent.adversary``); simple_tag keeps the paper's names.
-SIDES: dict[str, tuple[str, str]] = {
+Scenario = Literal[
+    "simple_tag", "simple_adversary", "simple_push", "simple_crypto",
+    "simple", "simple_spread", "simple_speaker_listener",
+]
+# Each game's sides as its configurations name them (and its reward log's ``team`` column holds),
+# adversaries first (mpe2's ``agent.adversary``); simple_tag keeps the paper's names. A one-team
+# (cooperative) game has one side, ``good``: every agent of it is mpe2's good agent (issue #61).
+SIDES: dict[str, tuple[str, ...]] = {
     "simple_tag": ("predator", "prey"),
     "simple_adversary": ("adversary", "good"),
     "simple_push": ("adversary", "good"),
     "simple_crypto": ("adversary", "good"),
+    "simple": ("good",),
+    "simple_spread": ("good",),
+    "simple_speaker_listener": ("good",),
 }
-SIDE_PAIRS: tuple[tuple[str, str], ...] = tuple(dict.fromkeys(SIDES.values()))  # a RunConfig's fields
+SIDE_PAIRS: tuple[tuple[str, ...], ...] = tuple(dict.fromkeys(SIDES.values()))  # a RunConfig's fields
 # The env keys only simple_tag reads; another game leaves them at their defaults.
 TAG_ONLY = ("num_predators", "num_prey", "num_obstacles", "shaped_reward", "reward", "prey_boundary_penalty")
 
@@ -96,9 +103,15 @@ class EnvParams(_Strict):
         return self
 
     @property
-    def sides(self) -> tuple[str, str]:
-        """The game's two sides, adversaries first (``predator``/``prey`` or ``adversary``/``good``)."""
+    def sides(self) -> tuple[str, ...]:
+        """The game's sides, adversaries first (``predator``/``prey`` or ``adversary``/``good``; a one-team
+        game's ``good``)."""
         return SIDES[self.scenario]
+
+    @property
+    def one_team(self) -> bool:
+        """Whether every agent is on one side (a cooperative game): the paper's two counts do not apply."""
+        return len(self.sides) == 1
 
     @property
     def vector_actions(self) -> bool:
@@ -218,17 +231,19 @@ class RunConfig(_Strict):
     good: SideParams | None = None
 
     @model_validator(mode="after")
-    def _two_sides(self) -> RunConfig:
-        given = tuple(s for pair in SIDE_PAIRS for s in pair if getattr(self, s) is not None)
+    def _a_games_sides(self) -> RunConfig:
+        given = tuple(dict.fromkeys(s for pair in SIDE_PAIRS for s in pair if getattr(self, s) is not None))
         if given not in SIDE_PAIRS:
-            pairs = " or ".join(f"{a} and {b}" for a, b in SIDE_PAIRS)
+            pairs = " or ".join(" and ".join(pair) + (" alone (a one-team game)" if len(pair) == 1 else "")
+                                for pair in SIDE_PAIRS)  # fmt: skip
             raise ValueError(f"names sides {', '.join(given) or 'none'}; a configuration names {pairs}")
         return self
 
     @property
-    def sides(self) -> tuple[str, str]:
-        """Its two sides' names, adversaries first."""
-        return next(pair for pair in SIDE_PAIRS if getattr(self, pair[0]) is not None)
+    def sides(self) -> tuple[str, ...]:
+        """Its sides' names, adversaries first."""
+        given = tuple(dict.fromkeys(s for pair in SIDE_PAIRS for s in pair if getattr(self, s) is not None))
+        return next(pair for pair in SIDE_PAIRS if pair == given)
 
     def side(self, team: str) -> SideParams:
         """The side that team ``team`` (a reward log's ``team`` name) runs."""
@@ -298,10 +313,20 @@ class Params(_Strict):
         sides = self.env.sides
         for name, config in self.configs.items():
             if config.sides != sides:
+                its = f"side is {sides[0]} (a one-team game)" if len(sides) == 1 else f"sides are {', '.join(sides)}"
                 raise ValueError(
-                    f"configs.{name} names sides {', '.join(config.sides)}, but {self.env.scenario}'s sides are "
-                    f"{', '.join(sides)} (env.scenario)"
+                    f"configs.{name} names sides {', '.join(config.sides)}, but {self.env.scenario}'s {its} "
+                    "(env.scenario)"
                 )
+        return self
+
+    @model_validator(mode="after")
+    def _an_approximator_has_someone_to_track(self) -> Params:
+        if self.env.scenario == "simple":  # one agent: no enemy, no ally
+            for name, config in self.configs.items():
+                if config.side("good").algo == "maddpgx":
+                    raise ValueError(f"configs.{name}.good.algo: simple has one agent, so MADDPGX's approximator "
+                                     "has no other agent to track; use maddpg or ddpg")  # fmt: skip
         return self
 
     @model_validator(mode="after")

@@ -45,11 +45,23 @@ GAME_SCHEMA = pa.schema(
     ]
 )
 GAME_TEAMS = ("adversary", "good")
+# A one-team (cooperative) game's log (issue #61): its team's outcome and distance as GAME_SCHEMA's good
+# team's, and the agent-agent contacts of the episode (pairs overlapping after a step, summed over its
+# steps: simple_spread's; 0 in a game whose agents do not collide), repeated on every agent's row.
+TEAM_SCHEMA = pa.schema(
+    [
+        *(f for f in GAME_SCHEMA if not f.name.startswith("adversary") and f.name != "policy_entropy"),
+        pa.field("collisions", pa.int64(), nullable=False),
+        SCHEMA.field("policy_entropy"),
+    ]
+)
 
 
 def schema_of(df: pd.DataFrame) -> pa.Schema:
-    """The schema a log's teams call for: simple_tag's, or the other games'."""
-    return SCHEMA if set(df["team"]) <= set(TEAMS) else GAME_SCHEMA
+    """The schema a log calls for: simple_tag's, a one-team game's, or the other games'."""
+    if set(df["team"]) <= set(TEAMS):
+        return SCHEMA
+    return TEAM_SCHEMA if "collisions" in df else GAME_SCHEMA
 
 
 def to_table(df: pd.DataFrame) -> pa.Table:
@@ -106,8 +118,9 @@ def schema_difference(want: pa.Schema, got: pa.Schema) -> str:
 
 def read_log(path: str | Path) -> pd.DataFrame:
     """Read and check a log; any problem raises :class:`LogError` naming the file."""
-    schema = GAME_SCHEMA if "good_success" in column_names(path) else SCHEMA
-    teams = GAME_TEAMS if schema is GAME_SCHEMA else TEAMS
+    names = column_names(path)
+    schema = TEAM_SCHEMA if "collisions" in names else GAME_SCHEMA if "good_success" in names else SCHEMA
+    teams = TEAMS if schema is SCHEMA else GAME_TEAMS
     df = read_table(path, schema, "reward log").to_pandas()
     bad = set(df["team"]) - set(teams)
     if bad:

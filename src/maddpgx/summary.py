@@ -64,20 +64,42 @@ GAME_EPISODES_SCHEMA = pa.schema(
         pa.field("good_entropy", pa.float16(), nullable=False),
     ]
 )
+# A one-team (cooperative) game's (issue #61): its team's reward, outcome, distance and entropy in
+# GAME_EPISODES_SCHEMA's good columns, and the agent-agent contacts of the episode (logs.TEAM_SCHEMA). The paper's two counts compare
+# two teams: they do not apply.
+TEAM_EPISODES_SCHEMA = pa.schema(
+    [
+        *(GAME_EPISODES_SCHEMA.field(n) for n in ("seed", "episode", "good", "good_success", "good_distance")),
+        pa.field("collisions", pa.int64(), nullable=False),
+        GAME_EPISODES_SCHEMA.field("good_entropy"),
+    ]
+)
 # Sorted integers compress best as deltas, floats split by byte: 3 MB a configuration, not 6.
 ENCODINGS = {"seed": "DELTA_BINARY_PACKED", "episode": "DELTA_BINARY_PACKED", "touches": "DELTA_BINARY_PACKED"}
 ENCODINGS |= {f.name: "BYTE_STREAM_SPLIT" for f in EPISODES_SCHEMA if pa.types.is_floating(f.type)}
 GAME_ENCODINGS = {"seed": "DELTA_BINARY_PACKED", "episode": "DELTA_BINARY_PACKED"}
 GAME_ENCODINGS |= {f.name: "BYTE_STREAM_SPLIT" for f in GAME_EPISODES_SCHEMA if pa.types.is_floating(f.type)}
+TEAM_ENCODINGS = {n: e for n, e in GAME_ENCODINGS.items() if n in TEAM_EPISODES_SCHEMA.names}
+TEAM_ENCODINGS["collisions"] = "DELTA_BINARY_PACKED"
 ACTING_NETS = ("actor", "approximator")  # what a policies file keeps of each agent's state
 
 
 def episode_table(log: pd.DataFrame) -> pd.DataFrame:
-    """A reward log (maddpgx.logs) reduced to one row per (seed, episode), in EPISODES_SCHEMA (simple_tag)
-    or GAME_EPISODES_SCHEMA (another game)."""
+    """A reward log (maddpgx.logs) reduced to one row per (seed, episode), in EPISODES_SCHEMA (simple_tag),
+    TEAM_EPISODES_SCHEMA (a one-team game) or GAME_EPISODES_SCHEMA (another game)."""
     index = ["seed", "episode"]
     reward = log.pivot_table(index=index, columns="team", values="reward", aggfunc="sum")
     entropy = log.pivot_table(index=index, columns="team", values="policy_entropy", aggfunc="mean", dropna=False)
+    if "collisions" in log:
+        first = log.groupby(index)[["good_success", "good_distance", "collisions"]].first()
+        team = pd.DataFrame({
+            "good": reward["good"].astype("float16"),
+            "good_success": first["good_success"],
+            "good_distance": first["good_distance"].astype("float16"),
+            "collisions": first["collisions"],
+            "good_entropy": entropy["good"].astype("float16"),
+        })  # fmt: skip
+        return team.sort_index().reset_index()
     if "good_success" in log:
         per_episode = ["good_success", "adversary_success", "good_distance", "adversary_distance"]
         first = log.groupby(index)[per_episode].first()  # every agent's row holds them
@@ -108,8 +130,17 @@ def episode_table(log: pd.DataFrame) -> pd.DataFrame:
     return table.sort_index().reset_index()
 
 
+def _schema(columns: object) -> pa.Schema:
+    """The episodes schema whose columns these are: a one-team game's, another game's, or simple_tag's."""
+    if "collisions" in columns:  # type: ignore[operator]
+        return TEAM_EPISODES_SCHEMA
+    return GAME_EPISODES_SCHEMA if "good" in columns else EPISODES_SCHEMA  # type: ignore[operator]
+
+
 def write_episodes(episodes: pd.DataFrame, path: str | Path) -> None:
-    schema, encodings = (GAME_EPISODES_SCHEMA, GAME_ENCODINGS) if "good" in episodes else (EPISODES_SCHEMA, ENCODINGS)
+    schema = _schema(episodes)
+    encodings = TEAM_ENCODINGS if schema is TEAM_EPISODES_SCHEMA else GAME_ENCODINGS if schema is GAME_EPISODES_SCHEMA \
+        else ENCODINGS  # fmt: skip
     columns = [pa.array(episodes[f.name].to_numpy(), type=f.type, from_pandas=False) for f in schema]
     with atomic_path(path) as tmp:
         pq.write_table(
@@ -124,7 +155,7 @@ def write_episodes(episodes: pd.DataFrame, path: str | Path) -> None:
 def read_episodes(path: str | Path) -> pd.DataFrame:
     """An episodes file, checked; any problem is a LogError naming it."""
     hint = f" (its train stage makes it: dvc repro train@{Path(path).stem})"
-    schema = GAME_EPISODES_SCHEMA if "good" in column_names(path) else EPISODES_SCHEMA
+    schema = _schema(column_names(path))
     episodes = read_table(path, schema, "episode summary", hint).to_pandas()
     per_seed = episodes.groupby("seed")["episode"].agg(["size", "nunique"])
     if (per_seed["size"] != per_seed["nunique"]).any() or per_seed["size"].nunique() != 1:

@@ -19,7 +19,14 @@ from typing import Any
 import numpy as np
 from gymnasium import spaces
 from gymnasium.utils import EzPickle
-from mpe2 import simple_adversary_v3, simple_crypto_v3, simple_push_v3
+from mpe2 import (
+    simple_adversary_v3,
+    simple_crypto_v3,
+    simple_push_v3,
+    simple_speaker_listener_v4,
+    simple_spread_v3,
+    simple_v3,
+)
 from mpe2._mpe_utils.simple_env import SimpleEnv
 from mpe2._mpe_utils.simple_env import make_env as _wrap_aec
 from mpe2.simple_tag.simple_tag import Scenario
@@ -31,8 +38,11 @@ from maddpgx.config import EnvParams
 from maddpgx.rng import derive_seed
 
 PREDATOR, PREY = "predator", "prey"
-# The MADDPG paper's other competitive games, as mpe2 builds them (PettingZoo's API; issue #42).
-MPE2_GAMES = {"simple_adversary": simple_adversary_v3, "simple_push": simple_push_v3, "simple_crypto": simple_crypto_v3}
+# The MADDPG paper's other games, as mpe2 builds them (PettingZoo's API): the competitive ones (issue #42) and
+# the one-team ones (issue #61).
+MPE2_GAMES = {"simple_adversary": simple_adversary_v3, "simple_push": simple_push_v3, "simple_crypto": simple_crypto_v3,
+              "simple": simple_v3, "simple_spread": simple_spread_v3,
+              "simple_speaker_listener": simple_speaker_listener_v4}  # fmt: skip
 
 
 def _bound(x: float) -> float:
@@ -196,6 +206,7 @@ class BatchedTagEnv:
         self.obs_dims: list[int] = [first.observation_space(a).shape[0] for a in self.agents]
         space = first.action_space(self.agents[0])
         self.act_dim: int = int(space.shape[0]) if params.vector_actions else int(space.n)
+        self.act_dims: list[int] = [self.act_dim] * len(self.agents)
         self.batch = batch
 
     def reset(self, seeds: Sequence[int] | None = None) -> list[np.ndarray]:

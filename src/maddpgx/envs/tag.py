@@ -58,6 +58,7 @@ class VectorTagEnv:
         # own vel, own pos, obstacles, other agents' positions, the prey's velocities (not one's own)
         self.obs_dims = [4 + 2 * self.n_obstacles + 2 * (n - 1) + 2 * (n_prey - int(p)) for p in self.is_prey]
         self.act_dim = 5
+        self.act_dims: list[int] = [self.act_dim] * len(self.agents)
         self._is_self = np.eye(n, n + self.n_obstacles, dtype=bool)
         others = [[j for j in range(n) if j != i] for i in range(n)]
         self._others = [np.array(o) for o in others]

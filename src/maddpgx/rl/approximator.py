@@ -27,10 +27,14 @@ from maddpgx.config import ApproximatorParams
 from maddpgx.rl.history import latest
 from maddpgx.rl.networks import StackedMLP, adam, log_softmax, softmax, squash
 
+# A padded logit: exp(MASKED - max) is exactly 0 in float32, and MASKED * 0 is 0 (where -inf would give NaN).
+MASKED = -1e9
+
 
 def tracked_agents(owner: int, teams: Sequence[str], track: str) -> list[int]:
-    """Indices of the agents that agent ``owner`` approximates, in the fixed agent order."""
-    if track == "all":
+    """Indices of the agents that agent ``owner`` approximates, in the fixed agent order. In a one-team
+    (cooperative) game, which has no enemies, ``track: enemies`` tracks the allies, as ``all`` does."""
+    if track == "all" or len(set(teams)) == 1:
         return [j for j in range(len(teams)) if j != owner]
     return [j for j in range(len(teams)) if teams[j] != teams[owner]]
 
@@ -51,7 +55,7 @@ class OpponentApproximator:
         tracked: list[int],
         params: ApproximatorParams,
         obs_dims: Sequence[int],
-        act_dim: int,
+        act_dims: int | Sequence[int],
         hidden: int,
         lr: float,
         continuous: bool,
@@ -64,21 +68,33 @@ class OpponentApproximator:
         self.params = params
         self.continuous = continuous
         self.signed = signed  # continuous actions in [-1, 1] (tanh), not [0, 1]
-        self.act_dim = act_dim
+        # Tracked agents of several action sizes (simple_world_comm's leader beside its followers) share one
+        # stacked network of the widest output; a narrower one's extra logits are masked (MASKED) where read.
+        self.act_dims = [act_dims if isinstance(act_dims, int) else act_dims[j] for j in tracked]
+        self.act_dim = max(self.act_dims)
+        self.uniform = len(set(self.act_dims)) == 1
+        if continuous and not self.uniform:
+            raise ValueError("continuous approximators need tracked agents of one action size")
         self.num_seeds = len(generators)
         # Each network reads the history window of its input agent (maddpgx.rl.history): k observations.
         self.read = [owner if params.input == "own" else j for j in tracked]  # whose observations
         self.obs_dims = list(obs_dims)
         self.in_dims = [obs_dims[r] * params.history for r in self.read]
         # Built one after another from the same generators, as K separate networks would be.
-        nets = [StackedMLP(generators, d, hidden, act_dim) for d in self.in_dims]
-        self.net = StackedMLP.concat(nets, max(self.in_dims)).to(device)
+        nets = [StackedMLP(generators, d, hidden, a) for d, a in zip(self.in_dims, self.act_dims, strict=True)]
+        self.net = StackedMLP.concat(nets, max(self.in_dims), None if self.uniform else self.act_dim).to(device)
+        # [K, 1, 1, act_dim]: 0 on each tracked agent's own logits, MASKED on the padding beyond them
+        padded = [[0.0] * a + [MASKED] * (self.act_dim - a) for a in self.act_dims]
+        self.mask = None if self.uniform else torch.tensor(padded, device=device).view(len(tracked), 1, 1, -1)
+        # m_i's columns within the padded [K * act_dim] predictions, each tracked agent's own
+        self._real = None if self.uniform else torch.tensor(
+            [k * self.act_dim + c for k, a in enumerate(self.act_dims) for c in range(a)], device=device)
         self.rows: slice | None = None  # its rows of ``net`` when it shares one (see SharedApproximators)
         self.optimizer: torch.optim.Adam | None = adam(self.net.parameters(), lr)
 
     @property
     def out_dim(self) -> int:
-        return len(self.tracked) * self.act_dim
+        return sum(self.act_dims)
 
     def _input(self, obs: Sequence[torch.Tensor]) -> torch.Tensor:
         """``[K * S, B, in]``: each network's input, stacked along the leading dimension."""
@@ -98,7 +114,9 @@ class OpponentApproximator:
 
     def _shaped(self, out: torch.Tensor) -> torch.Tensor:
         out = out.view(len(self.tracked), self.num_seeds, *out.shape[1:])
-        return squash(out, self.signed) if self.continuous else out
+        if self.continuous:
+            return squash(out, self.signed)
+        return out if self.mask is None else out + self.mask
 
     @torch.no_grad()
     def predict(self, obs: Sequence[torch.Tensor]) -> torch.Tensor:
@@ -109,11 +127,17 @@ class OpponentApproximator:
         """``[G * K * S, B, act_dim]`` outputs of G such approximators -> their m_i ``[G * S, B, K * act_dim]``."""
         k, s = len(self.tracked), self.num_seeds
         out = out.view(members, k, s, *out.shape[1:])
+        if self.mask is not None:
+            out = out + self.mask
         out = squash(out, self.signed) if self.continuous else softmax(out)
-        return out.permute(0, 2, 3, 1, 4).reshape(members * s, out.shape[3], k * self.act_dim)
+        m = out.permute(0, 2, 3, 1, 4).reshape(members * s, out.shape[3], k * self.act_dim)
+        return m if self._real is None else m.index_select(-1, self._real)
 
     def _taken(self, actions: Sequence[torch.Tensor]) -> torch.Tensor:
-        return torch.stack([actions[j] for j in self.tracked])  # [K, S, B, act_dim]
+        """``[K, S, B, act_dim]``: the tracked agents' actions, a narrower one zero-padded."""
+        if self.uniform:
+            return torch.stack([actions[j] for j in self.tracked])
+        return torch.stack([F.pad(actions[j], (0, self.act_dim - actions[j].shape[-1])) for j in self.tracked])
 
     def loss(self, obs: Sequence[torch.Tensor], actions: Sequence[torch.Tensor]) -> torch.Tensor:
         """Per seed ``[S]``: summed over tracked agents, mean over the batch."""
@@ -193,14 +217,18 @@ class SharedApproximators:
 
     def __init__(self, members: Sequence[OpponentApproximator]) -> None:
         first = members[0]
-        if any((m.in_dims, m.continuous, m.signed) != (first.in_dims, first.continuous, first.signed) for m in members):
+        shape = (first.in_dims, first.act_dims, first.continuous, first.signed)
+        if any((m.in_dims, m.act_dims, m.continuous, m.signed) != shape for m in members):
             raise ValueError("shared approximators need the same tracked-agent shapes")
         assert first.optimizer is not None
         lr = first.optimizer.param_groups[0]["lr"]
         self.members = list(members)
+        # [G, 1, act_dim]: every member's mask (see OpponentApproximator.mask), rows in the stack's order
+        self.mask = None if first.mask is None else first.mask.view(len(first.tracked), 1, -1).repeat_interleave(
+            first.num_seeds, 0).repeat(len(members), 1, 1)
         self.continuous = first.continuous
         self.signed = first.signed
-        self.net = StackedMLP.concat([m.net for m in members], max(first.in_dims))
+        self.net = StackedMLP.concat([m.net for m in members], max(first.in_dims))  # the same output widths
         params = list(self.net.parameters())
         self.flat = torch.cat([p.detach().flatten() for p in params])
         self.flat.grad = torch.zeros_like(self.flat)
@@ -227,6 +255,8 @@ class SharedApproximators:
             h1 = torch.baddbmm(b1, x, w1).relu_()
             h2 = torch.baddbmm(b2, h1, w2).relu_()
             z = torch.baddbmm(b3, h2, w3)
+            if self.mask is not None:  # the padding's logits out of the softmax (a constant: no gradient)
+                z = z + self.mask
             if self.continuous and self.signed:  # MSE on tanh(z), mean over batch and action
                 t = torch.tanh(z)
                 diff = t - taken

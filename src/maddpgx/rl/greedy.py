@@ -15,21 +15,23 @@ import torch
 from maddpgx.config import Params
 from maddpgx.envs import make_batched_env
 from maddpgx.rl.history import ObsWindows
-from maddpgx.rl.rollout import load_learner, unused_resets
+from maddpgx.rl.rollout import agents_actions, load_learner, unused_resets
 
 
 @torch.no_grad()
 def greedy_episodes(params: Params, config: str, models: dict[str, object], episodes: int) -> pd.DataFrame:
     """One row per seed and episode of greedy play: the teams' summed rewards, the two counts, and (another
     game) each team's outcome at the game's threshold and distance from it at the episode's end, or
-    (simple_tag) touches, in the episodes file's column names."""
+    (simple_tag) touches, in the episodes file's column names; a one-team game's team reward, outcome,
+    distance and contacts."""
     seeds = list(models["seeds"])  # type: ignore[call-overload]
     env = make_batched_env(params.env, len(seeds))
     learner = load_learner(params, config, models, env, windows=True)
     windows = ObsWindows(learner.windows.lengths, env.obs_dims)
-    adversaries, good = params.env.sides
+    one_team = params.env.one_team
+    adversaries, good = params.env.sides[0], params.env.sides[-1]
     good_idx = [i for i, t in enumerate(env.teams) if t == good]
-    adversary_idx = [i for i, t in enumerate(env.teams) if t == adversaries]
+    adversary_idx = [i for i, t in enumerate(env.teams) if t == adversaries and not one_team]
     tag = params.env.scenario == "simple_tag"
     frames = []
     obs = env.reset(unused_resets(seeds))
@@ -41,17 +43,20 @@ def greedy_episodes(params: Params, config: str, models: dict[str, object], epis
         for t in range(params.env.max_cycles):
             current = [torch.from_numpy(o).unsqueeze(1) for o in obs]
             read = windows.start(current) if t == 0 else windows.push(current)
-            actions = torch.stack([a.greedy(read).squeeze(1) for a in learner.agents], dim=1).argmax(-1).numpy()
+            actions = agents_actions(learner, [a.greedy(read).squeeze(1) for a in learner.agents], vectors=False)
             stepped = env.step(actions)
             obs = stepped[0]
             reward += stepped[1]
-            if tag:
+            if len(stepped) > 2:  # simple_tag's touches, simple_spread's contacts
                 touches += stepped[2]
         good_sum, adversary_sum = reward[:, good_idx].sum(1), reward[:, adversary_idx].sum(1)
         frame = {"seed": seeds, "episode": episode}
         if tag:
             frame |= {"prey": good_sum, "predator_sum": adversary_sum, "prey_above_zero": good_sum > 0,
                       "prey_above_predator_sum": good_sum > adversary_sum, "touches": touches}  # fmt: skip
+        elif one_team:
+            success, distance = env.outcome(), env.distances()  # type: ignore[union-attr]
+            frame |= {"good": good_sum, "good_success": success[0], "good_distance": distance[0], "collisions": touches}
         else:
             success, distance = env.outcome(), env.distances()  # type: ignore[union-attr]
             frame |= {"good": good_sum, "adversary_sum": adversary_sum, "good_above_zero": good_sum > 0,

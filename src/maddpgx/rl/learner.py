@@ -35,7 +35,7 @@ import torch
 import torch.nn.functional as F
 
 from maddpgx.config import EnvParams, RunConfig, SideParams, TrainParams
-from maddpgx.rl.approximator import OpponentApproximator, SharedApproximators, predict_stacked, tracked_agents
+from maddpgx.rl.approximator import MASKED, OpponentApproximator, SharedApproximators, predict_stacked, tracked_agents
 from maddpgx.rl.history import ObsWindows, latest
 from maddpgx.rl.networks import (
     StackedMLP,
@@ -55,7 +55,9 @@ from maddpgx.rng import CounterRNG
 class Acting:
     """One env step's exploring actions, for every seed and agent."""
 
-    actions: np.ndarray  # [S, N, act_dim] float32 (one-hot, soft sample, continuous): what the buffer stores
+    # [S, N, act_dim] float32 (one-hot, soft sample, continuous): what the buffer stores (Learner.packed); an
+    # agent narrower than act_dim (the widest) has zeros beyond its own columns
+    actions: np.ndarray
     env_actions: np.ndarray  # what the env receives: [S, N] indices, or the actions themselves
     entropy: np.ndarray  # [S, N] policy entropy in nats (NaN for continuous actions)
 
@@ -75,9 +77,19 @@ class EnvSpec:
     agents: list[str]
     teams: list[str]
     obs_dims: list[int]
-    act_dim: int
+    act_dims: list[int]  # each agent's action size (simple_speaker_listener's speaker 3, its listener 5)
     continuous: bool
     force: bool = False  # env.action_input: force (the env takes the 5-vector as the force)
+
+    @property
+    def act_dim(self) -> int:
+        """The widest action: the width of the acting arrays (``Acting``)."""
+        return max(self.act_dims)
+
+    @property
+    def uniform(self) -> bool:
+        """Whether every agent has the same action size (every game but simple_speaker_listener)."""
+        return len(set(self.act_dims)) == 1
 
     @classmethod
     def of(cls, env: object, params: EnvParams) -> EnvSpec:
@@ -86,7 +98,7 @@ class EnvSpec:
             env.agents,  # type: ignore[attr-defined]
             env.teams,  # type: ignore[attr-defined]
             env.obs_dims,  # type: ignore[attr-defined]
-            env.act_dim,  # type: ignore[attr-defined]
+            list(env.act_dims),  # type: ignore[attr-defined]
             params.continuous_actions,
             params.action_input == "force",
         )
@@ -100,12 +112,12 @@ class Agent:
     ) -> None:
         self.index = index
         self.name = spec.agents[index]
+        self.act_dim = spec.act_dims[index]
         self.side = side
         self.spec = spec
         self.continuous = spec.continuous
         self.signed = spec.continuous and spec.force  # tanh actions in [-1, 1]
         self.soft = not spec.continuous and train.explore == "gumbel_soft"
-        n = len(spec.agents)
         dev = train.device
 
         def gens(net_id: int) -> list[torch.Generator]:
@@ -130,7 +142,7 @@ class Agent:
                 tracked,
                 side.approximator,
                 spec.obs_dims,
-                spec.act_dim,
+                spec.act_dims,
                 train.hidden,
                 train.lr,
                 spec.continuous,
@@ -141,9 +153,9 @@ class Agent:
         m_dim = self.approximator.out_dim if self.approximator else 0
         p_actor = side.dropout_p if side.dropout in ("actor", "both") else 0.0
         p_critic = side.dropout_p if side.dropout in ("critic", "both") else 0.0
-        critic_in = sum(spec.obs_dims) + n * spec.act_dim if self.centralised else spec.obs_dims[index] + spec.act_dim
+        critic_in = sum(spec.obs_dims) + sum(spec.act_dims) if self.centralised else spec.obs_dims[index] + self.act_dim
         own_in = spec.obs_dims[index] * side.actor_history
-        self.actor = StackedMLP(gens(0), own_in + m_dim, train.hidden, spec.act_dim, p_actor).to(dev)
+        self.actor = StackedMLP(gens(0), own_in + m_dim, train.hidden, self.act_dim, p_actor).to(dev)
         self.critic = StackedMLP(gens(1), critic_in, train.hidden, 1, p_critic).to(dev)
         self.target_actor = self.actor.target_copy()
         self.target_critic = self.critic.target_copy()
@@ -167,10 +179,10 @@ class Agent:
     def random_action(self, shape: Sequence[int]) -> torch.Tensor:
         """Uniform random actions ``[S, *shape, act_dim]``; ``shape`` excludes the seed dimension."""
         if self.continuous:
-            uniform = self.random_rng.uniform(*shape, self.spec.act_dim)
+            uniform = self.random_rng.uniform(*shape, self.act_dim)
             return uniform * 2.0 - 1.0 if self.signed else uniform
-        index = self.random_rng.integers(self.spec.act_dim, *shape)
-        return F.one_hot(index, self.spec.act_dim).float()
+        index = self.random_rng.integers(self.act_dim, *shape)
+        return F.one_hot(index, self.act_dim).float()
 
     @torch.no_grad()
     def _deterministic(self, actor: StackedMLP | None, obs: Sequence[torch.Tensor]) -> torch.Tensor:
@@ -271,6 +283,8 @@ class Learner:
     def __init__(self, config: RunConfig, train: TrainParams, spec: EnvSpec, run_seeds: Sequence[int]) -> None:
         self.train = train
         self.spec = spec
+        if spec.continuous and not spec.uniform:
+            raise ValueError("continuous actions need agents of one action size")
         self.agents = [Agent(i, config.side(team), spec, train, run_seeds) for i, team in enumerate(spec.teams)]
         n = len(self.agents)
         self.explore_rng = CounterRNG(run_seeds, "explore", device=train.device, per_agent=n)
@@ -284,7 +298,9 @@ class Learner:
         self.windows = ObsWindows(window_lengths(self.agents), spec.obs_dims)
         self._episode_start = True  # the next act() reads an episode's first observation
         self._one_hot = np.eye(spec.act_dim, dtype=np.float32)
-        self._columns = RowLayout.of(spec.obs_dims, spec.act_dim)  # the buffer's: its rows' first columns are x
+        self._columns = RowLayout.of(spec.obs_dims, spec.act_dims)  # the buffer's: its rows' first columns are x
+        # Agents of several action sizes act in arrays of the widest: [N, act_dim], True beyond an agent's own.
+        self._padding = None if spec.uniform else np.arange(spec.act_dim) >= np.array(spec.act_dims)[:, None]
         self._acting: list[ActingTeam] | None = None  # see _acting_teams
         # train.noise: ou's state x per [seed, agent, action], restarted by start_episode.
         self._ou_state = np.zeros((len(run_seeds), n, spec.act_dim), dtype=np.float32)
@@ -304,6 +320,8 @@ class Learner:
         batched = [o.unsqueeze(1) for o in obs]
         s = obs[0].shape[0]
         out = np.zeros((s, len(self.agents), self.spec.act_dim), dtype=np.float32)  # [S, N, act_dim]
+        if self._padding is not None:  # a narrower agent's extra logits: probability 0, never the argmax
+            out[:, self._padding] = MASKED
         for team in self._acting_teams():
             x = torch.cat([m.own_input(batched) for m in team.members])  # [G * S, 1, obs_dim]
             approximators = [m.approximator for m in team.members if m.approximator is not None]
@@ -312,7 +330,7 @@ class Learner:
             elif approximators:  # online ones that share no single network: each predicts itself
                 x = torch.cat([x, torch.cat([a.predict(batched) for a in approximators])], dim=-1)
             y = team.actor(x)  # [G * S, 1, act_dim]
-            out[:, team.columns] = y.view(len(team.members), s, -1).transpose(0, 1).cpu().numpy()
+            out[:, team.columns, : y.shape[-1]] = y.view(len(team.members), s, -1).transpose(0, 1).cpu().numpy()
         if self.spec.continuous:
             action = self._continuous_action(out)
             return Acting(action, action, np.full(action.shape[:2], np.nan))
@@ -328,9 +346,18 @@ class Learner:
         if self.train.explore == "gumbel":
             index = (out + self.explore_rng.gumbel_np(self.spec.act_dim)).argmax(-1)  # [S, N]
         else:  # softmax_noise; a random agent's uniform p plus noise still gives a uniform argmax
-            index = (p + self.explore_rng.normal_np(self.spec.act_dim) * np.float32(self.train.noise_std)).argmax(-1)
+            noisy = p + self.explore_rng.normal_np(self.spec.act_dim) * np.float32(self.train.noise_std)
+            if self._padding is not None:
+                noisy[:, self._padding] = -np.inf
+            index = noisy.argmax(-1)
         one_hot = self._one_hot[index]
         return Acting(one_hot, one_hot if self.spec.force else index, entropy)
+
+    def packed(self, actions: np.ndarray) -> np.ndarray:
+        """``Acting.actions`` ``[S, N, act_dim]`` as the buffer's action columns ``[S, sum(act_dims)]``."""
+        if self._padding is None:
+            return actions.reshape(actions.shape[0], -1)
+        return actions[:, ~self._padding]
 
     def _continuous_action(self, out: np.ndarray) -> np.ndarray:
         """a = mu(o, m) + N_t for every seed and agent; random agents draw uniformly in the action range."""
@@ -364,8 +391,8 @@ class Learner:
         if self._acting is None:
             teams: dict[tuple[int, ...], list[Agent]] = {}
             for a in self.agents:
-                if a.learns:
-                    teams.setdefault(tuple(a.actor.weights[0].shape[1:]), []).append(a)
+                if a.learns:  # the actors' input, hidden and output widths
+                    teams.setdefault((*a.actor.weights[0].shape[1:], a.act_dim), []).append(a)
             self._acting = []
             for members in teams.values():
                 actor = StackedMLP.concat([m.actor for m in members], members[0].actor.weights[0].shape[1])
@@ -375,7 +402,8 @@ class Learner:
                     shared = next((g for g in self.online if g.members == approximators), None)
                     if shared is not None:
                         stack = shared.net
-                    elif all(a.params.update == "replay" for a in approximators):
+                    elif all(a.params.update == "replay" for a in approximators) and len(
+                        {(tuple(a.in_dims), tuple(a.act_dims)) for a in approximators}) == 1:
                         stack = StackedMLP.concat([a.net for a in approximators], max(approximators[0].in_dims))
                 index = [m.index for m in members]
                 columns = slice(index[0], index[-1] + 1) if index == list(range(index[0], index[-1] + 1)) else index
@@ -429,7 +457,7 @@ class Learner:
         if agent.centralised:
             return self._columns.actions[agent.index]
         d = self.spec.obs_dims[agent.index]
-        return slice(d, d + self.spec.act_dim)
+        return slice(d, d + agent.act_dim)
 
     def critic_target(self, agent: Agent, batch: Batch) -> torch.Tensor:
         """y = r_i + gamma * Q'_i(x', mu'_1(o'_1), ..., mu'_N(o'_N)), all target networks, no grad.

@@ -61,18 +61,26 @@ class StackedMLP(nn.Module):
         self._layers = tuple(zip(self.weights, self.biases, strict=True))
 
     @classmethod
-    def concat(cls, nets: Sequence[StackedMLP], in_dim: int) -> StackedMLP:
+    def concat(cls, nets: Sequence[StackedMLP], in_dim: int, out_dim: int | None = None) -> StackedMLP:
         """One network whose stack is ``nets``' stacks one after another (their leading dims joined).
 
         A net with a narrower input gets zero weight rows for the padding columns: they add
-        nothing to its output and get zero gradient, so they stay zero under Adam.
+        nothing to its output and get zero gradient, so they stay zero under Adam. With ``out_dim``, a
+        net with a narrower output gets zero output columns (an approximator of agents of several action
+        sizes), which its reader masks.
         """
         net = cls.__new__(cls)
         nn.Module.__init__(net)
         with torch.no_grad():
             first = [F.pad(n.weights[0], (0, 0, 0, in_dim - n.weights[0].shape[1])) for n in nets]
-            weights = [torch.cat(first)] + [torch.cat([n.weights[i] for n in nets]) for i in (1, 2)]
-            biases = [torch.cat([n.biases[i] for n in nets]) for i in range(3)]
+            weights = [torch.cat(first), torch.cat([n.weights[1] for n in nets])]
+            biases = [torch.cat([n.biases[i] for n in nets]) for i in range(2)]
+            if out_dim is None:
+                weights.append(torch.cat([n.weights[2] for n in nets]))
+                biases.append(torch.cat([n.biases[2] for n in nets]))
+            else:
+                weights.append(torch.cat([F.pad(n.weights[2], (0, out_dim - n.weights[2].shape[2])) for n in nets]))
+                biases.append(torch.cat([F.pad(n.biases[2], (0, out_dim - n.biases[2].shape[2])) for n in nets]))
         net._set(weights, biases, nets[0].dropout_p)
         return net
 

@@ -26,7 +26,7 @@ class Batch:
     actions: list[torch.Tensor]
     rewards: torch.Tensor  # [S, B, N]
     next_obs: list[torch.Tensor]
-    critic_input: torch.Tensor  # [S, B, sum(obs_dims) + N * act_dim]: (o_1..o_N, a_1..a_N)
+    critic_input: torch.Tensor  # [S, B, sum(obs_dims) + sum(act_dims)]: (o_1..o_N, a_1..a_N)
     next_obs_all: torch.Tensor  # [S, B, sum(obs_dims)]: (o'_1..o'_N)
 
 
@@ -41,12 +41,14 @@ class RowLayout:
     next_obs: tuple[slice, ...]
 
     @classmethod
-    def of(cls, obs_dims: Sequence[int], act_dim: int) -> RowLayout:
+    def of(cls, obs_dims: Sequence[int], act_dims: int | Sequence[int]) -> RowLayout:
+        """``act_dims``: each agent's action width, or one for all."""
         n, obs_total = len(obs_dims), sum(obs_dims)
-        rewards = slice(obs_total + n * act_dim, obs_total + n * act_dim + n)
+        widths = [act_dims] * n if isinstance(act_dims, int) else list(act_dims)
+        rewards = slice(obs_total + sum(widths), obs_total + sum(widths) + n)
         return cls(
             obs=_consecutive(0, obs_dims),
-            actions=_consecutive(obs_total, [act_dim] * n),
+            actions=_consecutive(obs_total, widths),
             rewards=rewards,
             next_obs=_consecutive(rewards.stop, obs_dims),
         )
@@ -69,7 +71,7 @@ class ReplayBuffer:
         num_seeds: int,
         capacity: int,
         obs_dims: Sequence[int],
-        act_dim: int,
+        act_dims: int | Sequence[int],
         device: str,
         episode_length: int | None = None,
     ) -> None:
@@ -78,7 +80,7 @@ class ReplayBuffer:
         self.size = 0
         self.pos = 0
         self.added = 0  # rows ever added; beyond capacity the ring has overwritten old rows
-        self.layout = RowLayout.of(obs_dims, act_dim)
+        self.layout = RowLayout.of(obs_dims, act_dims)
         self.row_dim = self.layout.width
         self.rows = torch.zeros(num_seeds, capacity, self.row_dim, dtype=torch.float32, device=device)
         # Row offsets of each seed in the flattened storage, for one index_select over all seeds.
@@ -91,7 +93,7 @@ class ReplayBuffer:
         rewards: torch.Tensor,
         next_obs: Sequence[torch.Tensor],
     ) -> None:
-        """One transition per seed: obs[i] ``[S, obs_dim_i]``, actions[i] ``[S, act_dim]``, rewards ``[S, N]``."""
+        """One transition per seed: obs[i] ``[S, obs_dim_i]``, actions[i] ``[S, act_dim_i]``, rewards ``[S, N]``."""
         self.add_row(torch.cat([*obs, *actions, rewards, *next_obs], dim=-1))
 
     def add_row(self, row: torch.Tensor) -> None:

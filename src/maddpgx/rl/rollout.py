@@ -55,8 +55,17 @@ def greedy_actions(learner: Learner, obs: list[np.ndarray], vectors: bool) -> np
     """Every agent's greedy action for the env: ``[S, N]`` indices, or ``[S, N, act_dim]`` vectors
     (continuous actions, or a one-hot for an env that takes the vector: ``EnvParams.vector_actions``)."""
     tensors = [torch.from_numpy(o).unsqueeze(1) for o in obs]
-    actions = torch.stack([a.greedy(tensors).squeeze(1) for a in learner.agents], dim=1)
-    return actions.numpy() if vectors else actions.argmax(-1).numpy()
+    return agents_actions(learner, [a.greedy(tensors).squeeze(1) for a in learner.agents], vectors)
+
+
+def agents_actions(learner: Learner, actions: list[torch.Tensor], vectors: bool) -> np.ndarray:
+    """Each agent's action ``[S, act_dim_i]`` as the env takes them: ``[S, N]`` indices, or ``[S, N, act_dim]``
+    vectors (agents of one action size: vector actions are simple_tag's)."""
+    if vectors:
+        return torch.stack(actions, dim=1).numpy()
+    if learner.spec.uniform:
+        return torch.stack(actions, dim=1).argmax(-1).numpy()
+    return torch.stack([a.argmax(-1) for a in actions], dim=1).numpy()
 
 
 def unused_resets(seeds: Sequence[int]) -> list[int]:

@@ -82,21 +82,23 @@ def train_config(
     spec = EnvSpec.of(env, ep)
     learner = Learner(config, tp, spec, seeds)
     capacity = min(tp.buffer_size, tp.episodes * ep.max_cycles)
-    buffer = ReplayBuffer(len(seeds), capacity, spec.obs_dims, spec.act_dim, dev, episode_length=ep.max_cycles)
+    buffer = ReplayBuffer(len(seeds), capacity, spec.obs_dims, spec.act_dims, dev, episode_length=ep.max_cycles)
 
     n_agents = len(spec.agents)
     rewards = np.zeros((tp.episodes, len(seeds), n_agents), dtype=np.float64)
-    # What the log keeps of each episode beside rewards: simple_tag's touches, summed over its steps;
-    # another game's outcome for its good team and its adversaries (VectorGame.outcome) and their
-    # distances from it (VectorGame.distances), at its end.
+    # What the log keeps of each episode beside rewards: simple_tag's touches (simple_spread's agent-agent
+    # contacts), summed over its steps; another game's outcome for its good team and its adversaries
+    # (VectorGame.outcome; a one-team game's for its one team) and their distances from it
+    # (VectorGame.distances), at its end.
     tag = ep.scenario == "simple_tag"
+    sides = len(ep.sides)
     touches = np.zeros((tp.episodes, len(seeds)), dtype=np.int64)
-    outcome = np.zeros((tp.episodes, len(seeds), 2), dtype=bool)
-    distance = np.zeros((tp.episodes, len(seeds), 2), dtype=np.float64)
+    outcome = np.zeros((tp.episodes, len(seeds), sides), dtype=bool)
+    distance = np.zeros((tp.episodes, len(seeds), sides), dtype=np.float64)
     entropy = np.zeros((tp.episodes, len(seeds), n_agents), dtype=np.float64)
-    adversaries, good = ep.sides  # e.g. predator, prey
+    adversaries, good = ep.sides[0], ep.sides[-1]  # e.g. predator, prey; a one-team game's good, twice
     good_idx = [i for i, t in enumerate(spec.teams) if t == good]
-    adversary_idx = [i for i, t in enumerate(spec.teams) if t == adversaries]
+    adversary_idx = [i for i, t in enumerate(spec.teams) if t == adversaries and sides == 2]
 
     ckpt_path = Path(checkpoint_dir) / CHECKPOINT_FILE if checkpoint_dir is not None else None
     checkpoints = None
@@ -145,7 +147,7 @@ def train_config(
         for _ in range(ep.max_cycles):
             # One packed row per seed, (o, a, r, o'), is built in numpy and moved to the device once.
             acting = learner.act(torch.from_numpy(obs_np).to(dev).split(spec.obs_dims, dim=-1))
-            stepped = env.step(acting.env_actions)  # simple_tag's also holds the step's touches
+            stepped = env.step(acting.env_actions)  # simple_tag's also holds its touches, simple_spread's its contacts
             next_list, step_rewards = stepped[0], stepped[1]
             next_np = np.concatenate(next_list, axis=1)
             if not np.isfinite(next_np).all():  # one reduction; name the agent only on failure
@@ -153,7 +155,7 @@ def train_config(
                     check(o, agent, "observation", episode)
             check(step_rewards, "all", "reward", episode)
             row_np = np.concatenate(
-                [obs_np, acting.actions.reshape(len(seeds), -1), step_rewards.astype(np.float32), next_np], axis=1
+                [obs_np, learner.packed(acting.actions), step_rewards.astype(np.float32), next_np], axis=1
             )
             row = torch.from_numpy(row_np).to(dev)
             buffer.add_row(row)
@@ -165,7 +167,7 @@ def train_config(
                 for (agent, quantity), values in learner.update(buffer).items():
                     check(values, agent, quantity, episode)
             rewards[episode] += step_rewards
-            if tag:
+            if len(stepped) > 2:
                 touches[episode] += stepped[2]
             ep_entropy += acting.entropy
             obs_np = next_np
@@ -197,12 +199,18 @@ def train_config(
         if not bar.disable and episode % 10 == 0:
             recent = rewards[max(0, episode - 99) : episode + 1]
             bar.set_postfix({good: f"{recent[..., good_idx].sum(-1).mean():.1f}",
-                             adversaries: f"{recent[..., adversary_idx].sum(-1).mean():.1f}"})  # fmt: skip
+                             **({adversaries: f"{recent[..., adversary_idx].sum(-1).mean():.1f}"}
+                                if adversary_idx else {})})  # fmt: skip
     bar.close()
-    measures = {"touches": touches} if tag else {
-        "good_success": outcome[..., 0], "adversary_success": outcome[..., 1],
-        "good_distance": distance[..., 0], "adversary_distance": distance[..., 1],
-    }  # fmt: skip
+    if tag:
+        measures = {"touches": touches}
+    elif sides == 1:  # logs.TEAM_SCHEMA
+        measures = {"good_success": outcome[..., 0], "good_distance": distance[..., 0], "collisions": touches}
+    else:
+        measures = {
+            "good_success": outcome[..., 0], "adversary_success": outcome[..., 1],
+            "good_distance": distance[..., 0], "adversary_distance": distance[..., 1],
+        }  # fmt: skip
     return TrainResult(_as_frame(rewards, measures, entropy, seeds, spec), learner.state_dict(), learner, buffer)
 
 

@@ -65,8 +65,8 @@ GAME_EPISODES_SCHEMA = pa.schema(
     ]
 )
 # A one-team (cooperative) game's (issue #61): its team's reward, outcome, distance and entropy in
-# GAME_EPISODES_SCHEMA's good columns, and the agent-agent contacts of the episode (logs.TEAM_SCHEMA). The paper's two counts compare
-# two teams: they do not apply.
+# GAME_EPISODES_SCHEMA's good columns, and the agent-agent contacts of the episode (logs.TEAM_SCHEMA).
+# The paper's two counts compare two teams: they do not apply.
 TEAM_EPISODES_SCHEMA = pa.schema(
     [
         *(GAME_EPISODES_SCHEMA.field(n) for n in ("seed", "episode", "good", "good_success", "good_distance")),

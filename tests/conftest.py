@@ -397,3 +397,29 @@ def full_pipeline(tiny_params_file, tiny_extra_file, tmp_path_factory) -> Path:
         assert sum(c.startswith("python stages/train.py") for c in commands) == 20 + 5
 
     return built_once(tmp_path_factory, "full_pipeline", build) / "repo"
+
+
+def stop_after_checkpoint(params: Params, tmp_path: Path, config: str = "pred", saves: int = 1) -> Path:
+    """Run until the ``saves``-th checkpoint, then stop (as a crash would) and return its path."""
+    from maddpgx.rl import checkpoint
+    from maddpgx.rl.train import train_config
+
+    class Stop(Exception):
+        pass
+
+    original = checkpoint.save
+    done = []
+
+    def save_then_stop(path, state):
+        original(path, state)
+        done.append(path)
+        if len(done) == saves:
+            raise Stop
+
+    checkpoint.save = save_then_stop
+    try:
+        with pytest.raises(Stop):
+            train_config(params, config, checkpoint_dir=tmp_path)
+    finally:
+        checkpoint.save = original
+    return tmp_path / "state.pt"

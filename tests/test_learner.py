@@ -339,3 +339,61 @@ def test_grad_clip_null_leaves_gradients_unclipped(monkeypatch):
         learner.critic_step(agent, batch)
         learner.actor_step(agent, batch)
         assert calls == expected
+
+
+def test_an_approximator_of_agents_of_two_action_sizes_equals_separate_networks():
+    """simple_world_comm's good agents track a leader of 20 actions and followers of 5: one stack of the widest
+    output, the narrower network's padding masked, predicts and learns as separate networks of their own sizes."""
+    rng = np.random.default_rng(3)
+    obs_dims, act_dims, s, b = [6, 6, 6], [5, 3, 5], 2, 64
+    obs = [torch.from_numpy(rng.normal(size=(s, b, d)).astype(np.float32)) for d in obs_dims]
+    actions = [F.one_hot(torch.from_numpy(rng.integers(0, a, (s, b))), a).float() for a in act_dims]
+    approx = OpponentApproximator(0, [1, 2], ApproximatorParams(), obs_dims, act_dims, 32, 0.01, False,
+                                  init_generators([0, 1], 7))  # fmt: skip
+    gens = init_generators([0, 1], 7)
+    separate = [StackedMLP(gens, 6, 32, act_dims[j]) for j in (1, 2)]
+    optimizers = [torch.optim.Adam(net.parameters(), lr=0.01) for net in separate]
+    assert approx.out_dim == 8
+    for _ in range(20):
+        approx.update(obs, actions)
+        for j, net, opt in zip((1, 2), separate, optimizers, strict=True):
+            opt.zero_grad()
+            logits = net(obs[0])
+            ce = F.cross_entropy(logits.reshape(-1, act_dims[j]), actions[j].argmax(-1).reshape(-1), reduction="none")
+            ce.view(s, b).mean(1).sum().backward()
+            opt.step()
+    assert torch.count_nonzero(approx.net.weights[2][:s, :, 3:]) == 0  # the padding's output stays inert
+    predicted = approx.predict(obs)
+    assert predicted.shape == (s, b, 8)
+    with torch.no_grad():
+        want = torch.cat([torch.softmax(net(obs[0]), -1) for net in separate], -1)
+    torch.testing.assert_close(predicted, want, rtol=1e-4, atol=1e-5)
+    torch.testing.assert_close(predicted[..., :3].sum(-1), torch.ones(s, b))
+
+
+def test_shared_online_approximators_of_two_action_sizes_step_as_separate_ones():
+    """The online step's hand-written backward with the padding masked: exactly each member's own steps."""
+    rng = np.random.default_rng(4)
+    obs_dims, act_dims, s = [6, 6, 6, 6], [5, 5, 3, 5], 2
+    params = ApproximatorParams(update="online")
+    teams = ["a", "a", "b", "b"]
+
+    def approximators() -> list[OpponentApproximator]:  # agents 0 and 1 each track 2 (3 actions) and 3 (5)
+        return [OpponentApproximator(i, tracked_agents(i, teams, "enemies"), params, obs_dims, act_dims, 16, 0.01,
+                                     False, init_generators([0, 1], i)) for i in (0, 1)]  # fmt: skip
+
+    alone, members = approximators(), approximators()
+    shared = SharedApproximators(members)
+    for _ in range(30):
+        obs = [torch.from_numpy(rng.normal(size=(s, 1, d)).astype(np.float32)) for d in obs_dims]
+        actions = [F.one_hot(torch.from_numpy(rng.integers(0, a, (s, 1))), a).float() for a in act_dims]
+        losses = shared.step(obs, actions)
+        for a, loss in zip(alone, losses, strict=True):
+            torch.testing.assert_close(a.update(obs, actions), loss, rtol=1e-6, atol=1e-6)
+    for a, m in zip(alone, members, strict=True):
+        torch.testing.assert_close(a.predict(obs), m.predict(obs), rtol=1e-5, atol=1e-6)
+
+
+def test_in_a_one_team_game_the_approximator_tracks_the_allies():
+    assert tracked_agents(1, ["good"] * 3, "enemies") == [0, 2] == tracked_agents(1, ["good"] * 3, "all")
+    assert tracked_agents(0, ["adversary", "good", "good"], "enemies") == [1, 2]

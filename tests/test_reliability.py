@@ -21,7 +21,7 @@ from maddpgx.errors import NumericsError, ParamsError
 from maddpgx.rl import checkpoint
 from maddpgx.rl.train import train_config
 
-from .conftest import run_stage, tiny_params, tiny_raw
+from .conftest import run_stage, stop_after_checkpoint, tiny_params, tiny_raw
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -69,36 +69,12 @@ def test_kill_and_resume_gives_the_uninterrupted_log(tmp_path):
     assert not ckpt.parent.exists()  # removed once the outputs are written
 
 
-def _checkpoint_after(params, tmp_path: Path, config: str = "pred", saves: int = 1) -> Path:
-    """Run until the ``saves``-th checkpoint, then stop (as a crash would) and return its path."""
-
-    class Stop(Exception):
-        pass
-
-    original = checkpoint.save
-    done = []
-
-    def save_then_stop(path, state):
-        original(path, state)
-        done.append(path)
-        if len(done) == saves:
-            raise Stop
-
-    checkpoint.save = save_then_stop
-    try:
-        with pytest.raises(Stop):
-            train_config(params, config, checkpoint_dir=tmp_path)
-    finally:
-        checkpoint.save = original
-    return tmp_path / "state.pt"
-
-
 def test_resume_is_exact_with_shared_online_approximators(tmp_path):
     """The predators' online approximators share one network and optimizer; a resumed run
     (after update rounds and online steps on both sides of the checkpoint) matches exactly."""
     params = tiny_params(episodes=8, checkpoint_every=4)
     clean = train_config(params, "pred_online_all").log
-    _checkpoint_after(params, tmp_path, "pred_online_all")
+    stop_after_checkpoint(params, tmp_path, "pred_online_all")
     resumed = train_config(params, "pred_online_all", checkpoint_dir=tmp_path, notify=lambda _: None).log
     pd.testing.assert_frame_equal(resumed, clean, check_exact=True)
 
@@ -111,7 +87,7 @@ def test_a_checkpoint_writes_only_the_rows_added_since_the_last(tmp_path):
     """state.pt holds no buffer rows; each checkpoint adds one segment with its new rows only,
     and the run resumed from the second checkpoint is the uninterrupted one."""
     params = tiny_params(episodes=9, checkpoint_every=3)
-    path = _checkpoint_after(params, tmp_path, saves=2)
+    path = stop_after_checkpoint(params, tmp_path, saves=2)
     segments = sorted(tmp_path.glob("buffer-*.pt"))
     assert [p.name for p in segments] == ["buffer-e0000003.pt", "buffer-e0000006.pt"]
     rows = [torch.load(p, weights_only=True)["rows"] for p in segments]
@@ -128,7 +104,7 @@ def test_a_checkpoint_writes_only_the_rows_added_since_the_last(tmp_path):
 def test_a_wrapped_buffer_is_checkpointed_whole_and_resumes_exactly(tmp_path):
     """Once the ring buffer overwrites old rows, segments would be stale: a checkpoint writes all rows."""
     params = tiny_params(episodes=10, checkpoint_every=3, buffer_size=100, batch_size=32)  # 4 episodes of rows
-    path = _checkpoint_after(params, tmp_path, saves=2)
+    path = stop_after_checkpoint(params, tmp_path, saves=2)
     assert torch.load(path, weights_only=True)["buffer"]["segments"] == [["buffer-e0000006.pt", 0, 100]]
     assert torch.load(tmp_path / "buffer-e0000006.pt", weights_only=True)["rows"].shape[1] == 100
     resumed = train_config(params, "pred", checkpoint_dir=tmp_path, notify=lambda _: None).log
@@ -138,7 +114,7 @@ def test_a_wrapped_buffer_is_checkpointed_whole_and_resumes_exactly(tmp_path):
 @pytest.mark.parametrize("damage", ["missing", "foreign"])
 def test_a_missing_or_foreign_segment_starts_fresh(tmp_path, damage):
     params = tiny_params(episodes=9, checkpoint_every=3)
-    _checkpoint_after(params, tmp_path, saves=2)
+    stop_after_checkpoint(params, tmp_path, saves=2)
     first = tmp_path / "buffer-e0000003.pt"
     if damage == "missing":
         first.unlink()
@@ -155,7 +131,7 @@ def test_an_orphaned_segment_is_removed_at_the_next_checkpoint(tmp_path):
     """A crash between writing a segment and the state.pt that lists it leaves a file no checkpoint
     lists: the resumed run ignores it, and its next checkpoint replaces or removes such files."""
     params = tiny_params(episodes=9, checkpoint_every=3)
-    _checkpoint_after(params, tmp_path, saves=1)
+    stop_after_checkpoint(params, tmp_path, saves=1)
     (tmp_path / "buffer-e0000006.pt").write_bytes(b"half a segment")
     stale = tmp_path / "buffer-e0000042.pt"
     stale.write_bytes(b"from a run long gone")
@@ -174,7 +150,7 @@ def test_cuda_without_a_gpu_is_a_params_error(monkeypatch, tmp_path):
 
 
 def test_changed_params_start_fresh(tmp_path):
-    path = _checkpoint_after(tiny_params(checkpoint_every=3), tmp_path)
+    path = stop_after_checkpoint(tiny_params(checkpoint_every=3), tmp_path)
     assert path.is_file()
     messages: list[str] = []
     changed = tiny_params(checkpoint_every=3, lr=0.02)
@@ -185,7 +161,7 @@ def test_changed_params_start_fresh(tmp_path):
 
 
 def test_checkpoint_every_does_not_invalidate(tmp_path):
-    _checkpoint_after(tiny_params(checkpoint_every=3), tmp_path)
+    stop_after_checkpoint(tiny_params(checkpoint_every=3), tmp_path)
     messages: list[str] = []
     train_config(tiny_params(checkpoint_every=5), "pred", checkpoint_dir=tmp_path, notify=messages.append)
     assert any("resuming" in m for m in messages)
@@ -193,7 +169,7 @@ def test_checkpoint_every_does_not_invalidate(tmp_path):
 
 @pytest.mark.parametrize("damage", ["truncate", "garbage", "empty"])
 def test_corrupt_checkpoint_starts_fresh(tmp_path, damage):
-    path = _checkpoint_after(tiny_params(checkpoint_every=3), tmp_path)
+    path = stop_after_checkpoint(tiny_params(checkpoint_every=3), tmp_path)
     data = path.read_bytes()
     garbage = np.random.default_rng(7).bytes(4096)
     path.write_bytes({"truncate": data[: len(data) // 2], "garbage": garbage, "empty": b""}[damage])

@@ -3,12 +3,25 @@ two action sizes (simple_speaker_listener), and mpe2's envs pass PettingZoo's AP
 
 from __future__ import annotations
 
+import copy
+
 import numpy as np
+import pandas as pd
 import pytest
+import torch
 from mpe2 import simple_speaker_listener_v4, simple_spread_v3, simple_v3
 from pettingzoo.test import api_test, parallel_api_test
 
-from maddpgx.envs import GAMES, VectorSpeakerListener, VectorSpread, spread
+from maddpgx.config import parse_params
+from maddpgx.envs import GAMES, VectorSpeakerListener, VectorSpread, make_batched_env, speaker_listener, spread
+from maddpgx.errors import ParamsError
+from maddpgx.logs import TEAM_SCHEMA, read_log, write_log
+from maddpgx.rl.greedy import greedy_episodes
+from maddpgx.rl.rollout import greedy_actions
+from maddpgx.rl.train import run, train_config
+from maddpgx.summary import TEAM_EPISODES_SCHEMA, episode_table, read_episodes, write_episodes
+
+from .conftest import TINY_PIPELINE_TRAIN, stop_after_checkpoint
 
 MPE2 = {"simple": simple_v3, "simple_spread": simple_spread_v3, "simple_speaker_listener": simple_speaker_listener_v4}
 STEPS = 25
@@ -108,3 +121,91 @@ def test_the_team_games_outcomes():
     communication.pos[:, 0] = communication.goal_position() + np.array([0.1, 0.0])
     assert communication.outcome()[0].tolist() == [True, True]  # within 0.115: the two touch
     assert communication.outcome(threshold=0.05)[0].tolist() == [False, False]
+
+
+TEAM_CONFIGS = {
+    "maddpg": {"good": {"algo": "maddpg"}},
+    "ddpg": {"good": {"algo": "ddpg"}},
+    "maddpgx": {"good": {"algo": "maddpgx"}},
+    "maddpgx_online": {"good": {"algo": "maddpgx", "approximator": {"update": "online"}}},
+    "random": {"good": {"algo": "random"}},
+}
+
+
+def team_raw(game: str, **train: object) -> dict:
+    """A one-team game's params on a schedule of seconds."""
+    configs = {k: v for k, v in TEAM_CONFIGS.items() if game != "simple" or not k.startswith("maddpgx")}
+    train = {**TINY_PIPELINE_TRAIN, "checkpoint_every": 0, **train}
+    return {"env": {"scenario": game, "backend": "vector"}, "train": train, "configs": copy.deepcopy(configs)}
+
+
+@pytest.mark.parametrize("game", list(MPE2))
+def test_each_team_game_trains_and_keeps_its_teams_measures(game, tmp_path):
+    params = parse_params(team_raw(game))
+    assert params.env.one_team and params.env.sides == ("good",)
+    for config in params.configs:
+        log = run(params, config)
+        assert set(log.team) == {"good"} and list(log.columns) == TEAM_SCHEMA.names
+        first = log.groupby(["seed", "episode"]).first()
+        threshold = {"simple": spread.SIMPLE_REACH, "simple_spread": np.inf,
+                     "simple_speaker_listener": speaker_listener.REACH}[game]  # fmt: skip
+        if game != "simple_spread":  # the outcome is the end distance within the game's threshold
+            assert ((first.good_distance < threshold) == first.good_success).all()
+        assert (first.collisions == 0).all() or game == "simple_spread"
+        write_log(log, tmp_path / "log.parquet")
+        assert read_log(tmp_path / "log.parquet").equals(log)
+        episodes = episode_table(log)
+        assert list(episodes.columns) == TEAM_EPISODES_SCHEMA.names
+        write_episodes(episodes, tmp_path / "episodes.parquet")
+        assert read_episodes(tmp_path / "episodes.parquet").equals(episodes)
+        reward = log.groupby(["seed", "episode"]).reward.sum().to_numpy()
+        np.testing.assert_allclose(episodes.good.to_numpy(dtype=float), reward, rtol=1e-3, atol=0.05)
+
+
+def test_two_action_sizes_reach_the_buffer_critics_and_greedy_play():
+    """simple_speaker_listener: the speaker's 3 symbols and the listener's 5 moves, each at its own width in the
+    replay rows and the centralised critic's x, and greedy play's actions inside each agent's own range."""
+    params = parse_params(team_raw("simple_speaker_listener"))
+    result = train_config(params, "maddpgx", progress=False)
+    speaker, listener = result.learner.agents
+    assert (speaker.act_dim, listener.act_dim) == (3, 5)
+    assert [s.stop - s.start for s in result.buffer.layout.actions] == [3, 5]
+    assert speaker.critic.weights[0].shape[1] == 3 + 11 + 3 + 5  # (o_1, o_2, a_1, a_2)
+    assert speaker.approximator.out_dim == 5 and listener.approximator.out_dim == 3  # each tracks its ally
+    stored = result.buffer.stored().actions
+    assert torch.equal(stored[0].sum(-1), torch.ones_like(stored[0][..., 0]))  # one-hots of their own width
+    env = make_batched_env(params.env, 2)
+    obs = env.reset([5, 6])
+    actions = greedy_actions(result.learner, obs, vectors=False)
+    assert actions.shape == (2, 2) and actions[:, 0].max() < 3
+    greedy = greedy_episodes(params, "maddpgx", {"seeds": params.train.seeds, "agents": result.models}, 3)
+    assert list(greedy.columns) == ["seed", "episode", "good", "good_success", "good_distance", "collisions"]
+
+
+def test_a_team_game_with_two_action_sizes_resumes_exactly(tmp_path):
+    params = parse_params(team_raw("simple_speaker_listener", episodes=8, checkpoint_every=4))
+    clean = train_config(params, "maddpgx_online", progress=False).log
+    stop_after_checkpoint(params, tmp_path, "maddpgx_online")
+    resumed = train_config(params, "maddpgx_online", checkpoint_dir=tmp_path, notify=lambda _: None).log
+    pd.testing.assert_frame_equal(resumed, clean, check_exact=True)
+
+
+@pytest.mark.parametrize(
+    ("change", "words"),
+    [
+        (lambda r: r["configs"].update(two={"adversary": {"algo": "ddpg"}, "good": {"algo": "maddpg"}}),
+         "configs.two names sides adversary, good, but simple_spread's side is good (a one-team game)"),
+        (lambda r: r["configs"].update(pp={"predator": {"algo": "maddpg"}}),
+         "configs.pp: names sides predator; a configuration names"),
+        (lambda r: r["env"].update(action_input="force"), "simple_spread takes discrete actions"),
+        (lambda r: r["env"].update(num_predators=4), "num_predators is simple_tag's"),
+        (lambda r: r["env"].update(scenario="simple"), "simple has one agent, so MADDPGX's approximator"),
+    ],
+    ids=["two sides", "a side of another game", "original pathway", "a size", "maddpgx alone"],
+)
+def test_bad_input_on_a_team_game_is_one_line_naming_the_key(change, words):
+    raw = team_raw("simple_spread")
+    change(raw)
+    with pytest.raises(ParamsError, match=r"^x\.yaml: ") as info:
+        parse_params(raw, "x.yaml")
+    assert words in str(info.value) and "\n" not in str(info.value)

@@ -106,13 +106,27 @@ def test_each_replacement_is_what_it_says():
     act_dim, enemy = 5, np.array([True, False, True])
     m = torch.softmax(torch.randn(2, 1, 3 * act_dim), -1)
     truth = torch.nn.functional.one_hot(torch.tensor([[[1, 2, 3]], [[0, 4, 4]]]), act_dim).float()
+    truths = list(truth.unbind(2))
     other = torch.rand(2, 1, 3 * act_dim)
-    oracle = _replace(m, "oracle", enemy, truth, other, act_dim).view(2, 1, 3, act_dim)
+    dims = [act_dim] * 3
+    oracle = _replace(m, "oracle", enemy, truths, other, dims).view(2, 1, 3, act_dim)
     assert torch.equal(oracle[:, :, 0], truth[:, :, 0]) and torch.equal(oracle[:, :, 2], truth[:, :, 2])
     assert torch.equal(oracle[:, :, 1], m.view(2, 1, 3, act_dim)[:, :, 1])  # an ally keeps its prediction
-    assert torch.equal(_replace(m, "neutral", enemy, truth, other, act_dim), torch.full_like(m, 0.2))
-    assert _replace(m, "shuffled", enemy, truth, other, act_dim) is other
-    assert _replace(m, "unchanged", enemy, truth, other, act_dim) is m
+    assert torch.equal(_replace(m, "neutral", enemy, truths, other, dims), torch.full_like(m, 0.2))
+    assert _replace(m, "shuffled", enemy, truths, other, dims) is other
+    assert _replace(m, "unchanged", enemy, truths, other, dims) is m
+
+
+def test_a_replacement_keeps_each_tracked_agents_own_width():
+    """Tracked agents of 20 and 5 actions (simple_world_comm's leader and a follower): blocks of their sizes."""
+    m = torch.cat([torch.softmax(torch.randn(2, 1, 20), -1), torch.softmax(torch.randn(2, 1, 5), -1)], -1)
+    truths = [torch.nn.functional.one_hot(torch.tensor([[7], [19]]), 20).float(),
+              torch.nn.functional.one_hot(torch.tensor([[1], [4]]), 5).float()]  # fmt: skip
+    neutral = _replace(m, "neutral", np.array([True, True]), truths, m, [20, 5])
+    assert torch.equal(neutral[..., :20], torch.full((2, 1, 20), 1 / 20))
+    assert torch.equal(neutral[..., 20:], torch.full((2, 1, 5), 0.2))
+    oracle = _replace(m, "oracle", np.array([False, True]), truths, m, [20, 5])
+    assert torch.equal(oracle[..., :20], m[..., :20]) and torch.equal(oracle[..., 20:], truths[1])
 
 
 def test_the_shuffle_gives_every_episode_another():

@@ -95,21 +95,23 @@ def _one_hot(index: torch.Tensor, act_dim: int) -> torch.Tensor:
 
 
 def _replace(
-    m: torch.Tensor, condition: str, enemy: np.ndarray, truth: torch.Tensor, other: torch.Tensor, act_dim: int
+    m: torch.Tensor, condition: str, enemy: np.ndarray, truth: Sequence[torch.Tensor], other: torch.Tensor,
+    act_dims: Sequence[int],
 ) -> torch.Tensor:
-    """m ``[S, B, K * A]`` with the condition's input in place of the predictions. ``truth``: the tracked
-    agents' true actions ``[S, B, K, A]``; ``other``: the predictions recorded in another episode."""
+    """m ``[S, B, sum(act_dims)]`` (a block per tracked agent, of its action size) with the condition's input in
+    place of the predictions. ``truth``: each tracked agent's true action ``[S, B, A_k]``; ``other``: the
+    predictions recorded in another episode."""
     if condition == "unchanged":
         return m
     if condition == "shuffled":
         return other
-    blocks = m.view(*m.shape[:2], len(enemy), act_dim).clone()
-    if condition == "neutral":
-        blocks[:] = 1.0 / act_dim
-    else:  # oracle: the enemies' blocks become their true actions
-        rows = torch.from_numpy(enemy)
-        blocks[:, :, rows] = truth[:, :, rows]
-    return blocks.view_as(m)
+    blocks = list(m.split(list(act_dims), dim=-1))
+    for k, d in enumerate(act_dims):
+        if condition == "neutral":
+            blocks[k] = torch.full_like(blocks[k], 1.0 / d)
+        elif enemy[k]:  # oracle: the enemies' blocks become their true actions
+            blocks[k] = truth[k]
+    return torch.cat(blocks, dim=-1)
 
 
 @torch.no_grad()
@@ -118,9 +120,10 @@ def _side_actions(side: _Side, obs: Sequence[torch.Tensor], m: Sequence[torch.Te
     return [a.actor(torch.cat([a.own_input(obs), mi], dim=-1)).argmax(-1) for a, mi in zip(side.agents, m, strict=True)]
 
 
-def _truths(agent: Agent, actions: torch.Tensor, act_dim: int) -> torch.Tensor:
-    """The agent's tracked agents' actions ``[S, B, K, A]`` from every agent's action index ``[S, B, N]``."""
-    return _one_hot(actions[..., agent.approximator.tracked], act_dim)  # type: ignore[union-attr]
+def _truths(agent: Agent, actions: torch.Tensor) -> list[torch.Tensor]:
+    """The agent's tracked agents' actions, one-hots ``[S, B, A_k]``, from every agent's action index ``[S, B, N]``."""
+    approximator = agent.approximator
+    return [_one_hot(actions[..., j], d) for j, d in zip(approximator.tracked, approximator.act_dims, strict=True)]  # type: ignore[union-attr]
 
 
 @dataclass
@@ -131,20 +134,20 @@ class _Quality:
     loglik: list[np.ndarray]  # [S, K] each
     hits: list[np.ndarray]
     confidence: list[np.ndarray]  # the largest predicted probability
-    counts: list[np.ndarray]  # [S, K, A]
+    counts: list[np.ndarray]  # [S, K, A]: A the widest tracked agent's action size
     steps: int = 0
 
     @classmethod
-    def empty(cls, side: _Side, seeds: int, act_dim: int) -> _Quality:
-        ks = [len(a.approximator.tracked) for a in side.agents]  # type: ignore[union-attr]
+    def empty(cls, side: _Side, seeds: int) -> _Quality:
+        ks = [(len(a.approximator.tracked), a.approximator.act_dim) for a in side.agents]  # type: ignore[union-attr]
         return cls(
-            [np.zeros((seeds, k)) for k in ks],
-            [np.zeros((seeds, k)) for k in ks],
-            [np.zeros((seeds, k)) for k in ks],
-            [np.zeros((seeds, k, act_dim)) for k in ks],
+            [np.zeros((seeds, k)) for k, _ in ks],
+            [np.zeros((seeds, k)) for k, _ in ks],
+            [np.zeros((seeds, k)) for k, _ in ks],
+            [np.zeros((seeds, k, act_dim)) for k, act_dim in ks],
         )
 
-    def add(self, side: _Side, obs: Sequence[torch.Tensor], actions: torch.Tensor, act_dim: int) -> None:
+    def add(self, side: _Side, obs: Sequence[torch.Tensor], actions: torch.Tensor) -> None:
         for n, a in enumerate(side.agents):
             raw = a.approximator.raw(obs)[..., 0, :]  # type: ignore[union-attr]  # [K, S, A]
             taken = actions[:, 0, a.approximator.tracked].T  # type: ignore[union-attr]  # [K, S]
@@ -153,10 +156,10 @@ class _Quality:
             self.loglik[n] += lp.T.double().numpy()
             self.hits[n] += (raw.argmax(-1) == taken).T.double().numpy()
             self.confidence[n] += logp.max(-1).values.exp().T.double().numpy()
-            self.counts[n] += _one_hot(taken, act_dim).permute(1, 0, 2).double().numpy()
+            self.counts[n] += _one_hot(taken, a.approximator.act_dim).permute(1, 0, 2).double().numpy()  # type: ignore[union-attr]
         self.steps += 1
 
-    def rows(self, side: _Side, names: Sequence[str], seeds: Sequence[int], mode: str, act_dim: int) -> list[dict]:
+    def rows(self, side: _Side, names: Sequence[str], seeds: Sequence[int], mode: str) -> list[dict]:
         out = []
         for n, a in enumerate(side.agents):
             f = self.counts[n] / self.steps  # [S, K, A]
@@ -164,6 +167,7 @@ class _Quality:
                 freq_ll = np.where(f > 0, f * np.log(f), 0.0).sum(-1)
             for s, seed in enumerate(seeds):
                 for k, j in enumerate(a.approximator.tracked):  # type: ignore[union-attr]
+                    act_dim = a.approximator.act_dims[k]  # type: ignore[union-attr]
                     out.append(
                         {
                             "seed": seed,
@@ -252,6 +256,9 @@ def probe(
             f"{config}: the probe reads discrete action probabilities (env.continuous_actions: false, "
             "env.action_input: mpe2)"
         )
+    if params.env.one_team:
+        raise ParamsError(f"{config}: the probe replaces the enemies' predictions; {params.env.scenario} is a "
+                          "one-team game, whose approximators track allies only")  # fmt: skip
     side_name = maddpgx_side(params, config)
     if side_name is None:
         raise ParamsError(f"{config}: no side runs MADDPGX, so there is no approximator to probe")
@@ -260,14 +267,13 @@ def probe(
     env = make_batched_env(params.env, s_n)
     learner = load_learner(params, config, models, env, windows=True)
     side = _side(learner, env.teams, side_name)
-    act_dim = learner.spec.act_dim
     # Keyed by the run seed (a grid's seeds 0..7 are their own indices): a block's seeds get their own worlds.
     resets = [pair_seed(seed, s, s) for s in seeds]
     perm = derangement(episodes, np.random.default_rng([seed, PROBE_STREAM]))
     # Every reader's history windows (maddpgx.rl.history; the observations themselves where none reads a past).
     windows = ObsWindows(learner.windows.lengths, env.obs_dims)
 
-    greedy_quality = _Quality.empty(side, s_n, act_dim)
+    greedy_quality = _Quality.empty(side, s_n)
     # The unchanged pass's states: [episode][step] -> (obs, per side agent m, truth, action).
     recorded: list[list[tuple[list[torch.Tensor], list[torch.Tensor], list[torch.Tensor], list[torch.Tensor]]]] = []
     rows = []
@@ -287,14 +293,14 @@ def probe(
                 for o in side.others:
                     actions[..., o.index] = o.greedy(obs).argmax(-1)
                 m = [a.approximator.predict(obs) for a in side.agents]  # type: ignore[union-attr]
-                truth = [_truths(a, actions, act_dim) for a in side.agents]  # the side's own columns: unused
+                truth = [_truths(a, actions) for a in side.agents]  # the side's own columns: unused
                 other = recorded[perm[episode]][t][1] if condition == "shuffled" else m
-                acted = _side_actions(side, obs, _replaced(side, m, condition, truth, other, act_dim))
+                acted = _side_actions(side, obs, _replaced(side, m, condition, truth, other))
                 for a, act in zip(side.agents, acted, strict=True):
                     actions[..., a.index] = act
                 if condition == "unchanged":
                     recorded[-1].append((obs, m, truth, acted))
-                    greedy_quality.add(side, obs, actions, act_dim)
+                    greedy_quality.add(side, obs, actions)
                 stepped = env.step(actions[:, 0].numpy())
                 obs_np = stepped[0]
                 reward += stepped[1]
@@ -309,14 +315,14 @@ def probe(
         for episode, record in enumerate(recorded):
             for t, (obs, m, truth, acted) in enumerate(record):
                 other = recorded[perm[episode]][t][1]
-                alt = _side_actions(side, obs, _replaced(side, m, c, truth, other, act_dim))
+                alt = _side_actions(side, obs, _replaced(side, m, c, truth, other))
                 changed += sum((x != y).double().squeeze(1).numpy() for x, y in zip(alt, acted, strict=True))
         share = changed / (episodes * steps * len(side.agents))
         use.loc[use.condition == c, "actions_changed"] = share
     use.loc[use.condition == "unchanged", "actions_changed"] = 0.0
-    quality = greedy_quality.rows(side, env.agents, seeds, "greedy", act_dim)
-    explored = _explore_quality(learner, env, side, resets, episodes, steps, act_dim)
-    quality += explored.rows(side, env.agents, seeds, "explore", act_dim)
+    quality = greedy_quality.rows(side, env.agents, seeds, "greedy")
+    explored = _explore_quality(learner, env, side, resets, episodes, steps)
+    quality += explored.rows(side, env.agents, seeds, "explore")
     return pd.DataFrame(quality), use
 
 
@@ -324,21 +330,18 @@ def _replaced(
     side: _Side,
     m: Sequence[torch.Tensor],
     condition: str,
-    truth: Sequence[torch.Tensor],
+    truth: Sequence[Sequence[torch.Tensor]],
     other: Sequence[torch.Tensor],
-    act_dim: int,
 ) -> list[torch.Tensor]:
     return [
-        _replace(mi, condition, enemy, tr, ot, act_dim)
-        for mi, enemy, tr, ot in zip(m, side.enemy_rows, truth, other, strict=True)
+        _replace(mi, condition, enemy, tr, ot, a.approximator.act_dims)  # type: ignore[union-attr]
+        for a, mi, enemy, tr, ot in zip(side.agents, m, side.enemy_rows, truth, other, strict=True)
     ]
 
 
-def _explore_quality(
-    learner: Learner, env, side: _Side, resets: list[int], episodes: int, steps: int, act_dim: int
-) -> _Quality:
+def _explore_quality(learner: Learner, env, side: _Side, resets: list[int], episodes: int, steps: int) -> _Quality:
     """Prediction quality on episodes where every agent acts as in training (``learner.act``)."""
-    quality = _Quality.empty(side, len(resets), act_dim)
+    quality = _Quality.empty(side, len(resets))
     obs_np = env.reset(resets)
     for episode in range(episodes):
         if episode:
@@ -348,6 +351,6 @@ def _explore_quality(
             acting = learner.act([torch.from_numpy(o) for o in obs_np])
             actions = torch.from_numpy(acting.actions.argmax(-1)).unsqueeze(1)  # [S, 1, N]
             read = learner.windows.windows if learner.windows.needed else [torch.from_numpy(o) for o in obs_np]
-            quality.add(side, [o.unsqueeze(1) for o in read], actions, act_dim)  # type: ignore[union-attr]
+            quality.add(side, [o.unsqueeze(1) for o in read], actions)  # type: ignore[union-attr]
             obs_np = env.step(acting.env_actions)[0]
     return quality

@@ -12,6 +12,8 @@ import torch
 from mpe2 import simple_speaker_listener_v4, simple_spread_v3, simple_v3
 from pettingzoo.test import api_test, parallel_api_test
 
+from maddpgx.analysis import crossplay
+from maddpgx.analysis.probe import probe
 from maddpgx.config import parse_params
 from maddpgx.envs import GAMES, VectorSpeakerListener, VectorSpread, make_batched_env, speaker_listener, spread
 from maddpgx.errors import ParamsError
@@ -209,3 +211,13 @@ def test_bad_input_on_a_team_game_is_one_line_naming_the_key(change, words):
     with pytest.raises(ParamsError, match=r"^x\.yaml: ") as info:
         parse_params(raw, "x.yaml")
     assert words in str(info.value) and "\n" not in str(info.value)
+
+
+def test_cross_play_and_the_probe_are_refused_on_a_team_game_in_one_line():
+    params = parse_params(team_raw("simple_spread"))
+    result = train_config(params, "maddpgx", progress=False)
+    models = {"seeds": params.train.seeds, "agents": result.models}
+    with pytest.raises(ParamsError, match="simple_spread has one team"):
+        crossplay.play({"a": crossplay.Team(params, "maddpgx", models)}, 1, 0)
+    with pytest.raises(ParamsError, match="simple_spread is a one-team game, whose approximators track allies"):
+        probe(params, "maddpgx", models, 2, 0)

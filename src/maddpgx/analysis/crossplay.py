@@ -30,7 +30,7 @@ from scipy import stats
 from maddpgx.analysis.metrics import read_checked_csv
 from maddpgx.config import Params
 from maddpgx.envs import BatchedEnv, make_batched_env
-from maddpgx.errors import LogError
+from maddpgx.errors import LogError, ParamsError
 from maddpgx.rl.learner import Learner
 from maddpgx.rl.rollout import load_learner
 
@@ -87,6 +87,8 @@ def play(teams: Mapping[str, Team], episodes: int, seed: int) -> pd.DataFrame:
     names = list(teams)
     c = len(names)
     params = next(iter(teams.values())).params  # the game's: every team's env params are these (_learners)
+    if params.env.one_team:
+        raise ParamsError(f"cross-play pairs one side's teams with the other's; {params.env.scenario} has one team")
     env_params = params.env.model_copy(update={"backend": "vector"})  # bit-identical to mpe2, and batched
     s = len(next(iter(teams.values())).models["seeds"])
     env = make_batched_env(env_params, c * s * c * s)
@@ -153,13 +155,15 @@ def _actions(
     for p, name in enumerate(names):
         # Predator config p: its stack is its seeds i, its batch every (q, j) it meets.
         view = [o[p].reshape(s, c * s, -1) for o in shaped]
-        for k in pred_idx:
-            out[p, :, :, :, k] = learners[name].agents[k].greedy(view).view(s, c, s, -1).numpy()
+        for k in pred_idx:  # an agent narrower than the widest fills its own columns (its one-hot's argmax)
+            agent = learners[name].agents[k]
+            out[p, :, :, :, k, : agent.act_dim] = agent.greedy(view).view(s, c, s, -1).numpy()
     for q, name in enumerate(names):
         # Prey config q: its stack is its seeds j, its batch every (p, i) it meets.
         view = [o[:, :, q].permute(2, 0, 1, 3).reshape(s, c * s, -1) for o in shaped]
         for k in prey_idx:
-            out[:, :, q, :, k] = learners[name].agents[k].greedy(view).view(s, c, s, -1).permute(1, 2, 0, 3).numpy()
+            agent = learners[name].agents[k]
+            out[:, :, q, :, k, : agent.act_dim] = agent.greedy(view).view(s, c, s, -1).permute(1, 2, 0, 3).numpy()
     actions = out.reshape(c * s * c * s, len(obs), act_dim)
     return actions if vectors else actions.argmax(-1)
 

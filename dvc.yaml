@@ -185,6 +185,25 @@ stages:
       - data/games/params:
           cache: false
 
+  # The one-team games' params (issue #61): params.maddpg.yaml's recipe on each game of params.teams.yaml.
+  team_params:
+    cmd: python stages/team_params.py
+    deps:
+      - stages/team_params.py
+      - src/maddpgx/__init__.py
+      - src/maddpgx/atomic.py
+      - src/maddpgx/cli.py
+      - src/maddpgx/config.py
+      - src/maddpgx/errors.py
+      - src/maddpgx/games_params.py
+      - src/maddpgx/grids.py
+      - src/maddpgx/params_files.py
+      - params.teams.yaml
+      - params.maddpg.yaml
+    outs:
+      - data/teams/params:
+          cache: false
+
   train_extra:
     foreach: ${blocks}
     do:
@@ -1223,6 +1242,9 @@ stages:
       - reports/games_greedy_readings.csv:
           cache: false
       - reports/games:
+          cache: false
+    metrics:
+      - reports/games_metrics:
           cache: false
 
   report:

@@ -1,10 +1,11 @@
 """Each game's small profile (issue #42; `make smoke` runs it in its scratch copy): every configuration
-of every game's params file, trained as the train stage trains it, then read with the game's measures.
+of every game's params file, the competitive games' and the one-team games' (issue #61), trained as the
+train stage trains it, then read with the game's measures.
 
-    python scripts/games_profile.py --params-dir data/games/params --out-dir data/games/profile
+    python scripts/games_profile.py --params-dir data/games/params data/teams/params --out-dir data/games/profile
 
-In the smoke copy the params files are the smoke profile's (stage games_params writes them from its
-params.maddpg.yaml), so a profile takes seconds per configuration. Per game and configuration it writes
+In the smoke copy the params files are the smoke profile's (stages games_params and team_params write them
+from its params.maddpg.yaml), so a profile takes seconds per configuration. Per game and configuration it writes
 the train stage's two files under ``--out-dir/<game>`` and prints the episodes' measures (the two counts
 and the game's outcome, maddpgx.analysis.measures) beside greedy play's (maddpgx.rl.rollout.greedy_measures).
 """
@@ -29,13 +30,14 @@ from maddpgx.rl.train import configure_process, train_config
 @guarded
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--params-dir", type=Path, default=Path("data/games/params"))
+    parser.add_argument("--params-dir", type=Path, nargs="+", default=[Path("data/games/params"), Path("data/teams/params")])
     parser.add_argument("--out-dir", type=Path, default=Path("data/games/profile"))
     parser.add_argument("--greedy-episodes", type=int, default=10)
     args = parser.parse_args()
-    files = sorted(args.params_dir.glob("*.yaml"))
+    files = [f for folder in args.params_dir for f in sorted(folder.glob("*.yaml"))]
     if not files:
-        raise ParamsError(f"{args.params_dir}: no game params files (stage games_params writes them)")
+        folders = ", ".join(str(f) for f in args.params_dir)
+        raise ParamsError(f"{folders}: no game params files (stages games_params and team_params write them)")
     games = {f.stem: load_params(f) for f in files}  # every file checked before anything trains
     configure_process()
     rows = []

@@ -8,18 +8,20 @@ reads for a game (simple_tag's `maddpg`: the maddpg grid's `normal`) and the fin
 cross-play within each game (stage games_crossplay: reports/games_crossplay.csv) and #36's two links on
 its MADDPGX configurations (stage games_probe: reports/games_probe_quality.csv, games_probe_use.csv); writes
 reports/GAMES.md, reports/games_measures.csv (every run's measures), reports/games_readings.csv and
-reports/games_greedy_readings.csv (the plan's readings on either window) and the figures in reports/games/.
+reports/games_greedy_readings.csv (the plan's readings on either window), the figures in reports/games/ and
+reports/games_metrics/<game>-<config>.json (dvc metrics: each side's primary measure, mean over the runs).
 """
 
 from __future__ import annotations
 
+import json
 import sys
 from pathlib import Path
 
 import pandas as pd
 
-from maddpgx.analysis.games import all_measures, check_plan, favoured_side, paper_agreement, readings
-from maddpgx.atomic import write_text
+from maddpgx.analysis.games import all_measures, check_plan, favoured_side, headline_metrics, paper_agreement, readings
+from maddpgx.atomic import write_folder, write_text
 from maddpgx.cli import guarded, stage_args
 from maddpgx.config import load_params
 from maddpgx.errors import ParamsError
@@ -125,6 +127,9 @@ def main() -> None:
     write_text(out / "games_measures.csv", measures.to_csv(index=False))
     write_text(out / "games_readings.csv", table.to_csv(index=False))
     write_text(out / "games_greedy_readings.csv", greedy_table.to_csv(index=False))
+    metrics = {f"{game}-{config}.json": json.dumps(values, indent=2) + "\n"
+               for (game, config), values in headline_metrics(measures, plan).items()}  # fmt: skip
+    write_folder(out / "games_metrics", metrics)
     write_text(out / "GAMES.md", page)
 
 

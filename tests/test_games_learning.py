@@ -51,3 +51,33 @@ def test_a_trained_good_team_beats_a_random_one_at_its_games_outcome(game, good,
     print(f"\n{game}, {good} good team against random adversaries: success {trained['good_success']:.3f} "
           f"(per seed {per_seed}); random good team {random_success[game]:.3f}")  # fmt: skip
     assert trained["good_success"] >= 2 * random_success[game] and (trained["per_seed"] > random_success[game]).all()
+
+
+TEAM_CHECKS = [("simple", "maddpg"), ("simple_spread", "maddpg"), ("simple_speaker_listener", "maddpg")]
+
+
+def _team_distance(game: str, algo: str) -> dict[str, object]:
+    """A one-team game's own distance (docs/games.md) over the last episodes: the listener's to its goal, the
+    landmarks' to their nearest agents (summed), simple's agent's to its landmark; lower is better."""
+    torch.set_num_threads(1)
+    params = parse_params({
+        "env": {"scenario": game, "backend": "vector"}, "train": {**SCHEDULE, "episodes": EPISODES},
+        "configs": {"run": {"good": {"algo": algo}}},
+    })  # fmt: skip
+    episodes = episode_table(run(params, "run"))
+    last = episodes[episodes.episode >= EPISODES - LAST]
+    per_seed = last.groupby("seed").good_distance.mean().astype(float)
+    return {"distance": float(per_seed.mean()), "per_seed": per_seed, "success": float(last.good_success.mean())}
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(("game", "algo"), TEAM_CHECKS, ids=[f"{g}-{a}" for g, a in TEAM_CHECKS])
+def test_a_trained_team_beats_random_play_at_its_games_distance(game, algo):
+    """Issue #61's learning check per new game: every seed of a trained team ends nearer its goal than random
+    play does on average, and the team's mean distance is at most 0.7 of random play's."""
+    random, trained = _team_distance(game, "random"), _team_distance(game, algo)
+    print(f"\n{game}, {algo} team: end distance {trained['distance']:.3f} (per seed "
+          f"{trained['per_seed'].round(3).tolist()}), success {trained['success']:.3f}; random play "
+          f"{random['distance']:.3f}, success {random['success']:.3f} (last {LAST} of {EPISODES} episodes)")  # fmt: skip
+    assert trained["distance"] <= 0.7 * random["distance"]
+    assert (trained["per_seed"] < random["distance"]).all()

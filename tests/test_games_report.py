@@ -245,6 +245,14 @@ def test_the_games_stage_writes_the_page_from_the_trained_runs(tmp_path):
         assert (out / "games" / f"simple_push_{kind}.png").stat().st_size > 1000
     table = pd.read_csv(out / "games_readings.csv")
     assert set(table.game) == {"simple_push"}  # simple_tag's grid run alone pairs with nothing yet
+    # dvc metrics: each side's primary measure (keep-away's rewards), the mean over the runs of the window's
+    measures = pd.read_csv(out / "games_measures.csv")
+    metrics = json.loads((out / "games_metrics" / "simple_push-good_maddpg.json").read_text())
+    ours = measures[(measures.config == "good_maddpg") & (measures.game == "simple_push")]
+    assert metrics == {"runs": 8, "good": round(ours[ours.measure == "good_reward"].value.mean(), 4),
+                       "adversary": round(ours[ours.measure == "adversary_reward"].value.mean(), 4)}  # fmt: skip
+    assert sorted(p.name for p in (out / "games_metrics").iterdir()) == sorted(
+        [f"simple_push-{c}.json" for c in configs] + ["simple_tag-maddpg.json"])
 
 
 def test_the_games_stage_names_a_missing_run_in_one_line(tmp_path):

@@ -22,6 +22,8 @@ from maddpgx.grids import grid, known_grid
 GAMES_FILE = "params.games.yaml"
 GAMES_DIR = "data/games/params"
 GENERIC_SIDES = ("adversary", "good")
+TEAMS_FILE = "params.teams.yaml"
+TEAMS_DIR = "data/teams/params"
 
 
 class TrainedRun(_Strict):
@@ -111,6 +113,45 @@ class GamesParams(_Strict):
     plan: GamesPlan | None = None
     crossplay: GamesCrossplay | None = None
     probe: GamesProbe | None = None
+
+
+class TeamsParams(_Strict):
+    """params.teams.yaml: the one-team (cooperative) games (issue #61), each on a grid's recipe with these
+    configurations, whose one side is ``good`` (every agent of such a game is mpe2's good agent)."""
+
+    grid: str
+    games: Annotated[list[Scenario], Field(min_length=1)]
+    configs: Annotated[dict[str, RunConfig], Field(min_length=1)]
+
+
+def load_teams(path: str | Path = TEAMS_FILE) -> tuple[TeamsParams, dict[str, Any]]:
+    """params.teams.yaml, validated, and its grid's params file as loaded (a mapping)."""
+    source = str(path)
+    teams = validate_mapping(TeamsParams, read_yaml(path), source, "grid, games and configs")
+    known_grid(teams.grid, source)
+    for i, game in enumerate(teams.games):
+        if len(SIDES[game]) != 1:
+            raise ParamsError(f"{source}: games.{i}: {game} has two sides ({', '.join(SIDES[game])}); "
+                              f"its configurations are {GAMES_FILE}'s")  # fmt: skip
+    if len(set(teams.games)) != len(teams.games):
+        raise ParamsError(f"{source}: games lists a game twice")
+    for name, config in teams.configs.items():
+        if config.sides != ("good",):
+            raise ParamsError(f"{source}: configs.{name} names sides {', '.join(config.sides)}; name good alone")
+    return teams, read_yaml(grid(teams.grid).params_file)
+
+
+def team_raw(base: dict[str, Any], game: str, teams: TeamsParams) -> dict[str, Any]:
+    """Team game ``game``'s params file: ``base`` (the grid's params) with the game's env (mpe2's sizes, on its
+    vector twin, the grid's episode length) and the configurations; MADDPGX's left out on a game of one agent
+    (``simple``: nobody to approximate)."""
+    raw = {"train": copy.deepcopy(base["train"])} if "train" in base else {}
+    env = base.get("env") or {}
+    raw["env"] = {"scenario": game, "backend": "vector", **{k: env[k] for k in ("max_cycles",) if k in env}}
+    raw["configs"] = {name: config.model_dump(exclude_unset=True) for name, config in teams.configs.items()
+                      if not (game == "simple" and config.side("good").algo == "maddpgx")}  # fmt: skip
+    parse_params(raw, source=f"{game_params_file(game, TEAMS_DIR)} (from {TEAMS_FILE})")  # it validates as written
+    return raw
 
 
 def stage_key(game: str, config: str) -> str:

@@ -139,6 +139,23 @@ def all_measures(
     return pd.concat(frames, ignore_index=True)[columns] if frames else pd.DataFrame(columns=columns)
 
 
+def headline_metrics(measures: pd.DataFrame, plan: GamesPlan) -> dict[tuple[str, str], dict[str, float]]:
+    """Per (game, configuration), what ``dvc metrics`` shows of it: its runs, and for each side (``good``,
+    ``adversary``) the mean over seeds of that side's primary measure (PRIMARY: data/games_plan.md's) over
+    the plan's window, at the game's stated threshold. Two columns for every game keep the table a screen
+    wide; docs/games.md says which measure each game's columns are."""
+    out: dict[tuple[str, str], dict[str, float]] = {}
+    for (game, config), rows in measures.groupby(["game", "config"], sort=True):
+        values: dict[str, float] = {"runs": int(rows.seed.nunique())}
+        for side, name in PRIMARY[str(game)].items():
+            stated = _stated(plan, str(game), name)
+            picked = rows[(rows.measure == name) & (rows.threshold.isna() if np.isnan(stated)
+                                                    else np.isclose(rows.threshold, stated))]  # fmt: skip
+            values[side] = round(float(picked.value.mean()), 4)
+        out[(str(game), str(config))] = values
+    return out
+
+
 def _delta(plan: GamesPlan, m: Measure) -> float:
     return float(getattr(plan.delta, m.kind))
 

@@ -1,9 +1,13 @@
 """Each game's measures as pure functions of a trainer's reward log or a train stage's episodes file
 (docs/games.md).
 
-The paper's two counts carry over to every game as the episodes in which the good team's summed
+The paper's two counts carry over to every two-team game as the episodes in which the good team's summed
 reward is above zero, and above the adversaries' summed reward; on simple_tag (good: the prey,
-adversaries: the predators) they are the paper's own counts (``maddpgx.analysis.metrics``).
+adversaries: the predators) they are the paper's own counts (``maddpgx.analysis.metrics``). A one-team
+(cooperative) game has no adversaries, so the counts do not apply: its measures are its team's reward,
+its outcome at the episode's end (the listener at its goal; every landmark covered), its distance from it
+then (the listener's to its goal; the landmarks' to their nearest agents, summed) and the agent-agent
+contacts of the episode (simple_spread's).
 """
 
 from __future__ import annotations
@@ -17,6 +21,8 @@ TEAMS = {  # (good team, adversary team) in the reward log's ``team`` column
     "simple_crypto": ("good", "adversary"),
 }
 COUNTS = ("good_above_zero", "good_above_adversaries")
+# A one-team game's measures per episode, in its episodes file's columns (maddpgx.summary.TEAM_EPISODES_SCHEMA).
+TEAM_MEASURES = ("good", "good_success", "good_distance", "collisions")
 
 
 def team_counts(log: pd.DataFrame, game: str) -> pd.DataFrame:
@@ -40,7 +46,13 @@ def episode_measures(episodes: pd.DataFrame) -> pd.DataFrame:
     """Per seed, from a train stage's episodes file (maddpgx.summary) of any game: the two counts
     (:data:`COUNTS`) and the game's own outcome, as the share of the episodes given (simple_tag:
     touches per episode; another game: ``good_success`` and ``adversary_success``, each team's outcome
-    at the episode's end, docs/games.md). Pass the episodes to read (the last 1,000, say)."""
+    at the episode's end, docs/games.md); a one-team game's :data:`TEAM_MEASURES`, each its mean per episode.
+    Pass the episodes to read (the last 1,000, say)."""
+    if "collisions" in episodes:  # a one-team game's (TEAM_EPISODES_SCHEMA): no counts
+        per_seed = episodes.groupby("seed")
+        out = per_seed[list(TEAM_MEASURES)].mean().astype(float)
+        out.insert(0, "episodes", per_seed.size())
+        return out
     if "good" in episodes:  # another game's file (GAME_EPISODES_SCHEMA)
         columns = {"good_above_zero": "good_above_zero", "good_above_adversaries": "good_above_adversaries"}
         rates = ["good_success", "adversary_success"]

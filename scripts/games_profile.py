@@ -30,7 +30,8 @@ from maddpgx.rl.train import configure_process, train_config
 @guarded
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--params-dir", type=Path, nargs="+", default=[Path("data/games/params"), Path("data/teams/params")])
+    folders = [Path("data/games/params"), Path("data/teams/params")]
+    parser.add_argument("--params-dir", type=Path, nargs="+", default=folders)
     parser.add_argument("--out-dir", type=Path, default=Path("data/games/profile"))
     parser.add_argument("--greedy-episodes", type=int, default=10)
     args = parser.parse_args()

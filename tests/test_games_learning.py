@@ -78,6 +78,6 @@ def test_a_trained_team_beats_random_play_at_its_games_distance(game, algo):
     random, trained = _team_distance(game, "random"), _team_distance(game, algo)
     print(f"\n{game}, {algo} team: end distance {trained['distance']:.3f} (per seed "
           f"{trained['per_seed'].round(3).tolist()}), success {trained['success']:.3f}; random play "
-          f"{random['distance']:.3f}, success {random['success']:.3f} (last {LAST} of {EPISODES} episodes)")  # fmt: skip
+          f"{random['distance']:.3f}, success {random['success']:.3f} (last {LAST} of {EPISODES})")  # fmt: skip
     assert trained["distance"] <= 0.7 * random["distance"]
     assert (trained["per_seed"] < random["distance"]).all()

@@ -53,7 +53,8 @@ def test_a_trained_good_team_beats_a_random_one_at_its_games_outcome(game, good,
     assert trained["good_success"] >= 2 * random_success[game] and (trained["per_seed"] > random_success[game]).all()
 
 
-TEAM_CHECKS = [("simple", "maddpg"), ("simple_spread", "maddpg"), ("simple_speaker_listener", "maddpg")]
+TEAM_CHECKS = [("simple", "maddpg"), ("simple_spread", "maddpg"), ("simple_speaker_listener", "maddpg"),
+               ("simple_reference", "maddpg")]
 
 
 def _team_distance(game: str, algo: str) -> dict[str, object]:

@@ -9,13 +9,22 @@ import numpy as np
 import pandas as pd
 import pytest
 import torch
-from mpe2 import simple_speaker_listener_v4, simple_spread_v3, simple_v3
+from mpe2 import simple_reference_v3, simple_speaker_listener_v4, simple_spread_v3, simple_v3
 from pettingzoo.test import api_test, parallel_api_test
 
 from maddpgx.analysis import crossplay
 from maddpgx.analysis.probe import probe
 from maddpgx.config import parse_params
-from maddpgx.envs import GAMES, VectorSpeakerListener, VectorSpread, make_batched_env, speaker_listener, spread
+from maddpgx.envs import (
+    GAMES,
+    VectorReference,
+    VectorSpeakerListener,
+    VectorSpread,
+    make_batched_env,
+    reference,
+    speaker_listener,
+    spread,
+)
 from maddpgx.errors import ParamsError
 from maddpgx.logs import TEAM_SCHEMA, read_log, write_log
 from maddpgx.rl.greedy import greedy_episodes
@@ -25,7 +34,8 @@ from maddpgx.summary import TEAM_EPISODES_SCHEMA, episode_table, read_episodes, 
 
 from .conftest import TINY_PIPELINE_TRAIN, stop_after_checkpoint
 
-MPE2 = {"simple": simple_v3, "simple_spread": simple_spread_v3, "simple_speaker_listener": simple_speaker_listener_v4}
+MPE2 = {"simple": simple_v3, "simple_spread": simple_spread_v3, "simple_speaker_listener": simple_speaker_listener_v4,
+        "simple_reference": simple_reference_v3}
 STEPS = 25
 
 
@@ -36,7 +46,9 @@ def _stack(obs, agents):
 def _purposeful(twin) -> np.ndarray:
     """Moves toward a target, the kind trained policies make: simple_spread's agents all head for landmark 0
     (so they meet and collide), the listener for its goal while the speaker names it."""
-    if isinstance(twin, VectorSpeakerListener):
+    if isinstance(twin, VectorReference):  # each heads for the landmark it was told of, and names it
+        target, agents = twin.landmarks[np.arange(twin.batch)[:, None], twin.goal], twin.pos
+    elif isinstance(twin, VectorSpeakerListener):
         target, agents = twin.goal_position()[:, None], twin.pos
     elif isinstance(twin, VectorSpread):
         target, agents = twin.landmarks[:, :1], twin.pos
@@ -47,6 +59,8 @@ def _purposeful(twin) -> np.ndarray:
     moves = np.where(horizontal, np.where(gap[..., 0] < 0, 1, 2), np.where(gap[..., 1] < 0, 3, 4))
     if isinstance(twin, VectorSpeakerListener):
         return np.stack([twin.goal, moves[:, 0]], axis=1)
+    if isinstance(twin, VectorReference):
+        return moves + 5 * twin.goal
     return moves
 
 
@@ -123,6 +137,12 @@ def test_the_team_games_outcomes():
     communication.pos[:, 0] = communication.goal_position() + np.array([0.1, 0.0])
     assert communication.outcome()[0].tolist() == [True, True]  # within 0.115: the two touch
     assert communication.outcome(threshold=0.05)[0].tolist() == [False, False]
+    referring = VectorReference(1)
+    referring.reset([0])
+    goals = referring.landmarks[0, referring.goal[0]]  # agent i's goal_b is where the other must go
+    referring.pos[0] = goals[::-1] + np.array([[0.03, 0.0], [0.0, 0.04]])
+    assert referring.outcome()[0].tolist() == [True] and referring.distances()[0][0] == pytest.approx(0.035)
+    assert referring.outcome(threshold=reference.REACH / 4)[0].tolist() == [False]
 
 
 TEAM_CONFIGS = {
@@ -149,9 +169,9 @@ def test_each_team_game_trains_and_keeps_its_teams_measures(game, tmp_path):
         log = run(params, config)
         assert set(log.team) == {"good"} and list(log.columns) == TEAM_SCHEMA.names
         first = log.groupby(["seed", "episode"]).first()
-        threshold = {"simple": spread.SIMPLE_REACH, "simple_spread": np.inf,
+        threshold = {"simple": spread.SIMPLE_REACH, "simple_spread": np.inf, "simple_reference": np.inf,
                      "simple_speaker_listener": speaker_listener.REACH}[game]  # fmt: skip
-        if game != "simple_spread":  # the outcome is the end distance within the game's threshold
+        if np.isfinite(threshold):  # the outcome is the end distance within the game's threshold
             assert ((first.good_distance < threshold) == first.good_success).all()
         assert (first.collisions == 0).all() or game == "simple_spread"
         write_log(log, tmp_path / "log.parquet")

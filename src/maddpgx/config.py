@@ -38,7 +38,7 @@ UnitOpen = Annotated[float, Field(gt=0.0, le=1.0)]
 
 Scenario = Literal[
     "simple_tag", "simple_adversary", "simple_push", "simple_crypto",
-    "simple", "simple_spread", "simple_speaker_listener",
+    "simple", "simple_spread", "simple_speaker_listener", "simple_reference",
 ]
 # Each game's sides as its configurations name them (and its reward log's ``team`` column holds),
 # adversaries first (mpe2's ``agent.adversary``); simple_tag keeps the paper's names. A one-team
@@ -51,6 +51,7 @@ SIDES: dict[str, tuple[str, ...]] = {
     "simple": ("good",),
     "simple_spread": ("good",),
     "simple_speaker_listener": ("good",),
+    "simple_reference": ("good",),
 }
 SIDE_PAIRS: tuple[tuple[str, ...], ...] = tuple(dict.fromkeys(SIDES.values()))  # a RunConfig's fields
 # The env keys only simple_tag reads; another game leaves them at their defaults.

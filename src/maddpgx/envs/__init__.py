@@ -5,7 +5,8 @@ observations, float64 rewards, resets): :mod:`.tag` (simple_tag, the paper's ben
 ``env.backend: vector``), :mod:`.adversary` (physical deception, ``simple_adversary``), :mod:`.push`
 (keep-away, ``simple_push``) and :mod:`.crypto` (covert communication, ``simple_crypto``, issue #42), and
 the one-team games of issue #61: :mod:`.spread` (cooperative navigation, ``simple_spread``, and ``simple``)
-and :mod:`.speaker_listener` (cooperative communication, ``simple_speaker_listener``);
+and :mod:`.speaker_listener` (cooperative communication, ``simple_speaker_listener``) and :mod:`.reference`
+(``simple_reference``, agents that move and speak);
 :mod:`.physics` and :mod:`.base` hold what mpe2's World does for the last three. :mod:`.mpe2_tag` is
 mpe2's own simple_tag with the paper's reward shaping (``make_env``, a PettingZoo ParallelEnv) and B
 of it batched (``env.backend: mpe2``, the reference). :func:`make_batched_env` picks the batched
@@ -20,6 +21,7 @@ from maddpgx.envs.base import VectorGame
 from maddpgx.envs.crypto import VectorCrypto
 from maddpgx.envs.mpe2_tag import BatchedTagEnv
 from maddpgx.envs.push import VectorPush
+from maddpgx.envs.reference import VectorReference
 from maddpgx.envs.speaker_listener import VectorSpeakerListener
 from maddpgx.envs.spread import VectorSimple, VectorSpread
 from maddpgx.envs.tag import VectorTagEnv
@@ -32,6 +34,7 @@ GAMES: dict[str, type[VectorGame]] = {
     "simple": VectorSimple,
     "simple_spread": VectorSpread,
     "simple_speaker_listener": VectorSpeakerListener,
+    "simple_reference": VectorReference,
 }
 BatchedEnv = BatchedTagEnv | VectorTagEnv | VectorGame
 
@@ -48,5 +51,5 @@ def make_batched_env(params: EnvParams, batch: int) -> BatchedEnv:
     return BatchedTagEnv(params, batch)
 
 
-__all__ = ["GAMES", "BatchedEnv", "VectorAdversary", "VectorCrypto", "VectorGame", "VectorPush", "VectorSimple",
-           "VectorSpeakerListener", "VectorSpread", "make_batched_env"]
+__all__ = ["GAMES", "BatchedEnv", "VectorAdversary", "VectorCrypto", "VectorGame", "VectorPush", "VectorReference",
+           "VectorSimple", "VectorSpeakerListener", "VectorSpread", "make_batched_env"]

@@ -23,6 +23,7 @@ from mpe2 import (
     simple_adversary_v3,
     simple_crypto_v3,
     simple_push_v3,
+    simple_reference_v3,
     simple_speaker_listener_v4,
     simple_spread_v3,
     simple_v3,
@@ -42,7 +43,8 @@ PREDATOR, PREY = "predator", "prey"
 # the one-team ones (issue #61).
 MPE2_GAMES = {"simple_adversary": simple_adversary_v3, "simple_push": simple_push_v3, "simple_crypto": simple_crypto_v3,
               "simple": simple_v3, "simple_spread": simple_spread_v3,
-              "simple_speaker_listener": simple_speaker_listener_v4}  # fmt: skip
+              "simple_speaker_listener": simple_speaker_listener_v4,
+              "simple_reference": simple_reference_v3}  # fmt: skip
 
 
 def _bound(x: float) -> float:

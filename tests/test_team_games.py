@@ -9,7 +9,7 @@ import numpy as np
 import pandas as pd
 import pytest
 import torch
-from mpe2 import simple_reference_v3, simple_speaker_listener_v4, simple_spread_v3, simple_v3
+from mpe2 import simple_reference_v3, simple_speaker_listener_v4, simple_spread_v3, simple_v3, simple_world_comm_v3
 from pettingzoo.test import api_test, parallel_api_test
 
 from maddpgx.analysis import crossplay
@@ -20,6 +20,7 @@ from maddpgx.envs import (
     VectorReference,
     VectorSpeakerListener,
     VectorSpread,
+    VectorWorldComm,
     make_batched_env,
     reference,
     speaker_listener,
@@ -36,6 +37,8 @@ from .conftest import TINY_PIPELINE_TRAIN, stop_after_checkpoint
 
 MPE2 = {"simple": simple_v3, "simple_spread": simple_spread_v3, "simple_speaker_listener": simple_speaker_listener_v4,
         "simple_reference": simple_reference_v3}
+# The twins of agents of several action sizes or that move and speak (issue #61), one-team or not.
+TWINS = {**MPE2, "simple_world_comm": simple_world_comm_v3}
 STEPS = 25
 
 
@@ -46,7 +49,10 @@ def _stack(obs, agents):
 def _purposeful(twin) -> np.ndarray:
     """Moves toward a target, the kind trained policies make: simple_spread's agents all head for landmark 0
     (so they meet and collide), the listener for its goal while the speaker names it."""
-    if isinstance(twin, VectorReference):  # each heads for the landmark it was told of, and names it
+    if isinstance(twin, VectorWorldComm):  # adversaries chase good agent 0, good agents head for food 0
+        target = np.where((np.arange(twin.n) < 4)[None, :, None], twin.pos[:, 4:5], twin.food[:, :1])
+        agents = twin.pos
+    elif isinstance(twin, VectorReference):  # each heads for the landmark it was told of, and names it
         target, agents = twin.landmarks[np.arange(twin.batch)[:, None], twin.goal], twin.pos
     elif isinstance(twin, VectorSpeakerListener):
         target, agents = twin.goal_position()[:, None], twin.pos
@@ -61,15 +67,18 @@ def _purposeful(twin) -> np.ndarray:
         return np.stack([twin.goal, moves[:, 0]], axis=1)
     if isinstance(twin, VectorReference):
         return moves + 5 * twin.goal
+    if isinstance(twin, VectorWorldComm):  # the leader also says a word that changes with the step
+        moves[:, 0] += 5 * (np.round(twin.pos[:, 0, 0] * 10).astype(np.int64) % 4)
     return moves
 
 
 def play_against_mpe2(name: str, seeds: list[int], episodes: int, purposeful: bool) -> int:
     """Both envs stepped side by side over ``episodes`` from ``seeds``; every observation, reward and
     position compared exactly. Returns the steps on which agents overlapped (simple_spread)."""
-    envs = [MPE2[name].parallel_env(max_cycles=STEPS) for _ in seeds]
+    envs = [TWINS[name].parallel_env(max_cycles=STEPS) for _ in seeds]
     twin = GAMES[name](len(seeds))
-    assert twin.agents == envs[0].possible_agents and set(twin.teams) == {"good"}
+    teams = ["adversary" if getattr(a, "adversary", False) else "good" for a in envs[0].unwrapped.world.agents]
+    assert twin.agents == envs[0].possible_agents and twin.teams == teams
     assert [envs[0].observation_space(a).shape[0] for a in twin.agents] == twin.obs_dims
     assert [envs[0].action_space(a).n for a in twin.agents] == twin.act_dims
     rng = np.random.default_rng(0)
@@ -97,31 +106,31 @@ def play_against_mpe2(name: str, seeds: list[int], episodes: int, purposeful: bo
     return overlaps
 
 
-@pytest.mark.parametrize("name", list(MPE2))
+@pytest.mark.parametrize("name", list(TWINS))
 def test_the_twin_is_bit_identical_to_mpe2_over_episodes_of_random_actions(name):
     play_against_mpe2(name, [3, 17, 2024], episodes=2, purposeful=False)
 
 
-@pytest.mark.parametrize("name", list(MPE2))
+@pytest.mark.parametrize("name", list(TWINS))
 def test_the_twin_is_bit_identical_to_mpe2_under_purposeful_play(name):
     """States random actions rarely reach: the listener on its goal, simple_spread's agents in contact."""
     overlaps = play_against_mpe2(name, [8, 9, 10, 11], episodes=1, purposeful=True)
-    if name == "simple_spread":
-        assert overlaps > 0  # the contact force acted
+    if name in ("simple_spread", "simple_world_comm"):
+        assert overlaps > 0  # the contact force acted (world_comm: adversaries touched good agents)
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("name", list(MPE2))
+@pytest.mark.parametrize("name", list(TWINS))
 def test_the_twin_is_bit_identical_to_mpe2_over_thousands_of_world_steps(name):
     """make test-slow: 8 worlds × 20 episodes × 25 steps = 4,000 world steps each way."""
     play_against_mpe2(name, list(range(8)), episodes=10, purposeful=False)
     play_against_mpe2(name, list(range(100, 108)), episodes=10, purposeful=True)
 
 
-@pytest.mark.parametrize("name", list(MPE2))
+@pytest.mark.parametrize("name", list(TWINS))
 def test_mpe2s_env_for_each_game_passes_pettingzoos_api_tests(name):
-    api_test(MPE2[name].env(max_cycles=STEPS), num_cycles=10)
-    parallel_api_test(MPE2[name].parallel_env(max_cycles=STEPS), num_cycles=10)
+    api_test(TWINS[name].env(max_cycles=STEPS), num_cycles=10)
+    parallel_api_test(TWINS[name].parallel_env(max_cycles=STEPS), num_cycles=10)
 
 
 def test_the_team_games_outcomes():
@@ -241,3 +250,30 @@ def test_cross_play_and_the_probe_are_refused_on_a_team_game_in_one_line():
         crossplay.play({"a": crossplay.Team(params, "maddpgx", models)}, 1, 0)
     with pytest.raises(ParamsError, match="simple_spread is a one-team game, whose approximators track allies"):
         probe(params, "maddpgx", models, 2, 0)
+
+
+def test_world_comm_trains_with_a_leader_of_twenty_actions_and_plays_and_probes():
+    """simple_world_comm: the leader's 20 actions beside its followers' and the good agents' 5, through MADDPG,
+    DDPG and MADDPGX (whose good agents track the leader and the followers in one masked stack), greedy
+    play, cross-play and the probe."""
+    train = {**TINY_PIPELINE_TRAIN, "checkpoint_every": 0}
+    params = parse_params({"env": {"scenario": "simple_world_comm", "backend": "vector"}, "train": train, "configs": {
+        "maddpg": {"adversary": {"algo": "maddpg"}, "good": {"algo": "maddpg"}},
+        "ddpg": {"adversary": {"algo": "ddpg"}, "good": {"algo": "ddpg"}},
+        "good_maddpgx": {"adversary": {"algo": "maddpg"},
+                         "good": {"algo": "maddpgx", "approximator": {"update": "online"}}},
+    }})  # fmt: skip
+    teams = {}
+    for config in params.configs:
+        result = train_config(params, config, progress=False)
+        teams[config] = crossplay.Team(params, config, {"seeds": params.train.seeds, "agents": result.models})
+        assert [a.act_dim for a in result.learner.agents] == [20, 5, 5, 5, 5, 5]
+        assert set(result.log.team) == {"adversary", "good"}
+    good = train_config(params, "good_maddpgx", progress=False).learner.agents[4]
+    assert good.approximator.act_dims == [20, 5, 5, 5] and good.approximator.out_dim == 35
+    played = crossplay.play(teams, 1, 0)
+    assert len(played) == 3 * 2 * 3 * 2
+    quality, use = probe(params, "good_maddpgx", teams["good_maddpgx"].models, 2, 0)
+    leader = quality[quality.tracked == "leadadversary_0"]
+    assert np.allclose(leader.loglik_uniform, -np.log(20)) and set(use.condition) == {"unchanged", "oracle",
+                                                                                        "neutral", "shuffled"}

@@ -37,7 +37,7 @@ UnitOpen = Annotated[float, Field(gt=0.0, le=1.0)]
 
 
 Scenario = Literal[
-    "simple_tag", "simple_adversary", "simple_push", "simple_crypto",
+    "simple_tag", "simple_adversary", "simple_push", "simple_crypto", "simple_world_comm",
     "simple", "simple_spread", "simple_speaker_listener", "simple_reference",
 ]
 # Each game's sides as its configurations name them (and its reward log's ``team`` column holds),
@@ -48,6 +48,7 @@ SIDES: dict[str, tuple[str, ...]] = {
     "simple_adversary": ("adversary", "good"),
     "simple_push": ("adversary", "good"),
     "simple_crypto": ("adversary", "good"),
+    "simple_world_comm": ("adversary", "good"),
     "simple": ("good",),
     "simple_spread": ("good",),
     "simple_speaker_listener": ("good",),

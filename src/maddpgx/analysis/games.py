@@ -63,6 +63,12 @@ MEASURES: dict[str, tuple[Measure, ...]] = {
         *COUNTS,
     ),
     "simple_tag": (Measure("touches", "touches / episode", "adversary", "touches", False, True), *COUNTS),
+    # Issue #61's twin, in no plan yet: its outcomes at the episode's end (VectorWorldComm.outcome).
+    "simple_world_comm": (
+        _share("good_success", "a good agent on food", "good"),
+        _share("adversary_success", "an adversary touching a good agent", "adversary"),
+        *COUNTS,
+    ),
 }
 # The primary measure of a comparison: the changed side's own (data/games_plan.md, "Primary measure").
 PRIMARY = {
@@ -70,6 +76,7 @@ PRIMARY = {
     "simple_push": {"good": "good_reward", "adversary": "adversary_reward"},
     "simple_crypto": {"good": "good_success", "adversary": "adversary_success"},
     "simple_tag": {"good": "touches", "adversary": "touches"},
+    "simple_world_comm": {"good": "good_success", "adversary": "adversary_success"},
 }
 # simple_tag's episodes file names the good team the prey (maddpgx.summary.EPISODES_SCHEMA).
 TAG_COLUMNS = {"prey_above_zero": "good_above_zero", "prey_above_predator_sum": "good_above_adversaries"}

@@ -19,6 +19,7 @@ TEAMS = {  # (good team, adversary team) in the reward log's ``team`` column
     "simple_adversary": ("good", "adversary"),
     "simple_push": ("good", "adversary"),
     "simple_crypto": ("good", "adversary"),
+    "simple_world_comm": ("good", "adversary"),
 }
 COUNTS = ("good_above_zero", "good_above_adversaries")
 # A one-team game's measures per episode, in its episodes file's columns (maddpgx.summary.TEAM_EPISODES_SCHEMA).

@@ -3,7 +3,8 @@
 Every game is a vector twin of its mpe2 1.1.1 scenario, bit-identical to it (positions, float32
 observations, float64 rewards, resets): :mod:`.tag` (simple_tag, the paper's benchmark, with
 ``env.backend: vector``), :mod:`.adversary` (physical deception, ``simple_adversary``), :mod:`.push`
-(keep-away, ``simple_push``) and :mod:`.crypto` (covert communication, ``simple_crypto``, issue #42), and
+(keep-away, ``simple_push``) and :mod:`.crypto` (covert communication, ``simple_crypto``, issue #42) and
+:mod:`.world_comm` (``simple_world_comm``: a speaking leader, forests, food; issue #61), and
 the one-team games of issue #61: :mod:`.spread` (cooperative navigation, ``simple_spread``, and ``simple``)
 and :mod:`.speaker_listener` (cooperative communication, ``simple_speaker_listener``) and :mod:`.reference`
 (``simple_reference``, agents that move and speak);
@@ -25,11 +26,13 @@ from maddpgx.envs.reference import VectorReference
 from maddpgx.envs.speaker_listener import VectorSpeakerListener
 from maddpgx.envs.spread import VectorSimple, VectorSpread
 from maddpgx.envs.tag import VectorTagEnv
+from maddpgx.envs.world_comm import VectorWorldComm
 
 GAMES: dict[str, type[VectorGame]] = {
     "simple_adversary": VectorAdversary,
     "simple_push": VectorPush,
     "simple_crypto": VectorCrypto,
+    "simple_world_comm": VectorWorldComm,
     # One-team (cooperative) games (issue #61): every agent is mpe2's good agent.
     "simple": VectorSimple,
     "simple_spread": VectorSpread,
@@ -52,4 +55,4 @@ def make_batched_env(params: EnvParams, batch: int) -> BatchedEnv:
 
 
 __all__ = ["GAMES", "BatchedEnv", "VectorAdversary", "VectorCrypto", "VectorGame", "VectorPush", "VectorReference",
-           "VectorSimple", "VectorSpeakerListener", "VectorSpread", "make_batched_env"]
+           "VectorSimple", "VectorSpeakerListener", "VectorSpread", "VectorWorldComm", "make_batched_env"]

@@ -27,6 +27,7 @@ from mpe2 import (
     simple_speaker_listener_v4,
     simple_spread_v3,
     simple_v3,
+    simple_world_comm_v3,
 )
 from mpe2._mpe_utils.simple_env import SimpleEnv
 from mpe2._mpe_utils.simple_env import make_env as _wrap_aec
@@ -44,7 +45,7 @@ PREDATOR, PREY = "predator", "prey"
 MPE2_GAMES = {"simple_adversary": simple_adversary_v3, "simple_push": simple_push_v3, "simple_crypto": simple_crypto_v3,
               "simple": simple_v3, "simple_spread": simple_spread_v3,
               "simple_speaker_listener": simple_speaker_listener_v4,
-              "simple_reference": simple_reference_v3}  # fmt: skip
+              "simple_reference": simple_reference_v3, "simple_world_comm": simple_world_comm_v3}  # fmt: skip
 
 
 def _bound(x: float) -> float:

@@ -1,4 +1,5 @@
-"""mpe2's competitive games as mpe2 ships them: their teams and sizes, and world steps per second.
+"""mpe2's games as mpe2 ships them (the competitive ones, and issue #61's one-team ones and world_comm): their
+teams and sizes, and world steps per second.
 
 Groundwork for #42 (the MADDPG paper's other competitive games): whether a game needs a vector twin
 (as simple_tag has, maddpgx.envs.tag) depends on what stepping mpe2 itself costs. Each game's
@@ -24,7 +25,8 @@ from maddpgx.config import EnvParams
 from maddpgx.envs import GAMES as TWINS
 from maddpgx.envs.tag import VectorTagEnv
 
-GAMES = ("simple_tag_v3", "simple_adversary_v3", "simple_push_v3", "simple_crypto_v3", "simple_world_comm_v3")
+GAMES = ("simple_tag_v3", "simple_adversary_v3", "simple_push_v3", "simple_crypto_v3", "simple_world_comm_v3",
+         "simple_v3", "simple_spread_v3", "simple_speaker_listener_v4", "simple_reference_v3")
 RUN_WORLD_STEPS = 8 * 25_000 * 25  # one configuration of the paper's grid
 
 
@@ -61,7 +63,7 @@ def steps_per_second(envs: list, seconds: float, rng: np.random.Generator) -> fl
 
 def make_twin(game: str, worlds: int):
     """maddpgx's vector twin of ``game`` (its mpe2 module name), or None."""
-    name = game.removesuffix("_v3")
+    name = game.rsplit("_v", 1)[0]
     if name == "simple_tag":
         return VectorTagEnv(EnvParams(backend="vector"), worlds)
     return TWINS[name](worlds) if name in TWINS else None
@@ -73,7 +75,7 @@ def twin_steps_per_second(twin, seconds: float, rng: np.random.Generator) -> flo
     while time.perf_counter() - t0 < seconds:
         twin.reset([int(s) for s in rng.integers(1 << 30, size=twin.batch)])
         for _ in range(25):
-            twin.step(rng.integers(twin.act_dim, size=shape))
+            twin.step(rng.integers(twin.act_dims, size=shape))  # each agent its own action size
         n += 25 * twin.batch
     return n / (time.perf_counter() - t0)
 

@@ -9,7 +9,16 @@ import numpy as np
 import pandas as pd
 import pytest
 import torch
-from mpe2 import simple_reference_v3, simple_speaker_listener_v4, simple_spread_v3, simple_v3, simple_world_comm_v3
+from mpe2 import (
+    simple_adversary_v3,
+    simple_crypto_v3,
+    simple_push_v3,
+    simple_reference_v3,
+    simple_speaker_listener_v4,
+    simple_spread_v3,
+    simple_v3,
+    simple_world_comm_v3,
+)
 from pettingzoo.test import api_test, parallel_api_test
 
 from maddpgx.analysis import crossplay
@@ -228,11 +237,11 @@ def test_a_team_game_with_two_action_sizes_resumes_exactly(tmp_path):
          "configs.two names sides adversary, good, but simple_spread's side is good (a one-team game)"),
         (lambda r: r["configs"].update(pp={"predator": {"algo": "maddpg"}}),
          "configs.pp: names sides predator; a configuration names"),
-        (lambda r: r["env"].update(action_input="force"), "simple_spread takes discrete actions"),
+        (lambda r: r["env"].update(continuous_actions=True), "set continuous_actions: false"),
         (lambda r: r["env"].update(num_predators=4), "num_predators is simple_tag's"),
         (lambda r: r["env"].update(scenario="simple"), "simple has one agent, so MADDPGX's approximator"),
     ],
-    ids=["two sides", "a side of another game", "original pathway", "a size", "maddpgx alone"],
+    ids=["two sides", "a side of another game", "tanh actors", "a size", "maddpgx alone"],
 )
 def test_bad_input_on_a_team_game_is_one_line_naming_the_key(change, words):
     raw = team_raw("simple_spread")
@@ -277,3 +286,52 @@ def test_world_comm_trains_with_a_leader_of_twenty_actions_and_plays_and_probes(
     leader = quality[quality.tracked == "leadadversary_0"]
     assert np.allclose(leader.loglik_uniform, -np.log(20)) and set(use.condition) == {"unchanged", "oracle",
                                                                                         "neutral", "shuffled"}
+
+
+ALL_TWINS = {**TWINS, "simple_adversary": simple_adversary_v3, "simple_push": simple_push_v3,
+             "simple_crypto": simple_crypto_v3}  # fmt: skip
+
+
+def play_vectors_against_mpe2(name: str, seeds: list[int], episodes: int) -> None:
+    """The original pathway: each agent's vector (soft samples, as the learner sends them: a point of each
+    part's simplex) against mpe2's continuous mode; every observation, reward and position exactly."""
+    envs = [ALL_TWINS[name].parallel_env(max_cycles=STEPS, continuous_actions=True) for _ in seeds]
+    twin = GAMES[name](len(seeds), vector=True)
+    assert [envs[0].action_space(a).shape[0] for a in twin.agents] == twin.act_dims
+    rng = np.random.default_rng(1)
+    for episode in range(episodes):
+        theirs = [env.reset(seed=s)[0] for env, s in zip(envs, seeds, strict=True)] if episode == 0 else \
+            [env.reset()[0] for env in envs]  # fmt: skip
+        ours = twin.reset(seeds) if episode == 0 else twin.reset()
+        for o, t in zip(ours, _stack(theirs, twin.agents), strict=True):
+            assert np.array_equal(o, t), (episode, "reset")
+        for step in range(STEPS):
+            actions = np.zeros((len(seeds), len(twin.agents), twin.act_dim), dtype=np.float32)
+            for i, parts in enumerate(twin.act_parts):
+                start = 0
+                for width in parts:  # a softmax per part, sharpened so that some steps are near one-hot
+                    logits = rng.normal(size=(len(seeds), width)) * rng.choice([0.5, 5.0])
+                    actions[:, i, start : start + width] = np.exp(logits) / np.exp(logits).sum(-1, keepdims=True)
+                    start += width
+            stepped = twin.step(actions)
+            results = [env.step({a: actions[b, i, :d] for i, (a, d) in enumerate(zip(twin.agents, twin.act_dims,
+                                                                                    strict=True))})
+                       for b, env in enumerate(envs)]  # fmt: skip
+            for o, t in zip(stepped[0], _stack([r[0] for r in results], twin.agents), strict=True):
+                assert np.array_equal(o, t), (episode, step)
+            want = np.array([[r[1][a] for a in twin.agents] for r in results])
+            assert np.array_equal(stepped[1], want), (episode, step)
+            if any(twin.moves):
+                movers = [[a.state.p_pos for a in env.unwrapped.world.agents if a.movable] for env in envs]
+                assert np.array_equal(twin.pos, np.array(movers)), (episode, step)
+
+
+@pytest.mark.parametrize("name", list(ALL_TWINS))
+def test_the_original_pathway_is_bit_identical_to_mpe2s_continuous_mode(name):
+    play_vectors_against_mpe2(name, [3, 17], episodes=2)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", list(ALL_TWINS))
+def test_the_original_pathway_is_bit_identical_over_thousands_of_world_steps(name):
+    play_vectors_against_mpe2(name, list(range(8)), episodes=10)

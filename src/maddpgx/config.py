@@ -85,7 +85,10 @@ class EnvParams(_Strict):
     # (openai/multiagent-particle-envs, environment.py) does by default for simple_tag: the
     # agent's 5-vector a, unclipped, is the force u = (a[1] - a[2], a[3] - a[4]) * accel. Discrete
     # actors then send a vector (a one-hot, or the soft sample of train.explore: gumbel_soft);
-    # continuous actors a tanh output in [-1, 1] plus noise.
+    # continuous actors a tanh output in [-1, 1] plus noise. On every other game (issue #61),
+    # force is the same pathway through mpe2's continuous mode: each agent's vector, its move part
+    # (5) the force (a[2] - a[1], a[4] - a[3]) * sensitivity (the original's up to relabelling the
+    # components) and its speech part the message itself, each part its own Gumbel-softmax.
     action_input: Literal["mpe2", "force"] = "mpe2"
     # mpe2: step B mpe2 envs in a loop (the reference); vector: the same worlds as numpy arrays,
     # bit-identical and much faster. The PettingZoo env from make_env is always mpe2's.
@@ -98,9 +101,10 @@ class EnvParams(_Strict):
         for key in TAG_ONLY:
             if getattr(self, key) != EnvParams.model_fields[key].default:
                 raise ValueError(f"{key} is simple_tag's; {self.scenario} takes mpe2's own sizes and rewards")
-        if self.vector_actions:
+        if self.continuous_actions:
             raise ValueError(
-                f"{self.scenario} takes discrete actions: set continuous_actions: false and action_input: mpe2"
+                f"{self.scenario} takes discrete actions (action_input: mpe2) or the original MPE's soft samples "
+                "(action_input: force, train.explore: gumbel_soft): set continuous_actions: false"
             )
         return self
 

@@ -47,8 +47,8 @@ def make_batched_env(params: EnvParams, batch: int) -> BatchedEnv:
 
     simple_tag's ``step`` also returns each world's touches; another game's ``outcome()`` says who
     succeeded (``maddpgx.rl.train`` logs each)."""
-    if params.scenario != "simple_tag":
-        return GAMES[params.scenario](batch)
+    if params.scenario != "simple_tag":  # discrete, or the original pathway on mpe2's continuous branch
+        return GAMES[params.scenario](batch, vector=params.action_input == "force")
     if params.backend == "vector":
         return VectorTagEnv(params, batch)
     return BatchedTagEnv(params, batch)

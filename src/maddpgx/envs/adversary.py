@@ -19,15 +19,15 @@ AGENT_SIZE, LANDMARK_SIZE = 0.15, 0.08
 class VectorAdversary(VectorGame):
     name = "simple_adversary"
 
-    def __init__(self, batch: int, num_good: int = 2) -> None:
-        super().__init__(batch)
+    def __init__(self, batch: int, vector: bool = False, num_good: int = 2) -> None:
+        super().__init__(batch, vector)
         self.num_good = num_good
         n = num_good + 1
         self.agents = ["adversary_0"] + [f"agent_{i}" for i in range(num_good)]
         self.teams = ["adversary"] + ["good"] * num_good
         # adversary: landmarks, others; good: goal, landmarks, others
         self.obs_dims = [2 * num_good + 2 * (n - 1)] + [2 + 2 * num_good + 2 * (n - 1)] * num_good
-        self.act_dim = 5
+        self.moves, self.speech = [True] * n, [0] * n
         self.pos = np.zeros((batch, n, 2))
         self.vel = np.zeros((batch, n, 2))
         self.landmarks = np.zeros((batch, num_good, 2))
@@ -46,7 +46,7 @@ class VectorAdversary(VectorGame):
         return self.landmarks[np.arange(self.batch), self.goal]  # [B, 2]
 
     def step(self, actions: np.ndarray) -> tuple[list[np.ndarray], np.ndarray]:
-        physics.integrate(self.pos, self.vel, physics.move_force(actions))
+        physics.integrate(self.pos, self.vel, self.force(actions))
         goal = self.goal_position()[:, None]
         dist = physics.distance(self.pos, goal)  # [B, N]
         adversary = -dist[:, 0]

@@ -21,12 +21,12 @@ _ONE_HOT = np.eye(DIM_C)  # symbol index -> the c mpe2 sets
 class VectorCrypto(VectorGame):
     name = "simple_crypto"
 
-    def __init__(self, batch: int) -> None:
-        super().__init__(batch)
+    def __init__(self, batch: int, vector: bool = False) -> None:
+        super().__init__(batch, vector)
         self.agents = ["eve_0", "bob_0", "alice_0"]
         self.teams = ["adversary", "good", "good"]
         self.obs_dims = [DIM_C, 2 * DIM_C, 2 * DIM_C]  # Eve: Alice's c; Bob: key, Alice's c; Alice: goal, key
-        self.act_dim = DIM_C
+        self.moves, self.speech = [False] * 3, [DIM_C] * 3
         self.goal = np.zeros(batch, dtype=np.int64)
         self.key = np.zeros(batch, dtype=np.int64)
         self.said = np.zeros((batch, 3, DIM_C))  # every agent's c
@@ -44,7 +44,9 @@ class VectorCrypto(VectorGame):
         return _ONE_HOT[index]
 
     def step(self, actions: np.ndarray) -> tuple[list[np.ndarray], np.ndarray]:
-        self.said = self._one_hot(np.asarray(actions, dtype=np.int64))
+        # discrete: a one-hot of the symbol (float64); the vector pathway: the message itself (float32)
+        self.said = self._one_hot(np.asarray(actions, dtype=np.int64)) if not self.vector else \
+            np.stack([self.said_by(actions, i) for i in range(3)], axis=1)  # fmt: skip
         goal = self._one_hot(self.goal)
         bob, eve = self.said[:, 1], self.said[:, 0]
         eve_error = np.sum(np.square(eve - goal), axis=-1)

@@ -171,7 +171,9 @@ def make_env(render_mode: str | None = None, **env_params: Any) -> ParallelEnv:
     """A PettingZoo ParallelEnv from exactly the keys of params.yaml's ``env:`` section."""
     params = EnvParams.model_validate(env_params)
     if params.scenario != "simple_tag":  # mpe2's own game, with its default sizes (maddpgx.envs' twins)
-        return MPE2_GAMES[params.scenario].parallel_env(max_cycles=params.max_cycles, render_mode=render_mode)
+        # action_input force: the original pathway, each agent's vector through mpe2's continuous mode
+        return MPE2_GAMES[params.scenario].parallel_env(max_cycles=params.max_cycles, render_mode=render_mode,
+                                                        continuous_actions=params.action_input == "force")
     kwargs = params.model_dump(exclude={"backend", "scenario"})
     if params.action_input == "force":  # mpe2's wrappers would clip the vector to Box(0, 1)
         aec = OrderEnforcingWrapper(TagRawEnv(render_mode=render_mode, **kwargs))

@@ -19,14 +19,14 @@ LANDMARK_COLORS = np.array([[0.1, 0.9, 0.1], [0.1, 0.1, 0.9]])  # mpe2: 0.1 each
 class VectorPush(VectorGame):
     name = "simple_push"
 
-    def __init__(self, batch: int) -> None:
-        super().__init__(batch)
+    def __init__(self, batch: int, vector: bool = False) -> None:
+        super().__init__(batch, vector)
         self.agents = ["adversary_0", "agent_0"]
         self.teams = ["adversary", "good"]
         # adversary: own velocity, landmarks, the other; good: own velocity, goal, own colour (3),
         # landmarks, their colours (3 each), the other
         self.obs_dims = [2 + 4 + 2, 2 + 2 + 3 + 4 + 6 + 2]
-        self.act_dim = 5
+        self.moves, self.speech = [True, True], [0, 0]
         self.pos = np.zeros((batch, 2, 2))
         self.vel = np.zeros((batch, 2, 2))
         self.landmarks = np.zeros((batch, 2, 2))
@@ -51,7 +51,7 @@ class VectorPush(VectorGame):
         return color
 
     def step(self, actions: np.ndarray) -> tuple[list[np.ndarray], np.ndarray]:
-        force = physics.move_force(actions)
+        force = self.force(actions)
         on_adversary = physics.contact(self.pos[:, 0], self.pos[:, 1], 2 * AGENT_SIZE)
         force[:, 0] = on_adversary + force[:, 0]  # mpe2: p_force[a] = f_a + p_force[a]
         force[:, 1] = -on_adversary + force[:, 1]

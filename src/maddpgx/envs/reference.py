@@ -23,12 +23,12 @@ REACH = 0.1  # an agent (mpe2's default size 0.05) touches its goal landmark (0.
 class VectorReference(VectorGame):
     name = "simple_reference"
 
-    def __init__(self, batch: int) -> None:
-        super().__init__(batch)
+    def __init__(self, batch: int, vector: bool = False) -> None:
+        super().__init__(batch, vector)
         self.agents = ["agent_0", "agent_1"]
         self.teams = ["good", "good"]
         self.obs_dims = [2 + 2 * LANDMARKS + 3 + DIM_C] * 2  # velocity, landmarks, the other's goal colour, word
-        self.act_dim = MOVES * DIM_C
+        self.moves, self.speech = [True, True], [DIM_C, DIM_C]
         self.goal = np.zeros((batch, 2), dtype=np.int64)  # agent i's goal_b: the landmark the other must reach
         self.pos = np.zeros((batch, 2, 2))
         self.vel = np.zeros((batch, 2, 2))
@@ -53,9 +53,8 @@ class VectorReference(VectorGame):
         return physics.distance(self.pos[:, ::-1], goals)
 
     def step(self, actions: np.ndarray) -> tuple[list[np.ndarray], np.ndarray]:
-        actions = np.asarray(actions, dtype=np.int64)
-        physics.integrate(self.pos, self.vel, physics.move_force(actions % MOVES))
-        self.said = np.eye(DIM_C)[actions // MOVES]
+        physics.integrate(self.pos, self.vel, self.force(actions))
+        self.said = np.stack([self.said_by(actions, i) for i in range(2)], axis=1)
         own = -self._gaps()
         global_reward = (0 + own[:, 0] + own[:, 1]) / 2  # mpe2: sum(reward(agent) for agent) / len(agents)
         return self._observations(), global_reward[:, None] * (1 - LOCAL_RATIO) + own * LOCAL_RATIO

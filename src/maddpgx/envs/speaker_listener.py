@@ -22,12 +22,12 @@ REACH = AGENT_SIZE + LANDMARK_SIZE  # the listener touches the goal: the outcome
 class VectorSpeakerListener(VectorGame):
     name = "simple_speaker_listener"
 
-    def __init__(self, batch: int) -> None:
-        super().__init__(batch)
+    def __init__(self, batch: int, vector: bool = False) -> None:
+        super().__init__(batch, vector)
         self.agents = ["speaker_0", "listener_0"]
         self.teams = ["good", "good"]
         self.obs_dims = [3, 2 + 2 * LANDMARKS + DIM_C]  # speaker: goal colour; listener: velocity, landmarks, c
-        self.act_dim = 5  # the widest; each agent's own in act_dims
+        self.moves, self.speech = [False, True], [DIM_C, 0]
         self.goal = np.zeros(batch, dtype=np.int64)
         self.speaker = np.zeros((batch, 2))  # never moves; drawn as mpe2 draws it
         self.pos = np.zeros((batch, 1, 2))  # the listener
@@ -35,10 +35,6 @@ class VectorSpeakerListener(VectorGame):
         self.landmarks = np.zeros((batch, LANDMARKS, 2))
         self.said = np.zeros((batch, DIM_C))
         self.reset()
-
-    @property
-    def act_dims(self) -> list[int]:
-        return [DIM_C, 5]
 
     def _reset_world(self, b: int, rng: np.random.Generator) -> None:
         self.goal[b] = int(rng.integers(LANDMARKS))
@@ -53,10 +49,9 @@ class VectorSpeakerListener(VectorGame):
         return self.landmarks[np.arange(self.batch), self.goal]
 
     def step(self, actions: np.ndarray) -> tuple[list[np.ndarray], np.ndarray]:
-        """``actions`` ``[B, 2]``: the speaker's symbol and the listener's move."""
-        actions = np.asarray(actions, dtype=np.int64)
-        physics.integrate(self.pos, self.vel, physics.move_force(actions[:, 1:]))
-        self.said = np.eye(DIM_C)[actions[:, 0]]
+        """``actions`` ``[B, 2]``: the speaker's symbol and the listener's move (or their vectors)."""
+        physics.integrate(self.pos, self.vel, self.force(actions)[:, 1:])
+        self.said = self.said_by(actions, 0)
         reward = -np.sum(np.square(self.pos[:, 0] - self.goal_position()), axis=-1)
         return self._observations(), np.stack([reward, reward], axis=1)
 

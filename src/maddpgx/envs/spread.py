@@ -25,14 +25,14 @@ SIMPLE_REACH = 0.1  # simple's agent and landmark (mpe2's default size 0.05 each
 class VectorSpread(VectorGame):
     name = "simple_spread"
 
-    def __init__(self, batch: int, n: int = 3) -> None:
-        super().__init__(batch)
+    def __init__(self, batch: int, vector: bool = False, n: int = 3) -> None:
+        super().__init__(batch, vector)
         self.n = n
         self.agents = [f"agent_{i}" for i in range(n)]
         self.teams = ["good"] * n
         # velocity, position, landmarks, others, others' messages (zeros: the agents are silent)
         self.obs_dims = [2 + 2 + 2 * n + 2 * (n - 1) + SPREAD_DIM_C * (n - 1)] * n
-        self.act_dim = 5
+        self.moves, self.speech = [True] * n, [0] * n  # mpe2 gives them dim_c 2, but they are silent
         self.pos = np.zeros((batch, n, 2))
         self.vel = np.zeros((batch, n, 2))
         self.landmarks = np.zeros((batch, n, 2))
@@ -53,7 +53,7 @@ class VectorSpread(VectorGame):
 
     def step(self, actions: np.ndarray) -> tuple[list[np.ndarray], np.ndarray, np.ndarray]:
         """Observations, rewards ``[B, N]`` and the agent pairs overlapping after the step ``[B]``."""
-        force = physics.move_force(actions)
+        force = self.force(actions)
         for a, b in self._pairs:  # mpe2's order: p_force[a] = f_a + p_force[a], then b's
             on_a = physics.contact(self.pos[:, a], self.pos[:, b], 2 * SPREAD_AGENT_SIZE)
             force[:, a] = on_a + force[:, a]
@@ -99,12 +99,12 @@ class VectorSpread(VectorGame):
 class VectorSimple(VectorGame):
     name = "simple"
 
-    def __init__(self, batch: int) -> None:
-        super().__init__(batch)
+    def __init__(self, batch: int, vector: bool = False) -> None:
+        super().__init__(batch, vector)
         self.agents = ["agent_0"]
         self.teams = ["good"]
         self.obs_dims = [2 + 2]  # velocity, the landmark
-        self.act_dim = 5
+        self.moves, self.speech = [True], [0]
         self.pos = np.zeros((batch, 1, 2))
         self.vel = np.zeros((batch, 1, 2))
         self.landmark = np.zeros((batch, 2))
@@ -116,7 +116,7 @@ class VectorSimple(VectorGame):
         self.landmark[b] = rng.uniform(-1, +1, 2)
 
     def step(self, actions: np.ndarray) -> tuple[list[np.ndarray], np.ndarray]:
-        physics.integrate(self.pos, self.vel, physics.move_force(actions))
+        physics.integrate(self.pos, self.vel, self.force(actions))
         rewards = -np.sum(np.square(self.pos[:, 0] - self.landmark), axis=-1)
         return self._observations(), rewards[:, None]
 

@@ -28,8 +28,8 @@ OBSTACLE_SIZE, FOOD_SIZE, FOREST_SIZE = 0.2, 0.03, 0.3
 class VectorWorldComm(VectorGame):
     name = "simple_world_comm"
 
-    def __init__(self, batch: int) -> None:
-        super().__init__(batch)
+    def __init__(self, batch: int, vector: bool = False) -> None:
+        super().__init__(batch, vector)
         n = ADVERSARIES + GOOD
         self.n = n
         self.agents = ["leadadversary_0", *(f"adversary_{i}" for i in range(ADVERSARIES - 1)),
@@ -39,7 +39,7 @@ class VectorWorldComm(VectorGame):
         adversary_obs = 2 + 2 + 2 * landmarks + 2 * (n - 1) + 2 * GOOD + FORESTS + DIM_C
         good_obs = 2 + 2 + 2 * landmarks + 2 * (n - 1) + FORESTS + 2 * (GOOD - 1)
         self.obs_dims = [adversary_obs] * ADVERSARIES + [good_obs] * GOOD
-        self.act_dim = MOVES * DIM_C  # the leader's; each agent's own in act_dims
+        self.moves, self.speech = [True] * n, [DIM_C] + [0] * (n - 1)  # the leader speaks
         self.size = np.array([ADVERSARY_SIZE] * ADVERSARIES + [GOOD_SIZE] * GOOD)
         self.accel = np.array([3.0] * ADVERSARIES + [4.0] * GOOD)
         self.max_speed = np.array([1.0] * ADVERSARIES + [1.3] * GOOD)
@@ -54,10 +54,6 @@ class VectorWorldComm(VectorGame):
         self._dist_min = self.size[:, None] + sizes[None, :]
         self._is_self = np.eye(n, n + 1, dtype=bool)
         self.reset()
-
-    @property
-    def act_dims(self) -> list[int]:
-        return [MOVES * DIM_C] + [MOVES] * (self.n - 1)
 
     def _reset_world(self, b: int, rng: np.random.Generator) -> None:
         for i in range(self.n):
@@ -76,11 +72,10 @@ class VectorWorldComm(VectorGame):
     def step(self, actions: np.ndarray) -> tuple[list[np.ndarray], np.ndarray, np.ndarray]:
         """Observations, rewards ``[B, N]`` and the adversary-good contacts after the step ``[B]`` (mpe2's
         benchmark_data, summed over the adversaries)."""
-        actions = np.asarray(actions, dtype=np.int64)
-        force = physics.MOVES[actions % MOVES] * self.accel[None, :, None] + 0.0
+        force = self.force(actions, self.accel)
         self._add_contact_forces(force)
         self._integrate(force)
-        self.said = np.eye(DIM_C)[actions[:, 0] // MOVES]
+        self.said = self.said_by(actions, 0)
         touching = self._touching()  # [B, adversaries, good]
         return self._observations(), self._rewards(touching), touching.sum(axis=(1, 2))
 

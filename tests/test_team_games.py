@@ -335,3 +335,54 @@ def test_the_original_pathway_is_bit_identical_to_mpe2s_continuous_mode(name):
 @pytest.mark.parametrize("name", list(ALL_TWINS))
 def test_the_original_pathway_is_bit_identical_over_thousands_of_world_steps(name):
     play_vectors_against_mpe2(name, list(range(8)), episodes=10)
+
+
+def pathway_raw(game: str, configs: dict) -> dict:
+    train = {**TINY_PIPELINE_TRAIN, "checkpoint_every": 0, "explore": "gumbel_soft"}
+    return {"env": {"scenario": game, "backend": "vector", "action_input": "force"}, "train": train,
+            "configs": configs}  # fmt: skip
+
+
+def test_in_the_original_pathway_a_move_and_a_word_are_each_their_own_softmax():
+    """simple_reference's agents send a move (5) and a word (10): the soft sample the env and the buffer get
+    is two points of two simplices, the entropy the two parts' sum, and MADDPGX's prediction of the other's
+    action two distributions trained by the two parts' cross-entropies."""
+    params = parse_params(pathway_raw("simple_reference", {"x": {"good": {"algo": "maddpgx"}}}))
+    result = train_config(params, "x", progress=False)
+    learner, stored = result.learner, result.buffer.stored()
+    assert learner.spec.act_parts == [(5, 10), (5, 10)] and [a.act_dim for a in learner.agents] == [15, 15]
+    for actions in stored.actions:  # every stored action: each part sums to 1
+        torch.testing.assert_close(actions[..., :5].sum(-1), torch.ones(actions.shape[:2]))
+        torch.testing.assert_close(actions[..., 5:].sum(-1), torch.ones(actions.shape[:2]))
+    entropy = result.log.policy_entropy
+    assert (entropy > np.log(5)).any() and (entropy <= np.log(5) + np.log(10) + 1e-5).all()
+    approximator = learner.agents[0].approximator
+    obs = [o[:, :64] for o in stored.obs]
+    m = approximator.predict(obs)
+    torch.testing.assert_close(m[..., :5].sum(-1), torch.ones(m.shape[:2]))
+    torch.testing.assert_close(m[..., 5:].sum(-1), torch.ones(m.shape[:2]))
+    raw, taken = approximator.raw(obs)[0], stored.actions[1][:, :64]
+    by_hand = sum(-(torch.log_softmax(raw[..., cols], -1) * taken[..., cols]).sum(-1).mean(-1)
+                  for cols in (slice(0, 5), slice(5, 15)))  # fmt: skip
+    actions = [a[:, :64] for a in stored.actions]
+    torch.testing.assert_close(approximator.loss(obs, actions).detach(), by_hand.detach())
+    greedy = greedy_actions(learner, make_batched_env(params.env, 2).reset([1, 2]), vectors=True)
+    assert greedy.shape == (2, 2, 15) and (greedy.sum(-1) == 2).all()  # a one-hot per part
+
+
+@pytest.mark.parametrize("game", ["simple_world_comm", "simple_crypto", "simple_speaker_listener", "simple_spread"])
+def test_each_game_trains_in_the_original_pathway(game):
+    sides = ("adversary", "good") if game in ("simple_world_comm", "simple_crypto") else ("good",)
+    configs = {"maddpg": {s: {"algo": "maddpg"} for s in sides}, "ddpg": {s: {"algo": "ddpg"} for s in sides}}
+    params = parse_params(pathway_raw(game, configs))
+    for config in configs:
+        result = train_config(params, config, progress=False)
+        assert result.learner.spec.act_dims == GAMES[game](1, vector=True).act_dims
+        assert np.isfinite(result.log.reward).all()
+
+
+def test_an_online_approximator_of_an_agent_that_moves_and_speaks_is_refused_in_one_line():
+    params = parse_params(pathway_raw("simple_reference", {
+        "online": {"good": {"algo": "maddpgx", "approximator": {"update": "online"}}}}))  # fmt: skip
+    with pytest.raises(ParamsError, match="the online step does not take tracked agents that move and speak"):
+        train_config(params, "online", progress=False)

@@ -24,8 +24,9 @@ import torch
 import torch.nn.functional as F
 
 from maddpgx.config import ApproximatorParams
+from maddpgx.errors import ParamsError
 from maddpgx.rl.history import latest
-from maddpgx.rl.networks import StackedMLP, adam, log_softmax, softmax, squash
+from maddpgx.rl.networks import StackedMLP, adam, by_part, log_softmax, softmax, squash
 
 # A padded logit: exp(MASKED - max) is exactly 0 in float32, and MASKED * 0 is 0 (where -inf would give NaN).
 MASKED = -1e9
@@ -62,6 +63,7 @@ class OpponentApproximator:
         generators: Sequence[torch.Generator],
         device: str = "cpu",
         signed: bool = False,
+        act_parts: Sequence[tuple[int, ...]] | None = None,
     ) -> None:
         self.owner = owner
         self.tracked = tracked
@@ -73,6 +75,10 @@ class OpponentApproximator:
         self.act_dims = [act_dims if isinstance(act_dims, int) else act_dims[j] for j in tracked]
         self.act_dim = max(self.act_dims)
         self.uniform = len(set(self.act_dims)) == 1
+        # A tracked agent that moves and speaks (the original pathway) has two parts, each its own softmax.
+        self.parts = [tuple(act_parts[j]) if act_parts is not None else (d,) for j, d in zip(tracked, self.act_dims,
+                                                                                             strict=True)]  # fmt: skip
+        self.multi_part = any(len(p) > 1 for p in self.parts)
         if continuous and not self.uniform:
             raise ValueError("continuous approximators need tracked agents of one action size")
         self.num_seeds = len(generators)
@@ -123,13 +129,29 @@ class OpponentApproximator:
         """m_i: the approximations ``[S, B, K * act_dim]`` in tracked-agent order, detached."""
         return self._shaped_predictions(self.net(self._input(obs), rows=self.rows), 1)
 
+    def _by_part(self, f, out: torch.Tensor) -> torch.Tensor:
+        """``f`` (softmax, log_softmax) on ``out`` ``[..., K, S, B, act_dim]`` per tracked agent and part of its
+        action; beyond an agent's own width ``out`` itself (masked logits: what reads them multiplies by 0)."""
+        if not self.multi_part:
+            return f(out)
+        per_agent = []
+        for k, (width, parts) in enumerate(zip(self.act_dims, self.parts, strict=True)):
+            x = out[..., k, :, :, :]
+            per_agent.append(torch.cat([by_part(f, x[..., :width], parts), x[..., width:]], dim=-1))
+        return torch.stack(per_agent, dim=-4)
+
     def _shaped_predictions(self, out: torch.Tensor, members: int) -> torch.Tensor:
         """``[G * K * S, B, act_dim]`` outputs of G such approximators -> their m_i ``[G * S, B, K * act_dim]``."""
         k, s = len(self.tracked), self.num_seeds
         out = out.view(members, k, s, *out.shape[1:])
         if self.mask is not None:
             out = out + self.mask
-        out = squash(out, self.signed) if self.continuous else softmax(out)
+        if self.continuous:
+            out = squash(out, self.signed)
+        else:
+            out = self._by_part(softmax, out)
+            if self.multi_part and self.mask is not None:  # the padding's predictions are 0, as a softmax's
+                out = out * (self.mask == 0)
         m = out.permute(0, 2, 3, 1, 4).reshape(members * s, out.shape[3], k * self.act_dim)
         return m if self._real is None else m.index_select(-1, self._real)
 
@@ -147,8 +169,9 @@ class OpponentApproximator:
         taken = self._taken(actions)
         if self.continuous:
             return (out - taken).pow(2).mean(dim=(2, 3)).sum(0)
-        # Cross-entropy against the one-hot taken action.
-        return -(log_softmax(out) * taken).sum(-1).mean(-1).sum(0)
+        # Cross-entropy against the one-hot taken action (the original pathway's: each part's against its soft
+        # sample, summed).
+        return -(self._by_part(log_softmax, out) * taken).sum(-1).mean(-1).sum(0)
 
     def update(self, obs: Sequence[torch.Tensor], actions: Sequence[torch.Tensor]) -> torch.Tensor:
         """One Adam step on the summed per-seed losses (so seeds stay independent); returns them ``[S]``."""
@@ -217,6 +240,9 @@ class SharedApproximators:
 
     def __init__(self, members: Sequence[OpponentApproximator]) -> None:
         first = members[0]
+        if first.multi_part:
+            raise ParamsError("approximator.update online: the online step does not take tracked agents that move "
+                              "and speak in the original pathway (env.action_input: force); use update: replay")
         shape = (first.in_dims, first.act_dims, first.continuous, first.signed)
         if any((m.in_dims, m.act_dims, m.continuous, m.signed) != shape for m in members):
             raise ValueError("shared approximators need the same tracked-agent shapes")

@@ -40,6 +40,7 @@ from maddpgx.rl.history import ObsWindows, latest
 from maddpgx.rl.networks import (
     StackedMLP,
     adam,
+    by_part,
     clip_grad_norm_per_seed,
     init_generators,
     one_hot_argmax,
@@ -80,6 +81,12 @@ class EnvSpec:
     act_dims: list[int]  # each agent's action size (simple_speaker_listener's speaker 3, its listener 5)
     continuous: bool
     force: bool = False  # env.action_input: force (the env takes the 5-vector as the force)
+    # Each agent's action as parts, each its own softmax (the original pathway's move and speech parts, an
+    # agent that does both; maddpgx.envs.VectorGame.act_parts); None: one part an agent.
+    act_parts: list[tuple[int, ...]] | None = None
+
+    def parts(self, agent: int) -> tuple[int, ...]:
+        return self.act_parts[agent] if self.act_parts is not None else (self.act_dims[agent],)
 
     @property
     def act_dim(self) -> int:
@@ -101,6 +108,7 @@ class EnvSpec:
             list(env.act_dims),  # type: ignore[attr-defined]
             params.continuous_actions,
             params.action_input == "force",
+            getattr(env, "act_parts", None),
         )
 
 
@@ -113,6 +121,7 @@ class Agent:
         self.index = index
         self.name = spec.agents[index]
         self.act_dim = spec.act_dims[index]
+        self.parts = spec.parts(index)  # one, or (move, speech): each its own softmax
         self.side = side
         self.spec = spec
         self.continuous = spec.continuous
@@ -149,6 +158,7 @@ class Agent:
                 gens(2),
                 dev,
                 signed=self.signed,
+                act_parts=[spec.parts(j) for j in range(len(spec.agents))],
             )
         m_dim = self.approximator.out_dim if self.approximator else 0
         p_actor = side.dropout_p if side.dropout in ("actor", "both") else 0.0
@@ -181,8 +191,10 @@ class Agent:
         if self.continuous:
             uniform = self.random_rng.uniform(*shape, self.act_dim)
             return uniform * 2.0 - 1.0 if self.signed else uniform
-        index = self.random_rng.integers(self.act_dim, *shape)
-        return F.one_hot(index, self.act_dim).float()
+        if len(self.parts) == 1:
+            index = self.random_rng.integers(self.act_dim, *shape)
+            return F.one_hot(index, self.act_dim).float()
+        return torch.cat([F.one_hot(self.random_rng.integers(d, *shape), d).float() for d in self.parts], dim=-1)
 
     @torch.no_grad()
     def _deterministic(self, actor: StackedMLP | None, obs: Sequence[torch.Tensor]) -> torch.Tensor:
@@ -192,7 +204,7 @@ class Agent:
         out = actor(self.actor_input(obs))
         if self.continuous:
             return squash(out, self.signed)
-        return one_hot_argmax(out)
+        return by_part(one_hot_argmax, out, self.parts)
 
     def greedy(self, obs: Sequence[torch.Tensor]) -> torch.Tensor:
         """The trained policy without exploration."""
@@ -203,7 +215,7 @@ class Agent:
         if self.soft and self.learns:
             with torch.no_grad():
                 out = self.target_actor(self.actor_input(next_obs))
-                return softmax(out + self.target_noise_rng.gumbel(*out.shape[1:]))
+                return by_part(softmax, out + self.target_noise_rng.gumbel(*out.shape[1:]), self.parts)
         return self._deterministic(getattr(self, "target_actor", None), next_obs)
 
     def load_state_dict(self, state: dict[str, object]) -> None:
@@ -221,10 +233,10 @@ class Agent:
         if self.continuous:
             return squash(out, self.signed), out
         noisy = out + self.policy_noise_rng.gumbel(*out.shape[1:])
-        soft = softmax(noisy)
+        soft = by_part(softmax, noisy, self.parts)
         if self.soft:  # the soft sample is the action the env and the critic see
             return soft, out
-        hard = one_hot_argmax(noisy)  # the argmax of soft, on a contiguous tensor (5x cheaper)
+        hard = by_part(one_hot_argmax, noisy, self.parts)  # the argmax of soft, on a contiguous tensor (5x cheaper)
         return hard + soft - soft.detach(), out  # straight-through
 
     def q(self, critic: StackedMLP, x: torch.Tensor, dropout: bool) -> torch.Tensor:
@@ -301,6 +313,8 @@ class Learner:
         self._columns = RowLayout.of(spec.obs_dims, spec.act_dims)  # the buffer's: its rows' first columns are x
         # Agents of several action sizes act in arrays of the widest: [N, act_dim], True beyond an agent's own.
         self._padding = None if spec.uniform else np.arange(spec.act_dim) >= np.array(spec.act_dims)[:, None]
+        # Agents whose action has several parts (the original pathway's move and speech, EnvSpec.act_parts).
+        self._multi_part = [i for i in range(n) if len(spec.parts(i)) > 1]
         self._acting: list[ActingTeam] | None = None  # see _acting_teams
         # train.noise: ou's state x per [seed, agent, action], restarted by start_episode.
         self._ou_state = np.zeros((len(run_seeds), n, spec.act_dim), dtype=np.float32)
@@ -342,16 +356,51 @@ class Learner:
             noisy = out + self.explore_rng.gumbel_np(self.spec.act_dim)
             soft = np.exp(noisy - noisy.max(-1, keepdims=True))
             soft /= soft.sum(-1, keepdims=True)
+            self._by_part(out, entropy, soft, logits=noisy)
             return Acting(soft, soft, entropy)
         if self.train.explore == "gumbel":
-            index = (out + self.explore_rng.gumbel_np(self.spec.act_dim)).argmax(-1)  # [S, N]
+            noisy = out + self.explore_rng.gumbel_np(self.spec.act_dim)
+            index = noisy.argmax(-1)  # [S, N]
         else:  # softmax_noise; a random agent's uniform p plus noise still gives a uniform argmax
-            noisy = p + self.explore_rng.normal_np(self.spec.act_dim) * np.float32(self.train.noise_std)
+            noise = self.explore_rng.normal_np(self.spec.act_dim) * np.float32(self.train.noise_std)
+            noisy = p + noise
             if self._padding is not None:
                 noisy[:, self._padding] = -np.inf
             index = noisy.argmax(-1)
         one_hot = self._one_hot[index]
+        if self._multi_part:  # one-hots per part (the vector pathway's; the env takes the vector)
+            one_hot = one_hot.copy()
+            if self.train.explore == "gumbel":
+                self._by_part(out, entropy, one_hot, logits=noisy)
+            else:
+                self._by_part(out, entropy, one_hot, noise=noise)
         return Acting(one_hot, one_hot if self.spec.force else index, entropy)
+
+    def _by_part(self, out: np.ndarray, entropy: np.ndarray, action: np.ndarray, logits: np.ndarray | None = None,
+                 noise: np.ndarray | None = None) -> None:  # fmt: skip
+        """For agents whose action has several parts (a move and a word): each part's own softmax, in place of
+        the vectorised pass's over the whole vector: the entropy (the parts' sum) and the action, the soft
+        sample (``gumbel_soft``) or a one-hot per part. ``logits``: the logits with the step's Gumbel noise;
+        ``noise``: ``softmax_noise``'s, added to each part's own probabilities."""
+        soft = self.train.explore == "gumbel_soft"
+        for i in self._multi_part:
+            start, total = 0, np.zeros(out.shape[0], dtype=np.float32)
+            for width in self.spec.parts(i):
+                cols = slice(start, start + width)
+                lp = out[:, i, cols] - out[:, i, cols].max(-1, keepdims=True)
+                lp -= np.log(np.exp(lp).sum(-1, keepdims=True))
+                total += -(np.exp(lp) * lp).sum(-1)
+                if logits is not None:
+                    x = np.exp(logits[:, i, cols] - logits[:, i, cols].max(-1, keepdims=True))
+                    chosen = None if soft else x.argmax(-1)
+                    if soft:
+                        action[:, i, cols] = x / x.sum(-1, keepdims=True)
+                else:
+                    chosen = (np.exp(lp) + noise[:, i, cols]).argmax(-1)  # type: ignore[index]
+                if chosen is not None:
+                    action[:, i, cols] = np.eye(width, dtype=np.float32)[chosen]
+                start += width
+            entropy[:, i] = total
 
     def packed(self, actions: np.ndarray) -> np.ndarray:
         """``Acting.actions`` ``[S, N, act_dim]`` as the buffer's action columns ``[S, sum(act_dims)]``."""

@@ -26,9 +26,11 @@ stages:
         - src/maddpgx/envs/mpe2_tag.py
         - src/maddpgx/envs/physics.py
         - src/maddpgx/envs/push.py
+        - src/maddpgx/envs/reference.py
         - src/maddpgx/envs/speaker_listener.py
         - src/maddpgx/envs/spread.py
         - src/maddpgx/envs/tag.py
+        - src/maddpgx/envs/world_comm.py
         - src/maddpgx/errors.py
         - src/maddpgx/logs.py
         - src/maddpgx/rl/__init__.py
@@ -102,9 +104,11 @@ stages:
         - src/maddpgx/envs/mpe2_tag.py
         - src/maddpgx/envs/physics.py
         - src/maddpgx/envs/push.py
+        - src/maddpgx/envs/reference.py
         - src/maddpgx/envs/speaker_listener.py
         - src/maddpgx/envs/spread.py
         - src/maddpgx/envs/tag.py
+        - src/maddpgx/envs/world_comm.py
         - src/maddpgx/errors.py
         - src/maddpgx/logs.py
         - src/maddpgx/rl/__init__.py
@@ -224,9 +228,11 @@ stages:
         - src/maddpgx/envs/mpe2_tag.py
         - src/maddpgx/envs/physics.py
         - src/maddpgx/envs/push.py
+        - src/maddpgx/envs/reference.py
         - src/maddpgx/envs/speaker_listener.py
         - src/maddpgx/envs/spread.py
         - src/maddpgx/envs/tag.py
+        - src/maddpgx/envs/world_comm.py
         - src/maddpgx/errors.py
         - src/maddpgx/logs.py
         - src/maddpgx/machine.py
@@ -291,9 +297,11 @@ stages:
         - src/maddpgx/envs/mpe2_tag.py
         - src/maddpgx/envs/physics.py
         - src/maddpgx/envs/push.py
+        - src/maddpgx/envs/reference.py
         - src/maddpgx/envs/speaker_listener.py
         - src/maddpgx/envs/spread.py
         - src/maddpgx/envs/tag.py
+        - src/maddpgx/envs/world_comm.py
         - src/maddpgx/errors.py
         - src/maddpgx/logs.py
         - src/maddpgx/machine.py
@@ -357,9 +365,11 @@ stages:
         - src/maddpgx/envs/mpe2_tag.py
         - src/maddpgx/envs/physics.py
         - src/maddpgx/envs/push.py
+        - src/maddpgx/envs/reference.py
         - src/maddpgx/envs/speaker_listener.py
         - src/maddpgx/envs/spread.py
         - src/maddpgx/envs/tag.py
+        - src/maddpgx/envs/world_comm.py
         - src/maddpgx/errors.py
         - src/maddpgx/logs.py
         - src/maddpgx/machine.py
@@ -422,9 +432,11 @@ stages:
       - src/maddpgx/envs/mpe2_tag.py
       - src/maddpgx/envs/physics.py
       - src/maddpgx/envs/push.py
+      - src/maddpgx/envs/reference.py
       - src/maddpgx/envs/speaker_listener.py
       - src/maddpgx/envs/spread.py
       - src/maddpgx/envs/tag.py
+      - src/maddpgx/envs/world_comm.py
       - src/maddpgx/errors.py
       - src/maddpgx/extra_runs.py
       - src/maddpgx/grids.py
@@ -580,9 +592,11 @@ stages:
       - src/maddpgx/envs/mpe2_tag.py
       - src/maddpgx/envs/physics.py
       - src/maddpgx/envs/push.py
+      - src/maddpgx/envs/reference.py
       - src/maddpgx/envs/speaker_listener.py
       - src/maddpgx/envs/spread.py
       - src/maddpgx/envs/tag.py
+      - src/maddpgx/envs/world_comm.py
       - src/maddpgx/errors.py
       - src/maddpgx/logs.py
       - src/maddpgx/pages/__init__.py
@@ -634,9 +648,11 @@ stages:
       - src/maddpgx/envs/mpe2_tag.py
       - src/maddpgx/envs/physics.py
       - src/maddpgx/envs/push.py
+      - src/maddpgx/envs/reference.py
       - src/maddpgx/envs/speaker_listener.py
       - src/maddpgx/envs/spread.py
       - src/maddpgx/envs/tag.py
+      - src/maddpgx/envs/world_comm.py
       - src/maddpgx/errors.py
       - src/maddpgx/logs.py
       - src/maddpgx/pages/__init__.py
@@ -686,9 +702,11 @@ stages:
       - src/maddpgx/envs/mpe2_tag.py
       - src/maddpgx/envs/physics.py
       - src/maddpgx/envs/push.py
+      - src/maddpgx/envs/reference.py
       - src/maddpgx/envs/speaker_listener.py
       - src/maddpgx/envs/spread.py
       - src/maddpgx/envs/tag.py
+      - src/maddpgx/envs/world_comm.py
       - src/maddpgx/errors.py
       - src/maddpgx/grids.py
       - src/maddpgx/logs.py
@@ -747,9 +765,11 @@ stages:
       - src/maddpgx/envs/mpe2_tag.py
       - src/maddpgx/envs/physics.py
       - src/maddpgx/envs/push.py
+      - src/maddpgx/envs/reference.py
       - src/maddpgx/envs/speaker_listener.py
       - src/maddpgx/envs/spread.py
       - src/maddpgx/envs/tag.py
+      - src/maddpgx/envs/world_comm.py
       - src/maddpgx/errors.py
       - src/maddpgx/extra_runs.py
       - src/maddpgx/games_params.py
@@ -815,9 +835,11 @@ stages:
       - src/maddpgx/envs/mpe2_tag.py
       - src/maddpgx/envs/physics.py
       - src/maddpgx/envs/push.py
+      - src/maddpgx/envs/reference.py
       - src/maddpgx/envs/speaker_listener.py
       - src/maddpgx/envs/spread.py
       - src/maddpgx/envs/tag.py
+      - src/maddpgx/envs/world_comm.py
       - src/maddpgx/errors.py
       - src/maddpgx/extra_runs.py
       - src/maddpgx/grids.py
@@ -867,9 +889,11 @@ stages:
       - src/maddpgx/envs/mpe2_tag.py
       - src/maddpgx/envs/physics.py
       - src/maddpgx/envs/push.py
+      - src/maddpgx/envs/reference.py
       - src/maddpgx/envs/speaker_listener.py
       - src/maddpgx/envs/spread.py
       - src/maddpgx/envs/tag.py
+      - src/maddpgx/envs/world_comm.py
       - src/maddpgx/errors.py
       - src/maddpgx/extra_runs.py
       - src/maddpgx/grids.py
@@ -931,9 +955,11 @@ stages:
         - src/maddpgx/envs/mpe2_tag.py
         - src/maddpgx/envs/physics.py
         - src/maddpgx/envs/push.py
+        - src/maddpgx/envs/reference.py
         - src/maddpgx/envs/speaker_listener.py
         - src/maddpgx/envs/spread.py
         - src/maddpgx/envs/tag.py
+        - src/maddpgx/envs/world_comm.py
         - src/maddpgx/errors.py
         - src/maddpgx/games_params.py
         - src/maddpgx/grids.py
@@ -983,9 +1009,11 @@ stages:
         - src/maddpgx/envs/mpe2_tag.py
         - src/maddpgx/envs/physics.py
         - src/maddpgx/envs/push.py
+        - src/maddpgx/envs/reference.py
         - src/maddpgx/envs/speaker_listener.py
         - src/maddpgx/envs/spread.py
         - src/maddpgx/envs/tag.py
+        - src/maddpgx/envs/world_comm.py
         - src/maddpgx/errors.py
         - src/maddpgx/games_params.py
         - src/maddpgx/grids.py
@@ -1033,9 +1061,11 @@ stages:
       - src/maddpgx/envs/mpe2_tag.py
       - src/maddpgx/envs/physics.py
       - src/maddpgx/envs/push.py
+      - src/maddpgx/envs/reference.py
       - src/maddpgx/envs/speaker_listener.py
       - src/maddpgx/envs/spread.py
       - src/maddpgx/envs/tag.py
+      - src/maddpgx/envs/world_comm.py
       - src/maddpgx/errors.py
       - src/maddpgx/games_params.py
       - src/maddpgx/grids.py
@@ -1086,9 +1116,11 @@ stages:
       - src/maddpgx/envs/mpe2_tag.py
       - src/maddpgx/envs/physics.py
       - src/maddpgx/envs/push.py
+      - src/maddpgx/envs/reference.py
       - src/maddpgx/envs/speaker_listener.py
       - src/maddpgx/envs/spread.py
       - src/maddpgx/envs/tag.py
+      - src/maddpgx/envs/world_comm.py
       - src/maddpgx/errors.py
       - src/maddpgx/games_params.py
       - src/maddpgx/grids.py
@@ -1140,9 +1172,11 @@ stages:
       - src/maddpgx/envs/mpe2_tag.py
       - src/maddpgx/envs/physics.py
       - src/maddpgx/envs/push.py
+      - src/maddpgx/envs/reference.py
       - src/maddpgx/envs/speaker_listener.py
       - src/maddpgx/envs/spread.py
       - src/maddpgx/envs/tag.py
+      - src/maddpgx/envs/world_comm.py
       - src/maddpgx/errors.py
       - src/maddpgx/games_params.py
       - src/maddpgx/grids.py
@@ -1195,9 +1229,11 @@ stages:
       - src/maddpgx/envs/mpe2_tag.py
       - src/maddpgx/envs/physics.py
       - src/maddpgx/envs/push.py
+      - src/maddpgx/envs/reference.py
       - src/maddpgx/envs/speaker_listener.py
       - src/maddpgx/envs/spread.py
       - src/maddpgx/envs/tag.py
+      - src/maddpgx/envs/world_comm.py
       - src/maddpgx/errors.py
       - src/maddpgx/extra_runs.py
       - src/maddpgx/games_params.py
@@ -1329,9 +1365,11 @@ stages:
       - src/maddpgx/envs/mpe2_tag.py
       - src/maddpgx/envs/physics.py
       - src/maddpgx/envs/push.py
+      - src/maddpgx/envs/reference.py
       - src/maddpgx/envs/speaker_listener.py
       - src/maddpgx/envs/spread.py
       - src/maddpgx/envs/tag.py
+      - src/maddpgx/envs/world_comm.py
       - src/maddpgx/errors.py
       - src/maddpgx/extra_runs.py
       - src/maddpgx/grids.py

@@ -219,7 +219,8 @@ def test_two_action_sizes_reach_the_buffer_critics_and_greedy_play():
     actions = greedy_actions(result.learner, obs, vectors=False)
     assert actions.shape == (2, 2) and actions[:, 0].max() < 3
     greedy = greedy_episodes(params, "maddpgx", {"seeds": params.train.seeds, "agents": result.models}, 3)
-    assert list(greedy.columns) == ["seed", "episode", "good", "good_success", "good_distance", "collisions"]
+    assert list(greedy.columns) == ["seed", "episode", "good", "good_success", "good_distance", "good_distance_mean",
+                                    "collisions"]
 
 
 def test_a_team_game_with_two_action_sizes_resumes_exactly(tmp_path):
@@ -386,3 +387,15 @@ def test_an_online_approximator_of_an_agent_that_moves_and_speaks_is_refused_in_
         "online": {"good": {"algo": "maddpgx", "approximator": {"update": "online"}}}}))  # fmt: skip
     with pytest.raises(ParamsError, match="the online step does not take tracked agents that move and speak"):
         train_config(params, "online", progress=False)
+
+
+def test_a_team_games_distance_is_kept_at_the_end_and_as_its_mean_over_the_steps():
+    """One-step episodes: the mean over the steps is the end distance; 25 steps: it is not, and simple_spread's
+    collisions count each overlapping pair twice (mpe2's benchmark_data, each agent its own count)."""
+    raw = team_raw("simple_spread", episodes=40)
+    raw["env"]["max_cycles"] = 1
+    one = run(parse_params(raw), "random").groupby(["seed", "episode"]).first()
+    assert (one.good_distance == one.good_distance_mean).all()
+    log = run(parse_params(team_raw("simple_spread", episodes=40)), "random").groupby(["seed", "episode"]).first()
+    assert (log.good_distance != log.good_distance_mean).mean() > 0.9
+    assert (log.collisions % 2 == 0).all() and log.collisions.sum() > 0

@@ -45,12 +45,15 @@ GAME_SCHEMA = pa.schema(
     ]
 )
 GAME_TEAMS = ("adversary", "good")
-# A one-team (cooperative) game's log (issue #61): its team's outcome and distance as GAME_SCHEMA's good
-# team's, and the agent-agent contacts of the episode (pairs overlapping after a step, summed over its
-# steps: simple_spread's; 0 in a game whose agents do not collide), repeated on every agent's row.
+# A one-team (cooperative) game's log (issue #61): its team's outcome and distance at the episode's end as
+# GAME_SCHEMA's good team's, the distance's mean over the episode's steps (openai/maddpg's benchmark mode
+# reads it every step), and the episode's collisions as mpe2's benchmark_data counts them, summed over the
+# steps and the agents (each agent counts the others overlapping it; simple_spread's, 0 in a game whose
+# agents do not collide), repeated on every agent's row.
 TEAM_SCHEMA = pa.schema(
     [
         *(f for f in GAME_SCHEMA if not f.name.startswith("adversary") and f.name != "policy_entropy"),
+        pa.field("good_distance_mean", pa.float64(), nullable=False),
         pa.field("collisions", pa.int64(), nullable=False),
         SCHEMA.field("policy_entropy"),
     ]

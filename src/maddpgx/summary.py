@@ -70,6 +70,7 @@ GAME_EPISODES_SCHEMA = pa.schema(
 TEAM_EPISODES_SCHEMA = pa.schema(
     [
         *(GAME_EPISODES_SCHEMA.field(n) for n in ("seed", "episode", "good", "good_success", "good_distance")),
+        pa.field("good_distance_mean", pa.float16(), nullable=False),  # over the episode's steps
         pa.field("collisions", pa.int64(), nullable=False),
         GAME_EPISODES_SCHEMA.field("good_entropy"),
     ]
@@ -91,11 +92,12 @@ def episode_table(log: pd.DataFrame) -> pd.DataFrame:
     reward = log.pivot_table(index=index, columns="team", values="reward", aggfunc="sum")
     entropy = log.pivot_table(index=index, columns="team", values="policy_entropy", aggfunc="mean", dropna=False)
     if "collisions" in log:
-        first = log.groupby(index)[["good_success", "good_distance", "collisions"]].first()
+        first = log.groupby(index)[["good_success", "good_distance", "good_distance_mean", "collisions"]].first()
         team = pd.DataFrame({
             "good": reward["good"].astype("float16"),
             "good_success": first["good_success"],
             "good_distance": first["good_distance"].astype("float16"),
+            "good_distance_mean": first["good_distance_mean"].astype("float16"),
             "collisions": first["collisions"],
             "good_entropy": entropy["good"].astype("float16"),
         })  # fmt: skip

@@ -23,7 +23,7 @@ TEAMS = {  # (good team, adversary team) in the reward log's ``team`` column
 }
 COUNTS = ("good_above_zero", "good_above_adversaries")
 # A one-team game's measures per episode, in its episodes file's columns (maddpgx.summary.TEAM_EPISODES_SCHEMA).
-TEAM_MEASURES = ("good", "good_success", "good_distance", "collisions")
+TEAM_MEASURES = ("good", "good_success", "good_distance", "good_distance_mean", "collisions")
 
 
 def team_counts(log: pd.DataFrame, game: str) -> pd.DataFrame:

@@ -52,7 +52,8 @@ class VectorSpread(VectorGame):
         return (dist < 2 * SPREAD_AGENT_SIZE) & ~np.eye(self.n, dtype=bool)
 
     def step(self, actions: np.ndarray) -> tuple[list[np.ndarray], np.ndarray, np.ndarray]:
-        """Observations, rewards ``[B, N]`` and the agent pairs overlapping after the step ``[B]``."""
+        """Observations, rewards ``[B, N]`` and the step's collisions ``[B]`` as mpe2's benchmark_data counts
+        them, summed over the agents: each agent counts the others overlapping it (a pair counts twice)."""
         force = self.force(actions)
         for a, b in self._pairs:  # mpe2's order: p_force[a] = f_a + p_force[a], then b's
             on_a = physics.contact(self.pos[:, a], self.pos[:, b], 2 * SPREAD_AGENT_SIZE)
@@ -66,7 +67,7 @@ class VectorSpread(VectorGame):
         overlapping = self._overlapping()
         own = 0 - overlapping.sum(-1).astype(np.float64)  # rew -= 1.0 * is_collision, one other at a time
         rewards = global_reward[:, None] * (1 - LOCAL_RATIO) + own * LOCAL_RATIO
-        return self._observations(), rewards, overlapping.sum((1, 2)) // 2
+        return self._observations(), rewards, overlapping.sum((1, 2))
 
     def _nearest(self) -> np.ndarray:
         """``[B, L]``: each landmark's distance to its nearest agent."""

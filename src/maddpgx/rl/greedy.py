@@ -40,6 +40,7 @@ def greedy_episodes(params: Params, config: str, models: dict[str, object], epis
             obs = env.reset()
         reward = np.zeros((len(seeds), len(env.agents)))
         touches = np.zeros(len(seeds), dtype=np.int64)
+        distance_sum = np.zeros(len(seeds))
         for t in range(params.env.max_cycles):
             current = [torch.from_numpy(o).unsqueeze(1) for o in obs]
             read = windows.start(current) if t == 0 else windows.push(current)
@@ -47,8 +48,10 @@ def greedy_episodes(params: Params, config: str, models: dict[str, object], epis
             stepped = env.step(actions)
             obs = stepped[0]
             reward += stepped[1]
-            if len(stepped) > 2:  # simple_tag's touches, simple_spread's contacts
+            if len(stepped) > 2:  # simple_tag's touches, simple_spread's collisions
                 touches += stepped[2]
+            if one_team:
+                distance_sum += env.distances()[0]  # type: ignore[union-attr]
         good_sum, adversary_sum = reward[:, good_idx].sum(1), reward[:, adversary_idx].sum(1)
         frame = {"seed": seeds, "episode": episode}
         if tag:
@@ -56,7 +59,8 @@ def greedy_episodes(params: Params, config: str, models: dict[str, object], epis
                       "prey_above_predator_sum": good_sum > adversary_sum, "touches": touches}  # fmt: skip
         elif one_team:
             success, distance = env.outcome(), env.distances()  # type: ignore[union-attr]
-            frame |= {"good": good_sum, "good_success": success[0], "good_distance": distance[0], "collisions": touches}
+            frame |= {"good": good_sum, "good_success": success[0], "good_distance": distance[0],
+                      "good_distance_mean": distance_sum / params.env.max_cycles, "collisions": touches}
         else:
             success, distance = env.outcome(), env.distances()  # type: ignore[union-attr]
             frame |= {"good": good_sum, "adversary_sum": adversary_sum, "good_above_zero": good_sum > 0,

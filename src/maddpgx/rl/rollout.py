@@ -195,12 +195,14 @@ def _team_measures(
 ) -> pd.DataFrame:
     """greedy_measures on a one-team game: per seed, the means per episode of maddpgx.analysis.measures'
     TEAM_MEASURES (the team's reward, its outcome and distance at the episode's end, its agents' contacts)."""
-    totals = {name: np.zeros(len(seeds)) for name in ("good", "good_success", "good_distance", "collisions")}
+    names = ("good", "good_success", "good_distance", "good_distance_mean", "collisions")
+    totals = {name: np.zeros(len(seeds)) for name in names}
     obs = env.reset(list(reset_seeds) if reset_seeds is not None else unused_resets(seeds))
     for step, (_, rewards, contacts) in enumerate(greedy_play(learner, env, obs, episodes, params.env), start=1):
         totals["good"] += rewards.sum(1)
         if contacts is not None:
             totals["collisions"] += contacts
+        totals["good_distance_mean"] += env.distances()[0] / params.env.max_cycles  # type: ignore[union-attr]
         if step % params.env.max_cycles == 0:
             totals["good_success"] += env.outcome()[0]  # type: ignore[union-attr]
             totals["good_distance"] += env.distances()[0]  # type: ignore[union-attr]

@@ -95,6 +95,7 @@ def train_config(
     touches = np.zeros((tp.episodes, len(seeds)), dtype=np.int64)
     outcome = np.zeros((tp.episodes, len(seeds), sides), dtype=bool)
     distance = np.zeros((tp.episodes, len(seeds), sides), dtype=np.float64)
+    distance_sum = np.zeros((tp.episodes, len(seeds)), dtype=np.float64)  # a one-team game's, over the steps
     entropy = np.zeros((tp.episodes, len(seeds), n_agents), dtype=np.float64)
     adversaries, good = ep.sides[0], ep.sides[-1]  # e.g. predator, prey; a one-team game's good, twice
     good_idx = [i for i, t in enumerate(spec.teams) if t == good]
@@ -116,6 +117,8 @@ def train_config(
         if not tag:
             outcome[:start] = state["outcome"].numpy()
             distance[:start] = state["distance"].numpy()
+        if sides == 1:
+            distance_sum[:start] = state["distance_sum"].numpy()
         entropy[:start] = state["entropy"].numpy()
 
     def check(values: torch.Tensor | np.ndarray, agent: str, quantity: str, episode: int) -> None:
@@ -169,6 +172,8 @@ def train_config(
             rewards[episode] += step_rewards
             if len(stepped) > 2:
                 touches[episode] += stepped[2]
+            if sides == 1:
+                distance_sum[episode] += env.distances()[0]  # type: ignore[union-attr]
             ep_entropy += acting.entropy
             obs_np = next_np
         entropy[episode] = ep_entropy / ep.max_cycles
@@ -185,6 +190,7 @@ def train_config(
                 "entropy": torch.from_numpy(entropy[:done].copy()),
                 **({} if tag else {"outcome": torch.from_numpy(outcome[:done].copy()),
                                     "distance": torch.from_numpy(distance[:done].copy())}),
+                **({} if sides == 2 else {"distance_sum": torch.from_numpy(distance_sum[:done].copy())}),
             }, buffer, done)  # fmt: skip
         now = time.monotonic()
         if progress_lines and (now - last_line >= progress_every_s or done == tp.episodes):
@@ -205,7 +211,8 @@ def train_config(
     if tag:
         measures = {"touches": touches}
     elif sides == 1:  # logs.TEAM_SCHEMA
-        measures = {"good_success": outcome[..., 0], "good_distance": distance[..., 0], "collisions": touches}
+        measures = {"good_success": outcome[..., 0], "good_distance": distance[..., 0],
+                    "good_distance_mean": distance_sum / ep.max_cycles, "collisions": touches}
     else:
         measures = {
             "good_success": outcome[..., 0], "adversary_success": outcome[..., 1],

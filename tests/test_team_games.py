@@ -36,11 +36,17 @@ from maddpgx.envs import (
     spread,
 )
 from maddpgx.errors import ParamsError
-from maddpgx.logs import TEAM_SCHEMA, read_log, write_log
+from maddpgx.logs import GAME_TOUCH_SCHEMA, TEAM_SCHEMA, read_log, write_log
 from maddpgx.rl.greedy import greedy_episodes
 from maddpgx.rl.rollout import greedy_actions
 from maddpgx.rl.train import run, train_config
-from maddpgx.summary import TEAM_EPISODES_SCHEMA, episode_table, read_episodes, write_episodes
+from maddpgx.summary import (
+    GAME_TOUCH_EPISODES_SCHEMA,
+    TEAM_EPISODES_SCHEMA,
+    episode_table,
+    read_episodes,
+    write_episodes,
+)
 
 from .conftest import TINY_PIPELINE_TRAIN, stop_after_checkpoint
 
@@ -262,7 +268,7 @@ def test_cross_play_and_the_probe_are_refused_on_a_team_game_in_one_line():
         probe(params, "maddpgx", models, 2, 0)
 
 
-def test_world_comm_trains_with_a_leader_of_twenty_actions_and_plays_and_probes():
+def test_world_comm_trains_with_a_leader_of_twenty_actions_and_plays_and_probes(tmp_path):
     """simple_world_comm: the leader's 20 actions beside its followers' and the good agents' 5, through MADDPG,
     DDPG and MADDPGX (whose good agents track the leader and the followers in one masked stack), greedy
     play, cross-play and the probe."""
@@ -278,7 +284,13 @@ def test_world_comm_trains_with_a_leader_of_twenty_actions_and_plays_and_probes(
         result = train_config(params, config, progress=False)
         teams[config] = crossplay.Team(params, config, {"seeds": params.train.seeds, "agents": result.models})
         assert [a.act_dim for a in result.learner.agents] == [20, 5, 5, 5, 5, 5]
-        assert set(result.log.team) == {"adversary", "good"}
+        assert set(result.log.team) == {"adversary", "good"} and list(result.log.columns) == GAME_TOUCH_SCHEMA.names
+    episodes = episode_table(result.log)  # touches per episode, as simple_tag's, beside the outcomes
+    assert list(episodes.columns) == GAME_TOUCH_EPISODES_SCHEMA.names and episodes.touches.dtype == np.int64
+    write_episodes(episodes, tmp_path / "episodes.parquet")
+    assert read_episodes(tmp_path / "episodes.parquet").equals(episodes)
+    write_log(result.log, tmp_path / "log.parquet")
+    assert read_log(tmp_path / "log.parquet").equals(result.log)
     good = train_config(params, "good_maddpgx", progress=False).learner.agents[4]
     assert good.approximator.act_dims == [20, 5, 5, 5] and good.approximator.out_dim == 35
     played = crossplay.play(teams, 1, 0)

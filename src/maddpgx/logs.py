@@ -60,11 +60,23 @@ TEAM_SCHEMA = pa.schema(
 )
 
 
+# A two-team game whose step counts adversary-good contacts (simple_world_comm, issue #61): GAME_SCHEMA and
+# the episode's touches, as simple_tag's.
+GAME_TOUCH_SCHEMA = pa.schema([*(f for f in GAME_SCHEMA if f.name != "policy_entropy"), SCHEMA.field("touches"),
+                               SCHEMA.field("policy_entropy")])  # fmt: skip
+
+
 def schema_of(df: pd.DataFrame) -> pa.Schema:
-    """The schema a log calls for: simple_tag's, a one-team game's, or the other games'."""
-    if set(df["team"]) <= set(TEAMS):
+    """The schema a log calls for: simple_tag's, a one-team game's, or the other games' (with touches or not)."""
+    return _schema(list(df.columns), set(df["team"]) <= set(TEAMS))
+
+
+def _schema(names: list[str], tag_teams: bool = False) -> pa.Schema:
+    if tag_teams or "good_success" not in names:
         return SCHEMA
-    return TEAM_SCHEMA if "collisions" in df else GAME_SCHEMA
+    if "collisions" in names:
+        return TEAM_SCHEMA
+    return GAME_TOUCH_SCHEMA if "touches" in names else GAME_SCHEMA
 
 
 def to_table(df: pd.DataFrame) -> pa.Table:
@@ -121,8 +133,7 @@ def schema_difference(want: pa.Schema, got: pa.Schema) -> str:
 
 def read_log(path: str | Path) -> pd.DataFrame:
     """Read and check a log; any problem raises :class:`LogError` naming the file."""
-    names = column_names(path)
-    schema = TEAM_SCHEMA if "collisions" in names else GAME_SCHEMA if "good_success" in names else SCHEMA
+    schema = _schema(column_names(path))
     teams = TEAMS if schema is SCHEMA else GAME_TEAMS
     df = read_table(path, schema, "reward log").to_pandas()
     bad = set(df["team"]) - set(teams)

@@ -75,6 +75,11 @@ TEAM_EPISODES_SCHEMA = pa.schema(
         GAME_EPISODES_SCHEMA.field("good_entropy"),
     ]
 )
+# A two-team game whose step counts adversary-good contacts (simple_world_comm): GAME_EPISODES_SCHEMA and the
+# episode's touches, as simple_tag's.
+GAME_TOUCH_EPISODES_SCHEMA = pa.schema([*(f for f in GAME_EPISODES_SCHEMA if not f.name.endswith("_entropy")),
+                                        EPISODES_SCHEMA.field("touches"),
+                                        *(f for f in GAME_EPISODES_SCHEMA if f.name.endswith("_entropy"))])  # fmt: skip
 # Sorted integers compress best as deltas, floats split by byte: 3 MB a configuration, not 6.
 ENCODINGS = {"seed": "DELTA_BINARY_PACKED", "episode": "DELTA_BINARY_PACKED", "touches": "DELTA_BINARY_PACKED"}
 ENCODINGS |= {f.name: "BYTE_STREAM_SPLIT" for f in EPISODES_SCHEMA if pa.types.is_floating(f.type)}
@@ -117,6 +122,8 @@ def episode_table(log: pd.DataFrame) -> pd.DataFrame:
             "adversary_entropy": entropy["adversary"].astype("float16"),
             "good_entropy": entropy["good"].astype("float16"),
         })  # fmt: skip
+        if "touches" in log:  # simple_world_comm's
+            game.insert(len(game.columns) - 2, "touches", log.groupby(index)["touches"].first())
         return game.sort_index().reset_index()
     table = pd.DataFrame(
         {
@@ -136,13 +143,16 @@ def _schema(columns: object) -> pa.Schema:
     """The episodes schema whose columns these are: a one-team game's, another game's, or simple_tag's."""
     if "collisions" in columns:  # type: ignore[operator]
         return TEAM_EPISODES_SCHEMA
-    return GAME_EPISODES_SCHEMA if "good" in columns else EPISODES_SCHEMA  # type: ignore[operator]
+    if "good" in columns:  # type: ignore[operator]
+        return GAME_TOUCH_EPISODES_SCHEMA if "touches" in columns else GAME_EPISODES_SCHEMA  # type: ignore[operator]
+    return EPISODES_SCHEMA
 
 
 def write_episodes(episodes: pd.DataFrame, path: str | Path) -> None:
     schema = _schema(episodes)
-    encodings = TEAM_ENCODINGS if schema is TEAM_EPISODES_SCHEMA else GAME_ENCODINGS if schema is GAME_EPISODES_SCHEMA \
-        else ENCODINGS  # fmt: skip
+    encodings = {id(TEAM_EPISODES_SCHEMA): TEAM_ENCODINGS, id(GAME_EPISODES_SCHEMA): GAME_ENCODINGS,
+                 id(GAME_TOUCH_EPISODES_SCHEMA): {**GAME_ENCODINGS, "touches": "DELTA_BINARY_PACKED"}}.get(
+        id(schema), ENCODINGS)  # fmt: skip
     columns = [pa.array(episodes[f.name].to_numpy(), type=f.type, from_pandas=False) for f in schema]
     with atomic_path(path) as tmp:
         pq.write_table(

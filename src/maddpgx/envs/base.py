@@ -30,6 +30,9 @@ class VectorGame:
     obs_dims: list[int]
     moves: list[bool]
     speech: list[int]
+    # What a step's third result counts, summed over an episode in the log: simple_spread's collisions,
+    # simple_world_comm's touches (adversary-good contacts, as simple_tag's); None: a step returns two.
+    contacts: str | None = None
 
     def __init__(self, batch: int, vector: bool = False) -> None:
         self.batch = batch

@@ -24,6 +24,7 @@ SIMPLE_REACH = 0.1  # simple's agent and landmark (mpe2's default size 0.05 each
 
 class VectorSpread(VectorGame):
     name = "simple_spread"
+    contacts = "collisions"
 
     def __init__(self, batch: int, vector: bool = False, n: int = 3) -> None:
         super().__init__(batch, vector)

@@ -27,6 +27,7 @@ OBSTACLE_SIZE, FOOD_SIZE, FOREST_SIZE = 0.2, 0.03, 0.3
 
 class VectorWorldComm(VectorGame):
     name = "simple_world_comm"
+    contacts = "touches"
 
     def __init__(self, batch: int, vector: bool = False) -> None:
         super().__init__(batch, vector)

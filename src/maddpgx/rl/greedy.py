@@ -67,5 +67,7 @@ def greedy_episodes(params: Params, config: str, models: dict[str, object], epis
                       "good_above_adversaries": good_sum > adversary_sum, "good_success": success[0],
                       "adversary_success": success[1], "good_distance": distance[0],
                       "adversary_distance": distance[1]}  # fmt: skip
+            if getattr(env, "contacts", None) == "touches":  # simple_world_comm's
+                frame["touches"] = touches
         frames.append(pd.DataFrame(frame))
     return pd.concat(frames, ignore_index=True).sort_values(["seed", "episode"], ignore_index=True)

@@ -218,6 +218,8 @@ def train_config(
             "good_success": outcome[..., 0], "adversary_success": outcome[..., 1],
             "good_distance": distance[..., 0], "adversary_distance": distance[..., 1],
         }  # fmt: skip
+        if getattr(env, "contacts", None) == "touches":  # simple_world_comm's (logs.GAME_TOUCH_SCHEMA)
+            measures["touches"] = touches
     return TrainResult(_as_frame(rewards, measures, entropy, seeds, spec), learner.state_dict(), learner, buffer)
 
 

@@ -7,7 +7,8 @@ train stage trains it, then read with the game's measures.
 In the smoke copy the params files are the smoke profile's (stages games_params and team_params write them
 from its params.maddpg.yaml), so a profile takes seconds per configuration. Per game and configuration it writes
 the train stage's two files under ``--out-dir/<game>`` and prints the episodes' measures (the two counts
-and the game's outcome, maddpgx.analysis.measures) beside greedy play's (maddpgx.rl.rollout.greedy_measures).
+and the game's outcome, maddpgx.analysis.measures) beside greedy play's (maddpgx.rl.greedy.greedy_episodes, which
+keeps a history reader's window).
 """
 
 from __future__ import annotations
@@ -23,7 +24,7 @@ from maddpgx.analysis.measures import episode_measures
 from maddpgx.cli import guarded
 from maddpgx.config import load_params
 from maddpgx.errors import ParamsError
-from maddpgx.rl.rollout import greedy_measures
+from maddpgx.rl.greedy import greedy_episodes
 from maddpgx.rl.train import configure_process, train_config
 
 
@@ -49,7 +50,9 @@ def main() -> None:
             summary.write_summary(result.log, models, config, args.out_dir / game)
             episodes = summary.read_episodes(args.out_dir / game / "episodes" / f"{config}.parquet")
             trained = episode_measures(episodes).mean().add_prefix("train_")
-            greedy = greedy_measures(params, config, models, args.greedy_episodes).drop(columns="seed").mean()
+            # greedy_episodes keeps each history reader's window (#51's adversary_history; greedy_measures
+            # refuses them), read with the episodes file's measures
+            greedy = episode_measures(greedy_episodes(params, config, models, args.greedy_episodes)).mean()
             rows.append({"game": game, "config": config, **trained.round(3), **greedy.add_prefix("greedy_").round(3)})
             print(f"{game} {config}: done", file=sys.stderr, flush=True)
     table = pd.DataFrame(rows)

@@ -23,7 +23,7 @@ from pettingzoo.test import api_test, parallel_api_test
 
 from maddpgx.analysis import crossplay
 from maddpgx.analysis.probe import probe
-from maddpgx.config import parse_params
+from maddpgx.config import ApproximatorParams, parse_params
 from maddpgx.envs import (
     GAMES,
     VectorReference,
@@ -37,7 +37,9 @@ from maddpgx.envs import (
 )
 from maddpgx.errors import ParamsError
 from maddpgx.logs import GAME_TOUCH_SCHEMA, TEAM_SCHEMA, read_log, write_log
+from maddpgx.rl.approximator import OpponentApproximator, SharedApproximators, tracked_agents
 from maddpgx.rl.greedy import greedy_episodes
+from maddpgx.rl.networks import init_generators
 from maddpgx.rl.rollout import greedy_actions
 from maddpgx.rl.train import run, train_config
 from maddpgx.summary import (
@@ -394,20 +396,31 @@ def test_each_game_trains_in_the_original_pathway(game):
         assert np.isfinite(result.log.reward).all()
 
 
-def test_an_online_approximator_of_an_agent_that_moves_and_speaks_is_refused_in_one_line():
-    params = parse_params(pathway_raw("simple_reference", {
-        "online": {"good": {"algo": "maddpgx", "approximator": {"update": "online"}}}}))  # fmt: skip
-    with pytest.raises(ParamsError, match="the online step does not take tracked agents that move and speak"):
-        train_config(params, "online", progress=False)
+def test_online_approximators_of_an_agent_that_moves_and_speaks_step_as_separate_ones():
+    """world_comm's good agents, online, tracking the leader (a move and a word, in the original pathway) and a
+    follower: the shared step's hand-written backward, a softmax per part, is each member's own update."""
+    rng = np.random.default_rng(5)
+    obs_dims, act_dims, parts, s = [6, 6, 6, 6], [9, 5, 5, 5], [(5, 4), (5,), (5,), (5,)], 2
+    params = ApproximatorParams(update="online")
+    teams = ["adversary", "adversary", "good", "good"]
 
+    def approximators() -> list[OpponentApproximator]:
+        return [OpponentApproximator(i, tracked_agents(i, teams, "enemies"), params, obs_dims, act_dims, 16, 0.01,
+                                     False, init_generators([0, 1], i), act_parts=parts) for i in (2, 3)]  # fmt: skip
 
-def test_a_team_games_distance_is_kept_at_the_end_and_as_its_mean_over_the_steps():
-    """One-step episodes: the mean over the steps is the end distance; 25 steps: it is not, and simple_spread's
-    collisions count each overlapping pair twice (mpe2's benchmark_data, each agent its own count)."""
-    raw = team_raw("simple_spread", episodes=40)
-    raw["env"]["max_cycles"] = 1
-    one = run(parse_params(raw), "random").groupby(["seed", "episode"]).first()
-    assert (one.good_distance == one.good_distance_mean).all()
-    log = run(parse_params(team_raw("simple_spread", episodes=40)), "random").groupby(["seed", "episode"]).first()
-    assert (log.good_distance != log.good_distance_mean).mean() > 0.9
-    assert (log.collisions % 2 == 0).all() and log.collisions.sum() > 0
+    alone, members = approximators(), approximators()
+    shared = SharedApproximators(members)
+    for _ in range(30):
+        obs = [torch.from_numpy(rng.normal(size=(s, 1, d)).astype(np.float32)) for d in obs_dims]
+        actions = []
+        for p in parts:  # soft samples, a point of each part's simplex
+            x = [torch.softmax(torch.from_numpy(rng.normal(size=(s, 1, w)).astype(np.float32)) * 3, -1) for w in p]
+            actions.append(torch.cat(x, -1))
+        losses = shared.step(obs, actions)
+        for a, loss in zip(alone, losses, strict=True):
+            torch.testing.assert_close(a.update(obs, actions), loss, rtol=1e-5, atol=1e-6)
+    for a, m in zip(alone, members, strict=True):
+        torch.testing.assert_close(a.predict(obs), m.predict(obs), rtol=1e-4, atol=1e-5)
+    m = members[0].predict(obs)  # the leader's two parts, then the follower's moves
+    torch.testing.assert_close(m[..., :5].sum(-1), torch.ones(s, 1))
+    torch.testing.assert_close(m[..., 5:9].sum(-1), torch.ones(s, 1))

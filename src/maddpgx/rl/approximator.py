@@ -24,7 +24,6 @@ import torch
 import torch.nn.functional as F
 
 from maddpgx.config import ApproximatorParams
-from maddpgx.errors import ParamsError
 from maddpgx.rl.history import latest
 from maddpgx.rl.networks import StackedMLP, adam, by_part, log_softmax, softmax, squash
 
@@ -226,6 +225,14 @@ def _stacked_input(approximators: Sequence[OpponentApproximator], obs: Sequence[
     return own.unsqueeze(1).expand(g, len(first.tracked), s, b, d).reshape(-1, b, d)
 
 
+def _slices(parts: Sequence[int]) -> list[slice]:
+    out, start = [], 0
+    for width in parts:
+        out.append(slice(start, start + width))
+        start += width
+    return out
+
+
 class SharedApproximators:
     """Online approximators of several agents, stacked into one network with one optimizer.
 
@@ -240,15 +247,19 @@ class SharedApproximators:
 
     def __init__(self, members: Sequence[OpponentApproximator]) -> None:
         first = members[0]
-        if first.multi_part:
-            raise ParamsError("approximator.update online: the online step does not take tracked agents that move "
-                              "and speak in the original pathway (env.action_input: force); use update: replay")
-        shape = (first.in_dims, first.act_dims, first.continuous, first.signed)
-        if any((m.in_dims, m.act_dims, m.continuous, m.signed) != shape for m in members):
+        shape = (first.in_dims, first.act_dims, first.parts, first.continuous, first.signed)
+        if any((m.in_dims, m.act_dims, m.parts, m.continuous, m.signed) != shape for m in members):
             raise ValueError("shared approximators need the same tracked-agent shapes")
         assert first.optimizer is not None
         lr = first.optimizer.param_groups[0]["lr"]
         self.members = list(members)
+        # Tracked agents that move and speak (the original pathway): each row's parts, as column slices of its
+        # tracked agent's action, and which rows track it; None where every tracked agent has one part.
+        self.parts: list[tuple[torch.Tensor, list[slice]]] | None = None
+        if first.multi_part:
+            k, s = len(first.tracked), first.num_seeds
+            tracked_of_row = (torch.arange(len(members) * k * s) // s) % k
+            self.parts = [(torch.nonzero(tracked_of_row == j).squeeze(1), _slices(first.parts[j])) for j in range(k)]
         # [G, 1, act_dim]: every member's mask (see OpponentApproximator.mask), rows in the stack's order
         self.mask = None if first.mask is None else first.mask.view(len(first.tracked), 1, -1).repeat_interleave(
             first.num_seeds, 0).repeat(len(members), 1, 1)
@@ -269,6 +280,20 @@ class SharedApproximators:
         size = len(first.tracked) * first.num_seeds
         for g, m in enumerate(members):
             m.net, m.rows, m.optimizer = self.net, slice(g * size, (g + 1) * size), None
+
+    def _by_part_step(self, z: torch.Tensor, taken: torch.Tensor, batch: int) -> tuple[torch.Tensor, torch.Tensor]:
+        """The cross-entropy ``[G]`` and its gradient in z ``[G, B, act_dim]`` with a softmax per part of each row's
+        tracked agent (autograd's log-softmax backward, part by part; the padding's gradient is 0)."""
+        loss = torch.zeros(z.shape[0], dtype=z.dtype)
+        dz = torch.zeros_like(z)
+        for rows, slices in self.parts:  # type: ignore[union-attr]
+            for cols in slices:
+                log_p = torch.log_softmax(z[rows, :, cols], dim=-1)
+                part = taken[rows, :, cols]
+                loss[rows] += -(log_p * part).sum(-1).mean(-1)
+                grad = part * (-1.0 / batch)
+                dz[rows, :, cols] = grad - log_p.exp() * grad.sum(-1, keepdim=True)
+        return loss, dz
 
     def step(self, obs: Sequence[torch.Tensor], actions: Sequence[torch.Tensor]) -> list[torch.Tensor]:
         """One Adam step of every member on (obs, actions); returns each member's losses ``[S]``."""
@@ -293,6 +318,8 @@ class SharedApproximators:
                 diff = (t + 1.0) * 0.5 - taken
                 loss = diff.pow(2).mean(dim=(1, 2))
                 dz = diff * (2.0 / (batch * z.shape[-1])) * 0.5 * (1.0 - t * t)
+            elif self.parts is not None:  # a tracked agent that moves and speaks: a softmax per part
+                loss, dz = self._by_part_step(z, taken, batch)
             else:  # cross-entropy against the one-hot taken action, mean over the batch
                 log_p = torch.log_softmax(z.mT.contiguous(), dim=-2)  # the layout of networks.log_softmax
                 loss = -(log_p.mT * taken).sum(-1).mean(-1)

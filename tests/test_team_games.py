@@ -9,16 +9,6 @@ import numpy as np
 import pandas as pd
 import pytest
 import torch
-from mpe2 import (
-    simple_adversary_v3,
-    simple_crypto_v3,
-    simple_push_v3,
-    simple_reference_v3,
-    simple_speaker_listener_v4,
-    simple_spread_v3,
-    simple_v3,
-    simple_world_comm_v3,
-)
 from pettingzoo.test import api_test, parallel_api_test
 
 from maddpgx.analysis import crossplay
@@ -35,6 +25,7 @@ from maddpgx.envs import (
     speaker_listener,
     spread,
 )
+from maddpgx.envs.mpe2_tag import MPE2_GAMES
 from maddpgx.errors import ParamsError
 from maddpgx.logs import GAME_TOUCH_SCHEMA, TEAM_SCHEMA, read_log, write_log
 from maddpgx.rl.approximator import OpponentApproximator, SharedApproximators, tracked_agents
@@ -52,10 +43,10 @@ from maddpgx.summary import (
 
 from .conftest import TINY_PIPELINE_TRAIN, stop_after_checkpoint
 
-MPE2 = {"simple": simple_v3, "simple_spread": simple_spread_v3, "simple_speaker_listener": simple_speaker_listener_v4,
-        "simple_reference": simple_reference_v3}
-# The twins of agents of several action sizes or that move and speak (issue #61), one-team or not.
-TWINS = {**MPE2, "simple_world_comm": simple_world_comm_v3}
+# mpe2's own envs of the one-team games, and of every game with a twin of agents of several action sizes or that
+# move and speak (issue #61), one-team or not
+MPE2 = {g: MPE2_GAMES[g] for g in ("simple", "simple_spread", "simple_speaker_listener", "simple_reference")}
+TWINS = {**MPE2, "simple_world_comm": MPE2_GAMES["simple_world_comm"]}
 STEPS = 25
 
 
@@ -303,8 +294,7 @@ def test_world_comm_trains_with_a_leader_of_twenty_actions_and_plays_and_probes(
                                                                                         "neutral", "shuffled"}
 
 
-ALL_TWINS = {**TWINS, "simple_adversary": simple_adversary_v3, "simple_push": simple_push_v3,
-             "simple_crypto": simple_crypto_v3}  # fmt: skip
+ALL_TWINS = {**TWINS, **{g: MPE2_GAMES[g] for g in ("simple_adversary", "simple_push", "simple_crypto")}}
 
 
 def play_vectors_against_mpe2(name: str, seeds: list[int], episodes: int) -> None:

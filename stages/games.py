@@ -20,7 +20,16 @@ from pathlib import Path
 
 import pandas as pd
 
-from maddpgx.analysis.games import all_measures, check_plan, favoured_side, headline_metrics, paper_agreement, readings
+from maddpgx.analysis.games import (
+    all_measures,
+    check_plan,
+    curve_columns,
+    favoured_side,
+    headline_metrics,
+    paper_agreement,
+    readings,
+    sign_agreement,
+)
 from maddpgx.atomic import write_folder, write_text
 from maddpgx.cli import guarded, stage_args
 from maddpgx.config import load_params
@@ -93,6 +102,7 @@ def main() -> None:
     )
     greedy_table = readings(greedy_measures, plan, trained, pilot=measures)  # at the primary window's N
     agreement = paper_agreement(table)
+    signs = sign_agreement(table, greedy_table)
     favoured = favoured_side(measures, plan, trained)
     if favoured.empty:
         favoured = pd.DataFrame(columns=["game"])
@@ -119,9 +129,9 @@ def main() -> None:
         pictures[names[0]] = plot_outcomes(measures, game, configs)
         if game in plan.thresholds:
             pictures[names[1]] = plot_thresholds(table, game)
-        pictures[names[-1]] = plot_curves({c: runs[(game, c)] for c in configs}, game, plan.window)
+        pictures[names[-1]] = plot_curves({c: curve_columns(runs[(game, c)], game) for c in configs}, game, plan.window)
     page = render(games, trained, measures, table, greedy_table, crossplay, agreement, favoured, machines, figures,
-                  findings, probe, probe_episodes)  # fmt: skip
+                  findings, probe, probe_episodes, signs)  # fmt: skip
     for name, fig in pictures.items():
         plots.save(fig, out / name)
     write_text(out / "games_measures.csv", measures.to_csv(index=False))

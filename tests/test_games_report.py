@@ -12,15 +12,18 @@ from ruamel.yaml import YAML
 
 from maddpgx.analysis.games import (
     AGREES,
+    CURVES,
     DISAGREES,
     EXTEND,
     INCOMPLETE,
     all_measures,
     check_plan,
+    curve_columns,
     favoured_side,
     paper_agreement,
     readings,
     run_measures,
+    sign_agreement,
 )
 from maddpgx.analysis.power import EQUIVALENT, HOLDS, REVERSED, read
 from maddpgx.config import read_yaml
@@ -385,3 +388,41 @@ def test_a_stage_that_reads_no_params_file_refuses_params():
     """Stage games reads params.games.yaml (--games): a --params given to it was silently ignored."""
     proc = run_stage("games", ROOT, "--params", "params.yaml")
     assert proc.returncode == 2 and "unrecognized arguments: --params" in proc.stderr
+
+
+def test_a_comparison_the_pilot_did_not_extend_is_read_at_n_pairs_though_more_seeds_trained():
+    """#62's first fix: both configurations have 16 seeds (another comparison extended them) but this one's
+    pilot asked no more than N = 8: it is read on seeds 0-7 alone."""
+    plan = _plan()
+    measures = all_measures(_grid({"ddpg": 0.0, "good_maddpg": 0.3}, seeds=range(16)), plan)
+    table = readings(measures, plan, {"simple_push": ["ddpg", "good_maddpg"]})
+    row = _row(table, "good_maddpg", "ddpg", "good_reward")
+    assert row.runs == plan.runs == 8 and row.pairs == 8 and (table.pairs <= 8).all()
+    reward = measures[(measures.measure == "good_reward") & (measures.seed < 8)].pivot(
+        index="seed", columns="config", values="value")
+    assert row["mean"] == pytest.approx((reward.good_maddpg - reward.ddpg).mean())
+
+
+def test_greedy_plays_sign_agreement_is_counted_per_game_kind_and_verdict():
+    columns = ["game", "family", "treated", "baseline", "side", "measure", "threshold", "primary", "mean", "verdict"]
+    train = pd.DataFrame([("g", "A", "t", "b", "good", "m1", np.nan, True, 0.3, "holds"),
+                          ("g", "A", "t", "b", "good", "m2", np.nan, False, 0.01, "no effect larger than delta"),
+                          ("g", "A", "t", "b", "good", "m3", 0.1, False, -0.02, "undecided"),
+                          ("g", "A", "t", "b", "good", "m3", 0.2, False, -0.02, "–"),  # no verdict: not counted
+                          ("g", "A", "t", "b", "good", "m4", np.nan, False, 0.0, "undecided")],  # zero: no sign
+                         columns=columns)  # fmt: skip
+    greedy = train.assign(mean=[0.2, -0.01, 0.03, 0.03, -0.5])
+    signs = sign_agreement(train, greedy).set_index(["kind", "verdict"])
+    assert signs.loc[("primary", "holds")].tolist() == ["g", 1, 0]
+    assert signs.loc[("secondary", "no effect larger than delta")].tolist() == ["g", 1, 1]
+    assert signs.loc[("secondary", "undecided")].tolist() == ["g", 2, 1]
+
+
+def test_keep_aways_curves_are_its_planned_measures():
+    """#62's third fix: the adversary's reward (its primary measure) and the adversary holding the goal, not the
+    bare adversary-at-the-goal proxy the plan does not read."""
+    names = [c for c, _ in CURVES["simple_push"]]
+    assert "adversary_sum" in names and "adversary_holds" in names and "adversary_success" not in names
+    episodes = fake_episodes(range(2), np.random.default_rng(0))
+    holds = curve_columns(episodes, "simple_push").adversary_holds
+    assert (holds == (episodes.adversary_success & ~episodes.good_success)).all() and holds.any()

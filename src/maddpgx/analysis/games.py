@@ -163,6 +163,44 @@ def headline_metrics(measures: pd.DataFrame, plan: GamesPlan) -> dict[tuple[str,
     return out
 
 
+def sign_agreement(table: pd.DataFrame, greedy: pd.DataFrame) -> pd.DataFrame:
+    """Where greedy play's reading (``greedy``, the secondary window) has the sign of the training window's
+    (``table``), among the readings with a verdict (each game's read measures at its stated threshold):
+    one row per game, kind (primary, secondary) and the training window's verdict, with the readings
+    compared and how many of them flip sign. A mean within 1e-9 of zero has no sign."""
+    key = ["game", "family", "treated", "baseline", "side", "measure", "threshold"]
+    both = table.merge(greedy, on=key, suffixes=("", "_greedy"))
+    both = both[(both.verdict != "–") & both["mean"].notna() & both.mean_greedy.notna()]
+
+    def sign(x: pd.Series) -> np.ndarray:
+        return np.where(np.abs(x) < 1e-9, 0, np.sign(x))
+
+    both = both.assign(flips=sign(both["mean"]) * sign(both.mean_greedy) < 0,
+                       kind=np.where(both.primary, "primary", "secondary"))  # fmt: skip
+    counted = both.groupby(["game", "kind", "verdict"], sort=False).flips.agg(readings="size", flips="sum")
+    return counted.reset_index().astype({"flips": int})
+
+
+# Each game's learning curves (stage games): the episodes file's columns, or derived ones (curve_columns), with
+# their labels: the team rewards and the plan's primary measures, keep-away's adversary holding the goal
+# (its primary outcome of the adversary), not the bare "adversary at the goal" proxy the plan does not read.
+CURVES: dict[str, tuple[tuple[str, str], ...]] = {
+    "simple_tag": (("prey", "prey reward"), ("touches", "touches / episode")),
+    "simple_push": (("good", "good team's reward"), ("adversary_sum", "adversary's reward"),
+                    ("good_success", "good agent at its goal"),
+                    ("adversary_holds", "adversary holds the goal, good agent kept off")),
+}  # fmt: skip
+DEFAULT_CURVES = (("good", "good team's reward"), ("good_success", "good team's success"),
+                  ("adversary_success", "adversary's success"))  # fmt: skip
+
+
+def curve_columns(episodes: pd.DataFrame, game: str) -> pd.DataFrame:
+    """``episodes`` (an episodes file) with the derived columns its game's curves read (CURVES)."""
+    if game == "simple_push":
+        return episodes.assign(adversary_holds=episodes.adversary_success & ~episodes.good_success)
+    return episodes
+
+
 def _delta(plan: GamesPlan, m: Measure) -> float:
     return float(getattr(plan.delta, m.kind))
 
@@ -219,6 +257,7 @@ def readings(
             for m in MEASURES[game]:
                 for threshold in _thresholds(plan, game, m):
                     pairs = _pairs(measures, game, c, m.name, threshold)
+                    pairs = pairs[pairs.index < n]  # seeds 0..N-1: the plan's N, however many more trained
                     d = (pairs[c.treated] - pairs[c.baseline]).to_numpy()
                     sign = 1 if m.better_for == c.side else -1
                     row = {"game": game, "family": c.family, "treated": c.treated, "baseline": c.baseline,

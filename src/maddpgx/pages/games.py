@@ -14,7 +14,7 @@ import pandas as pd
 from matplotlib.figure import Figure
 from scipy import stats
 
-from maddpgx.analysis.games import EXTEND, INCOMPLETE, MEASURES, PRIMARY, measure
+from maddpgx.analysis.games import CURVES, DEFAULT_CURVES, EXTEND, INCOMPLETE, MEASURES, PRIMARY, measure
 from maddpgx.analysis.power import EQUIVALENT
 from maddpgx.games_params import GamesParams
 from maddpgx.pages.common import interval, nested, reading_cells, signed
@@ -296,11 +296,10 @@ def curve_band(episodes: pd.DataFrame, column: str, window: int) -> pd.DataFrame
 
 
 def plot_curves(episodes: Mapping[str, pd.DataFrame], game: str, window: int) -> Figure:
-    """Learning curves per configuration: the good team's reward and its outcome (simple_tag: touches),
-    rolling mean over ``window`` episodes, mean over seeds with a 95 % band."""
-    columns = [("prey", "prey reward"), ("touches", "touches / episode")] if game == "simple_tag" else \
-        [("good", "good team's reward"), ("good_success", "good team's success"),
-         ("adversary_success", "adversary's success")]  # fmt: skip
+    """Learning curves per configuration: the game's CURVES (maddpgx.analysis.games: the team rewards and the
+    plan's primary measures), rolling mean over ``window`` episodes, mean over seeds with a 95 % band.
+    ``episodes``: with the derived columns (maddpgx.analysis.games.curve_columns)."""
+    columns = CURVES.get(game, DEFAULT_CURVES)
     fig, axes = plt.subplots(1, len(columns), figsize=(4.6 * len(columns), 3.6), squeeze=False)
     for i, (config, ep) in enumerate(episodes.items()):
         for ax, (column, label) in zip(axes[0], columns, strict=True):
@@ -314,6 +313,29 @@ def plot_curves(episodes: Mapping[str, pd.DataFrame], game: str, window: int) ->
     fig.suptitle(f"{GAME_TITLES[game]}: mean over runs, 95 % band", fontsize=9)
     fig.tight_layout()
     return fig
+
+
+def signs_markdown(signs: pd.DataFrame | None, game: str | None = None) -> list[str]:
+    """Where greedy play's readings keep the training window's sign: one game's line, or (``game`` None) the
+    whole grid's."""
+    if signs is None or signs.empty:
+        return []
+    rows = signs if game is None else signs[signs.game == game]
+    if rows.empty:
+        return []
+    parts = []
+    for kind in ("primary", "secondary"):
+        part = rows[rows.kind == kind]
+        if part.empty:
+            continue
+        flips, readings = int(part.flips.sum()), int(part.readings.sum())
+        verdicts = part[part.flips > 0].groupby("verdict", sort=False).flips.sum()
+        said = "; ".join(f"{n} of them *{v.replace('delta', 'δ')}*" for v, n in verdicts.items())
+        parts.append(f"{kind} readings: {flips} of {readings} change sign" + (f" ({said} on training's window)"
+                                                                             if flips else ""))  # fmt: skip
+    where = "" if game is None else " here"
+    return [f"Greedy play against the training window{where}, among the readings with a verdict: "
+            + "; ".join(parts) + ".", ""]
 
 
 def render(
@@ -330,9 +352,11 @@ def render(
     findings: str,
     probe: tuple[pd.DataFrame, pd.DataFrame] = (pd.DataFrame(), pd.DataFrame()),
     probe_episodes: int = 0,
+    signs: pd.DataFrame | None = None,
 ) -> str:
     """The page. ``probe``: maddpgx.pages.approximator's quality and use tables of every game (``grid``: the
-    game), from stage games_probe, played ``probe_episodes`` episodes per seed and condition."""
+    game), from stage games_probe, played ``probe_episodes`` episodes per seed and condition. ``signs``:
+    maddpgx.analysis.games.sign_agreement of the two windows' readings."""
     plan = games.plan
     assert plan is not None
     planned = sum(len(c) for c in games.grid_configs.values())
@@ -353,6 +377,7 @@ def render(
         "other two, and its sign is given), *undecided*. ★: the comparison's primary measure (Holm p over the "
         "primary readings). Only the stated threshold gets a verdict; the others show how the reading moves.",
         "",
+        *signs_markdown(signs),
     ]
     for game in games.grid_configs:
         configs = list(trained.get(game, []))
@@ -371,6 +396,7 @@ def render(
         lines += ["### Greedy play of the final policies (the secondary window)", "",
                   f"{plan.greedy_episodes:,} episodes a run, each agent's argmax action, from resets no training "
                   "episode used; read by the same plan.", "", *readings_markdown(greedy_table, game), ""]  # fmt: skip
+        lines += [*signs_markdown(signs, game)]
         lines += ["### Cross-play", "", *crossplay_markdown(crossplay, game), ""]
         lines += ["### The approximator's two links (#36)", "", *probe_markdown(*probe, game, probe_episodes), ""]
         lines += ["### Against the MADDPG paper", "", *agreement_markdown(agreement, game), ""]

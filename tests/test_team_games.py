@@ -9,6 +9,7 @@ import numpy as np
 import pandas as pd
 import pytest
 import torch
+import yaml
 from pettingzoo.test import api_test, parallel_api_test
 
 from maddpgx.analysis import crossplay
@@ -41,7 +42,7 @@ from maddpgx.summary import (
     write_episodes,
 )
 
-from .conftest import TINY_PIPELINE_TRAIN, stop_after_checkpoint
+from .conftest import TINY_PIPELINE_TRAIN, run_stage, stop_after_checkpoint
 
 # mpe2's own envs of the one-team games, and of every game with a twin of agents of several action sizes or that
 # move and speak (issue #61), one-team or not
@@ -414,3 +415,26 @@ def test_online_approximators_of_an_agent_that_moves_and_speaks_step_as_separate
     m = members[0].predict(obs)  # the leader's two parts, then the follower's moves
     torch.testing.assert_close(m[..., :5].sum(-1), torch.ones(s, 1))
     torch.testing.assert_close(m[..., 5:9].sum(-1), torch.ones(s, 1))
+
+
+NINE = {"simple_tag": ("predator", "prey"), **{g: ("adversary", "good") for g in
+        ("simple_adversary", "simple_push", "simple_crypto", "simple_world_comm")},
+        **{g: ("good",) for g in MPE2}}  # fmt: skip
+
+
+@pytest.mark.parametrize("pathway", ["discrete", "original"])
+def test_the_train_stage_trains_each_of_mpe2s_nine_scenarios(tmp_path, pathway):
+    """Issue #61's "done when": stages/train.py from a params file, on every scenario, in mpe2's discrete mode
+    and in the original pathway (the soft sample as the action)."""
+    assert set(NINE) == {*GAMES, "simple_tag"}
+    for game, sides in NINE.items():
+        env = {"scenario": game, "backend": "vector"}
+        train = {**TINY_PIPELINE_TRAIN, "episodes": 3, "checkpoint_every": 0}
+        if pathway == "original":
+            env["action_input"], train["explore"] = "force", "gumbel_soft"
+        params = tmp_path / f"{game}.yaml"
+        configs = {"run": {s: {"algo": "maddpg"} for s in sides}}
+        params.write_text(yaml.safe_dump({"env": env, "train": train, "configs": configs}))
+        proc = run_stage("train", tmp_path, "--params", str(params), "--config", "run", "--out-dir", f"out/{game}")
+        assert proc.returncode == 0, (game, proc.stderr)
+        assert read_episodes(tmp_path / "out" / game / "episodes" / "run.parquet").episode.max() == 2

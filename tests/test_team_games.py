@@ -29,6 +29,7 @@ from maddpgx.envs import (
 from maddpgx.envs.mpe2_tag import MPE2_GAMES
 from maddpgx.errors import ParamsError
 from maddpgx.logs import GAME_TOUCH_SCHEMA, TEAM_SCHEMA, read_log, write_log
+from maddpgx.rl import greedy as greedy_module
 from maddpgx.rl.approximator import OpponentApproximator, SharedApproximators, tracked_agents
 from maddpgx.rl.greedy import greedy_episodes
 from maddpgx.rl.networks import init_generators
@@ -438,3 +439,18 @@ def test_the_train_stage_trains_each_of_mpe2s_nine_scenarios(tmp_path, pathway):
         proc = run_stage("train", tmp_path, "--params", str(params), "--config", "run", "--out-dir", f"out/{game}")
         assert proc.returncode == 0, (game, proc.stderr)
         assert read_episodes(tmp_path / "out" / game / "episodes" / "run.parquet").episode.max() == 2
+
+
+def test_stochastic_evaluation_acts_as_in_training_on_draws_no_training_step_made():
+    """The MADDPG paper's evaluation (openai/maddpg's benchmark mode): the policies sample as in training,
+    nothing learns; its exploration draws start far past any training's, so no episode replays training's
+    noise. Greedy play beside it, in the original pathway with two action sizes (one-hots of each width)."""
+    raw = pathway_raw("simple_speaker_listener", {"maddpg": {"good": {"algo": "maddpg"}}})
+    params = parse_params(raw)
+    models = {"seeds": params.train.seeds, "agents": train_config(params, "maddpg", progress=False).models}
+    greedy = greedy_episodes(params, "maddpg", models, 4)
+    sampled = greedy_episodes(params, "maddpg", models, 4, explore=True)
+    again = greedy_episodes(params, "maddpg", models, 4, explore=True)
+    pd.testing.assert_frame_equal(sampled, again)  # reproducible
+    assert not sampled.good.equals(greedy.good) and list(sampled.columns) == list(greedy.columns)
+    assert greedy_module.EVALUATION_DRAWS > params.train.episodes * params.env.max_cycles * 2

@@ -60,9 +60,12 @@ def greedy_actions(learner: Learner, obs: list[np.ndarray], vectors: bool) -> np
 
 def agents_actions(learner: Learner, actions: list[torch.Tensor], vectors: bool) -> np.ndarray:
     """Each agent's action ``[S, act_dim_i]`` as the env takes them: ``[S, N]`` indices, or ``[S, N, act_dim]``
-    vectors (agents of one action size: vector actions are simple_tag's)."""
+    vectors (a narrower agent's zero-padded, as the twins read them)."""
     if vectors:
-        return torch.stack(actions, dim=1).numpy()
+        if learner.spec.uniform:
+            return torch.stack(actions, dim=1).numpy()
+        width = learner.spec.act_dim
+        return torch.stack([torch.nn.functional.pad(a, (0, width - a.shape[-1])) for a in actions], dim=1).numpy()
     if learner.spec.uniform:
         return torch.stack(actions, dim=1).argmax(-1).numpy()
     return torch.stack([a.argmax(-1) for a in actions], dim=1).numpy()

@@ -33,7 +33,7 @@ from maddpgx.rl import greedy as greedy_module
 from maddpgx.rl.approximator import OpponentApproximator, SharedApproximators, tracked_agents
 from maddpgx.rl.greedy import greedy_episodes
 from maddpgx.rl.networks import init_generators
-from maddpgx.rl.rollout import greedy_actions
+from maddpgx.rl.rollout import greedy_actions, greedy_measures
 from maddpgx.rl.train import run, train_config
 from maddpgx.summary import (
     GAME_TOUCH_EPISODES_SCHEMA,
@@ -219,9 +219,12 @@ def test_two_action_sizes_reach_the_buffer_critics_and_greedy_play():
     obs = env.reset([5, 6])
     actions = greedy_actions(result.learner, obs, vectors=False)
     assert actions.shape == (2, 2) and actions[:, 0].max() < 3
-    greedy = greedy_episodes(params, "maddpgx", {"seeds": params.train.seeds, "agents": result.models}, 3)
+    models = {"seeds": params.train.seeds, "agents": result.models}
+    greedy = greedy_episodes(params, "maddpgx", models, 3)
     assert list(greedy.columns) == ["seed", "episode", "good", "good_success", "good_distance", "good_distance_mean",
                                     "collisions"]
+    with pytest.raises(ParamsError, match="one-team game, whose counts do not apply"):
+        greedy_measures(params, "maddpgx", models, 3)
 
 
 def test_a_team_game_with_two_action_sizes_resumes_exactly(tmp_path):
@@ -441,7 +444,7 @@ def test_the_train_stage_trains_each_of_mpe2s_nine_scenarios(tmp_path, pathway):
         assert read_episodes(tmp_path / "out" / game / "episodes" / "run.parquet").episode.max() == 2
 
 
-def test_stochastic_evaluation_acts_as_in_training_on_draws_no_training_step_made():
+def test_stochastic_evaluation_acts_as_in_training_on_draws_no_training_step_made(monkeypatch):
     """The MADDPG paper's evaluation (openai/maddpg's benchmark mode): the policies sample as in training,
     nothing learns; its exploration draws start far past any training's, so no episode replays training's
     noise. Greedy play beside it, in the original pathway with two action sizes (one-hots of each width)."""
@@ -454,3 +457,7 @@ def test_stochastic_evaluation_acts_as_in_training_on_draws_no_training_step_mad
     pd.testing.assert_frame_equal(sampled, again)  # reproducible
     assert not sampled.good.equals(greedy.good) and list(sampled.columns) == list(greedy.columns)
     assert greedy_module.EVALUATION_DRAWS > params.train.episodes * params.env.max_cycles * 2
+    # From the stream's start it would replay the draws training's first episodes made: they are not these.
+    monkeypatch.setattr(greedy_module, "EVALUATION_DRAWS", 0)
+    replayed = greedy_episodes(params, "maddpg", models, 4, explore=True)
+    assert not replayed.good.equals(sampled.good)

@@ -236,9 +236,13 @@ class RunConfig(_Strict):
     adversary: SideParams | None = None
     good: SideParams | None = None
 
+    def _named(self) -> tuple[str, ...]:
+        """The sides it names, in SIDE_PAIRS' order."""
+        return tuple(dict.fromkeys(s for pair in SIDE_PAIRS for s in pair if getattr(self, s) is not None))
+
     @model_validator(mode="after")
     def _a_games_sides(self) -> RunConfig:
-        given = tuple(dict.fromkeys(s for pair in SIDE_PAIRS for s in pair if getattr(self, s) is not None))
+        given = self._named()
         if given not in SIDE_PAIRS:
             pairs = " or ".join(" and ".join(pair) + (" alone (a one-team game)" if len(pair) == 1 else "")
                                 for pair in SIDE_PAIRS)  # fmt: skip
@@ -247,9 +251,8 @@ class RunConfig(_Strict):
 
     @property
     def sides(self) -> tuple[str, ...]:
-        """Its sides' names, adversaries first."""
-        given = tuple(dict.fromkeys(s for pair in SIDE_PAIRS for s in pair if getattr(self, s) is not None))
-        return next(pair for pair in SIDE_PAIRS if pair == given)
+        """Its sides' names, adversaries first (a pair of SIDE_PAIRS, which the validator checked)."""
+        return self._named()
 
     def side(self, team: str) -> SideParams:
         """The side that team ``team`` (a reward log's ``team`` name) runs."""

@@ -146,8 +146,7 @@ def team_raw(base: dict[str, Any], game: str, teams: TeamsParams) -> dict[str, A
     vector twin, the grid's episode length) and the configurations; MADDPGX's left out on a game of one agent
     (``simple``: nobody to approximate)."""
     raw = {"train": copy.deepcopy(base["train"])} if "train" in base else {}
-    env = base.get("env") or {}
-    raw["env"] = {"scenario": game, "backend": "vector", **{k: env[k] for k in ("max_cycles",) if k in env}}
+    raw["env"] = twin_env(base, game)
     raw["configs"] = {name: config.model_dump(exclude_unset=True) for name, config in teams.configs.items()
                       if not (game == "simple" and config.side("good").algo == "maddpgx")}  # fmt: skip
     parse_params(raw, source=f"{game_params_file(game, TEAMS_DIR)} (from {TEAMS_FILE})")  # it validates as written
@@ -242,8 +241,7 @@ def game_raw(base: dict[str, Any], game: str, games: GamesParams) -> dict[str, A
     """Game ``game``'s params file: ``base`` (the grid's params) with the game's env and configurations."""
     raw = {key: copy.deepcopy(base[key]) for key in ("env", "train") if key in base}
     if game != "simple_tag":
-        env = raw.get("env") or {}
-        raw["env"] = {"scenario": game, "backend": "vector", **{k: env[k] for k in ("max_cycles",) if k in env}}
+        raw["env"] = twin_env(base, game)
     rename = dict(zip(GENERIC_SIDES, SIDES[game], strict=True))
     raw["configs"] = {
         name: {rename[side]: value for side, value in config.model_dump(exclude_unset=True).items()}
@@ -251,6 +249,13 @@ def game_raw(base: dict[str, Any], game: str, games: GamesParams) -> dict[str, A
     }
     parse_params(raw, source=f"{game_params_file(game)} (from {GAMES_FILE})")  # it validates as written
     return raw
+
+
+def twin_env(base: dict[str, Any], game: str) -> dict[str, Any]:
+    """A game's env section beside simple_tag's grid params ``base``: mpe2's own sizes on its vector twin, with
+    the grid's episode length."""
+    env = base.get("env") or {}
+    return {"scenario": game, "backend": "vector", **{k: env[k] for k in ("max_cycles",) if k in env}}
 
 
 def game_params_file(game: str, root: str = GAMES_DIR) -> str:

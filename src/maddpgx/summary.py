@@ -81,12 +81,11 @@ GAME_TOUCH_EPISODES_SCHEMA = pa.schema([*(f for f in GAME_EPISODES_SCHEMA if not
                                         EPISODES_SCHEMA.field("touches"),
                                         *(f for f in GAME_EPISODES_SCHEMA if f.name.endswith("_entropy"))])  # fmt: skip
 # Sorted integers compress best as deltas, floats split by byte: 3 MB a configuration, not 6.
-ENCODINGS = {"seed": "DELTA_BINARY_PACKED", "episode": "DELTA_BINARY_PACKED", "touches": "DELTA_BINARY_PACKED"}
-ENCODINGS |= {f.name: "BYTE_STREAM_SPLIT" for f in EPISODES_SCHEMA if pa.types.is_floating(f.type)}
-GAME_ENCODINGS = {"seed": "DELTA_BINARY_PACKED", "episode": "DELTA_BINARY_PACKED"}
-GAME_ENCODINGS |= {f.name: "BYTE_STREAM_SPLIT" for f in GAME_EPISODES_SCHEMA if pa.types.is_floating(f.type)}
-TEAM_ENCODINGS = {n: e for n, e in GAME_ENCODINGS.items() if n in TEAM_EPISODES_SCHEMA.names}
-TEAM_ENCODINGS["collisions"] = "DELTA_BINARY_PACKED"
+def encodings(schema: pa.Schema) -> dict[str, str]:
+    """Each column's Parquet encoding: integers (seed, episode, touches, collisions) as deltas, floats split by
+    byte; booleans as they are."""
+    return {f.name: "DELTA_BINARY_PACKED" if pa.types.is_integer(f.type) else "BYTE_STREAM_SPLIT"
+            for f in schema if pa.types.is_integer(f.type) or pa.types.is_floating(f.type)}  # fmt: skip
 ACTING_NETS = ("actor", "approximator")  # what a policies file keeps of each agent's state
 
 
@@ -150,9 +149,6 @@ def _schema(columns: object) -> pa.Schema:
 
 def write_episodes(episodes: pd.DataFrame, path: str | Path) -> None:
     schema = _schema(episodes)
-    encodings = {id(TEAM_EPISODES_SCHEMA): TEAM_ENCODINGS, id(GAME_EPISODES_SCHEMA): GAME_ENCODINGS,
-                 id(GAME_TOUCH_EPISODES_SCHEMA): {**GAME_ENCODINGS, "touches": "DELTA_BINARY_PACKED"}}.get(
-        id(schema), ENCODINGS)  # fmt: skip
     columns = [pa.array(episodes[f.name].to_numpy(), type=f.type, from_pandas=False) for f in schema]
     with atomic_path(path) as tmp:
         pq.write_table(
@@ -160,7 +156,7 @@ def write_episodes(episodes: pd.DataFrame, path: str | Path) -> None:
             tmp,
             compression="zstd",
             use_dictionary=False,
-            column_encoding=encodings,
+            column_encoding=encodings(schema),
         )
 
 

@@ -45,8 +45,7 @@ class VectorCrypto(VectorGame):
 
     def step(self, actions: np.ndarray) -> tuple[list[np.ndarray], np.ndarray]:
         # discrete: a one-hot of the symbol (float64); the vector pathway: the message itself (float32)
-        self.said = self._one_hot(np.asarray(actions, dtype=np.int64)) if not self.vector else \
-            np.stack([self.said_by(actions, i) for i in range(3)], axis=1)  # fmt: skip
+        self.said = np.stack([self.said_by(actions, i) for i in range(3)], axis=1)
         goal = self._one_hot(self.goal)
         bob, eve = self.said[:, 1], self.said[:, 0]
         eve_error = np.sum(np.square(eve - goal), axis=-1)

@@ -39,3 +39,42 @@ def integrate(pos: np.ndarray, vel: np.ndarray, force: np.ndarray) -> None:
 def distance(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """mpe2's ``np.sqrt(np.sum(np.square(a - b)))`` over the last axis."""
     return np.sqrt(np.sum(np.square(a - b), axis=-1))
+
+
+def add_contact_forces(
+    force: np.ndarray, pos: np.ndarray, bodies: np.ndarray, dist_min: np.ndarray, is_self: np.ndarray
+) -> None:
+    """mpe2's pair loop, vectorised, into ``force`` ``[B, N, 2]`` of the movable bodies ``pos`` ``[B, N, 2]``
+    from every colliding body ``bodies`` ``[B, E, 2]`` (the movable ones first, then fixed obstacles);
+    ``dist_min`` ``[N, E]`` the sums of radii, ``is_self`` ``[N, E]`` each body's own column. For pair a < b
+    mpe2 adds +f(p_a - p_b) to a and -f to b; -f(d) equals f(-d) bit for bit, so body j receives
+    f(p_j - p_e) from every other body e, and mpe2's loop order hands them to j in increasing e. Only that
+    summation stays a loop."""
+    delta = pos[:, :, None, :] - bodies[:, None, :, :]
+    dist = np.sqrt(np.sum(np.square(delta), axis=-1))
+    penetration = np.logaddexp(0, -(dist - dist_min) / CONTACT_MARGIN) * CONTACT_MARGIN
+    # A body's pair with itself has delta 0: dividing by 1 there gives a force of exactly +0.0,
+    # and adding +0.0 leaves the running sum unchanged (the sum is never -0.0).
+    f = CONTACT_FORCE * delta / np.where(is_self, 1.0, dist)[..., None] * penetration[..., None]
+    for e in range(f.shape[2]):
+        force += f[:, :, e]
+
+
+def integrate_capped(pos: np.ndarray, vel: np.ndarray, force: np.ndarray, max_speed: np.ndarray) -> np.ndarray:
+    """One step of the movable bodies with a maximum speed each (``max_speed`` ``[N]``): ``pos`` in place, the
+    new velocities returned (mpe2's integrate_state, its speed cap included)."""
+    pos += vel * DT
+    vel = vel * (1 - DAMPING)
+    vel += (force / 1.0) * DT
+    speed = np.sqrt(np.square(vel[..., 0]) + np.square(vel[..., 1]))
+    over = (speed > max_speed[None, :])[..., None]
+    capped = vel / np.where(over, speed[..., None], 1.0) * max_speed[None, :, None]
+    return np.where(over, capped, vel)
+
+
+def boundary_penalty(x: np.ndarray) -> np.ndarray:
+    """mpe2's boundary penalty of |coordinate| ``x``: 0 below 0.9, then linear to 1, then min(exp(2x - 2), 10).
+
+    The exponent is capped at 3 (exp(3) > 10) so that exp never overflows: same values, no warning."""
+    far = np.minimum(np.exp(np.minimum(2 * x - 2, 3.0)), 10)
+    return np.where(x < 0.9, 0.0, np.where(x < 1.0, (x - 0.9) * 10, far))

@@ -37,7 +37,8 @@ class VectorSpread(VectorGame):
         self.pos = np.zeros((batch, n, 2))
         self.vel = np.zeros((batch, n, 2))
         self.landmarks = np.zeros((batch, n, 2))
-        self._pairs = [(a, b) for a in range(n) for b in range(a + 1, n)]
+        self._dist_min = np.full((n, n), 2 * SPREAD_AGENT_SIZE)
+        self._is_self = np.eye(n, dtype=bool)
         self.reset()
 
     def _reset_world(self, b: int, rng: np.random.Generator) -> None:
@@ -56,10 +57,7 @@ class VectorSpread(VectorGame):
         """Observations, rewards ``[B, N]`` and the step's collisions ``[B]`` as mpe2's benchmark_data counts
         them, summed over the agents: each agent counts the others overlapping it (a pair counts twice)."""
         force = self.force(actions)
-        for a, b in self._pairs:  # mpe2's order: p_force[a] = f_a + p_force[a], then b's
-            on_a = physics.contact(self.pos[:, a], self.pos[:, b], 2 * SPREAD_AGENT_SIZE)
-            force[:, a] = on_a + force[:, a]
-            force[:, b] = -on_a + force[:, b]
+        physics.add_contact_forces(force, self.pos, self.pos, self._dist_min, self._is_self)  # agents collide
         physics.integrate(self.pos, self.vel, force)
         nearest = self._nearest()
         global_reward = np.zeros(self.batch)

@@ -25,13 +25,13 @@ import numpy as np
 from gymnasium.utils import seeding
 
 from maddpgx.config import EnvParams
+from maddpgx.envs import physics
 from maddpgx.envs.mpe2_tag import PREDATOR, PREY
 
 # mpe2 1.1.1's simple_tag and World constants.
 PREDATOR_SIZE, PREY_SIZE, OBSTACLE_SIZE = 0.075, 0.05, 0.2
 PREDATOR_ACCEL, PREY_ACCEL = 3.0, 4.0
 PREDATOR_MAX_SPEED, PREY_MAX_SPEED = 1.0, 1.3
-DT, DAMPING, CONTACT_FORCE, CONTACT_MARGIN = 0.1, 0.25, 1e2, 1e-3
 # Discrete action index -> u: no-op, -x, +x, -y, +y.
 _DISCRETE_MOVES = np.array([[0.0, 0.0], [-1.0, 0.0], [1.0, 0.0], [0.0, -1.0], [0.0, 1.0]])
 
@@ -136,25 +136,11 @@ class VectorTagEnv:
         return delta, np.sqrt(np.sum(np.square(delta), axis=-1))
 
     def _add_contact_forces(self, force: np.ndarray) -> None:
-        """mpe2's pair loop, vectorised. For pair a < b mpe2 adds +f(p_a - p_b) to a and -f to b;
-        -f(d) equals f(-d) bit for bit, so body j receives f(p_j - p_e) from every other entity e,
-        and mpe2's loop order hands them to j in increasing e. Only that summation stays a loop."""
-        delta, dist = self._pair_geometry()
-        penetration = np.logaddexp(0, -(dist - self._dist_min) / CONTACT_MARGIN) * CONTACT_MARGIN
-        # A body's pair with itself has delta 0: dividing by 1 there gives a force of exactly +0.0,
-        # and adding +0.0 leaves the running sum unchanged (the sum is never -0.0).
-        f = CONTACT_FORCE * delta / np.where(self._is_self, 1.0, dist)[..., None] * penetration[..., None]
-        for e in range(f.shape[2]):
-            force += f[:, :, e]
+        bodies = np.concatenate([self.pos, self.obstacles], axis=1)
+        physics.add_contact_forces(force, self.pos, bodies, self._dist_min, self._is_self)
 
     def _integrate(self, force: np.ndarray) -> None:
-        self.pos += self.vel * DT
-        self.vel = self.vel * (1 - DAMPING)
-        self.vel += (force / 1.0) * DT
-        speed = np.sqrt(np.square(self.vel[..., 0]) + np.square(self.vel[..., 1]))
-        over = (speed > self.max_speed[None, :])[..., None]
-        capped = self.vel / np.where(over, speed[..., None], 1.0) * self.max_speed[None, :, None]
-        self.vel = np.where(over, capped, self.vel)
+        self.vel = physics.integrate_capped(self.pos, self.vel, force, self.max_speed)
 
     # -- rewards, term by term in mpe2's order ----------------------------------------------
     def _predator_prey_contacts(self, dist: np.ndarray) -> np.ndarray:
@@ -195,7 +181,7 @@ class VectorTagEnv:
                 for k in range(len(self.pred_idx)):
                     rew = rew - bonus[:, k, m]
             if self.params.prey_boundary_penalty:
-                penalty = _bound(np.abs(self.pos[:, q]))
+                penalty = physics.boundary_penalty(np.abs(self.pos[:, q]))
                 rew = rew - penalty[:, 0]
                 rew = rew - penalty[:, 1]
             rewards[:, q] = rew
@@ -230,10 +216,3 @@ class VectorTagEnv:
             index.append(np.array(cols))
         return index
 
-
-def _bound(x: np.ndarray) -> np.ndarray:
-    """mpe2's boundary penalty: 0 below 0.9, then linear to 1, then min(exp(2x - 2), 10).
-
-    The exponent is capped at 3 (exp(3) > 10) so that exp never overflows: same values, no warning."""
-    far = np.minimum(np.exp(np.minimum(2 * x - 2, 3.0)), 10)
-    return np.where(x < 0.9, 0.0, np.where(x < 1.0, (x - 0.9) * 10, far))

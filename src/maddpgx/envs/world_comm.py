@@ -17,7 +17,6 @@ import numpy as np
 
 from maddpgx.envs import physics
 from maddpgx.envs.base import VectorGame
-from maddpgx.envs.tag import _bound
 
 DIM_C, MOVES = 4, 5
 ADVERSARIES, GOOD, FOOD, FORESTS = 4, 2, 2, 2
@@ -74,39 +73,21 @@ class VectorWorldComm(VectorGame):
         """Observations, rewards ``[B, N]`` and the adversary-good contacts after the step ``[B]`` (mpe2's
         benchmark_data, summed over the adversaries)."""
         force = self.force(actions, self.accel)
-        self._add_contact_forces(force)
-        self._integrate(force)
-        self.said = self.said_by(actions, 0)
-        touching = self._touching()  # [B, adversaries, good]
-        return self._observations(), self._rewards(touching), touching.sum(axis=(1, 2))
-
-    def _add_contact_forces(self, force: np.ndarray) -> None:
-        """mpe2's pair loop: body j receives f(p_j - p_e) from every other colliding body e in increasing e
-        (the other agents, then the obstacle), as maddpgx.envs.tag's twin does."""
+        # every body collides with every other and with the obstacle (the other agents, then the obstacle)
         bodies = np.concatenate([self.pos, self.obstacle[:, None]], axis=1)
-        delta = self.pos[:, :, None, :] - bodies[:, None, :, :]
-        dist = np.sqrt(np.sum(np.square(delta), axis=-1))
-        penetration = np.logaddexp(0, -(dist - self._dist_min) / physics.CONTACT_MARGIN) * physics.CONTACT_MARGIN
-        f = physics.CONTACT_FORCE * delta / np.where(self._is_self, 1.0, dist)[..., None] * penetration[..., None]
-        for e in range(f.shape[2]):
-            force += f[:, :, e]
+        physics.add_contact_forces(force, self.pos, bodies, self._dist_min, self._is_self)
+        self.vel = physics.integrate_capped(self.pos, self.vel, force, self.max_speed)
+        self.said = self.said_by(actions, 0)
+        to_good = self._to_good()
+        touching = to_good < ADVERSARY_SIZE + GOOD_SIZE  # [B, adversaries, good]: mpe2's is_collision
+        return self._observations(), self._rewards(to_good, touching), touching.sum(axis=(1, 2))
 
-    def _integrate(self, force: np.ndarray) -> None:
-        self.pos += self.vel * physics.DT
-        self.vel = self.vel * (1 - physics.DAMPING)
-        self.vel += (force / 1.0) * physics.DT
-        speed = np.sqrt(np.square(self.vel[..., 0]) + np.square(self.vel[..., 1]))
-        over = (speed > self.max_speed[None, :])[..., None]
-        capped = self.vel / np.where(over, speed[..., None], 1.0) * self.max_speed[None, :, None]
-        self.vel = np.where(over, capped, self.vel)
+    def _to_good(self) -> np.ndarray:
+        """``[B, adversaries, good]``: each adversary's distance to each good agent."""
+        return physics.distance(self.pos[:, :ADVERSARIES, None], self.pos[:, None, ADVERSARIES:])
 
-    def _touching(self) -> np.ndarray:
-        d = physics.distance(self.pos[:, :ADVERSARIES, None], self.pos[:, None, ADVERSARIES:])
-        return d < ADVERSARY_SIZE + GOOD_SIZE
-
-    def _rewards(self, touching: np.ndarray) -> np.ndarray:
+    def _rewards(self, to_good: np.ndarray, touching: np.ndarray) -> np.ndarray:
         rewards = np.zeros((self.batch, self.n))
-        to_good = physics.distance(self.pos[:, :ADVERSARIES, None], self.pos[:, None, ADVERSARIES:])  # [B, 4, 2]
         for a in range(ADVERSARIES):
             rew = 0 - 0.1 * to_good[:, a].min(axis=1)
             for g in range(GOOD):  # mpe2: for ag in agents: for adv in adversaries: rew += 5, each its own addition
@@ -119,7 +100,7 @@ class VectorWorldComm(VectorGame):
             for a in range(ADVERSARIES):
                 rew = rew - 5.0 * touching[:, a, g]
             for p in range(2):
-                rew = rew - 2 * _bound(np.abs(self.pos[:, ADVERSARIES + g, p]))
+                rew = rew - 2 * physics.boundary_penalty(np.abs(self.pos[:, ADVERSARIES + g, p]))
             for k in range(FOOD):
                 rew = rew + 2.0 * (to_food[:, g, k] < GOOD_SIZE + FOOD_SIZE)
             rewards[:, ADVERSARIES + g] = rew - 0.05 * to_food[:, g].min(axis=1)
@@ -157,8 +138,7 @@ class VectorWorldComm(VectorGame):
     def distances(self) -> tuple[np.ndarray, np.ndarray]:
         """Per world: the good agents' nearest distance to a food, and the adversaries' to a good agent."""
         to_food = physics.distance(self.pos[:, ADVERSARIES:, None], self.food[:, None])
-        to_good = physics.distance(self.pos[:, :ADVERSARIES, None], self.pos[:, None, ADVERSARIES:])
-        return to_food.min(axis=(1, 2)), to_good.min(axis=(1, 2))
+        return to_food.min(axis=(1, 2)), self._to_good().min(axis=(1, 2))
 
     def outcome(self) -> tuple[np.ndarray, np.ndarray]:
         """Per world: whether a good agent is on a food, and whether an adversary touches a good agent."""

@@ -25,7 +25,7 @@ import torch.nn.functional as F
 
 from maddpgx.config import ApproximatorParams
 from maddpgx.rl.history import latest
-from maddpgx.rl.networks import StackedMLP, adam, by_part, log_softmax, softmax, squash
+from maddpgx.rl.networks import StackedMLP, adam, by_part, consecutive, log_softmax, softmax, squash
 
 # A padded logit: exp(MASKED - max) is exactly 0 in float32, and MASKED * 0 is 0 (where -inf would give NaN).
 MASKED = -1e9
@@ -125,7 +125,8 @@ class OpponentApproximator:
 
     @torch.no_grad()
     def predict(self, obs: Sequence[torch.Tensor]) -> torch.Tensor:
-        """m_i: the approximations ``[S, B, K * act_dim]`` in tracked-agent order, detached."""
+        """m_i: the approximations ``[S, B, sum of the tracked agents' action sizes]`` in tracked-agent order,
+        detached."""
         return self._shaped_predictions(self.net(self._input(obs), rows=self.rows), 1)
 
     def _by_part(self, f, out: torch.Tensor) -> torch.Tensor:
@@ -225,14 +226,6 @@ def _stacked_input(approximators: Sequence[OpponentApproximator], obs: Sequence[
     return own.unsqueeze(1).expand(g, len(first.tracked), s, b, d).reshape(-1, b, d)
 
 
-def _slices(parts: Sequence[int]) -> list[slice]:
-    out, start = [], 0
-    for width in parts:
-        out.append(slice(start, start + width))
-        start += width
-    return out
-
-
 class SharedApproximators:
     """Online approximators of several agents, stacked into one network with one optimizer.
 
@@ -255,11 +248,12 @@ class SharedApproximators:
         self.members = list(members)
         # Tracked agents that move and speak (the original pathway): each row's parts, as column slices of its
         # tracked agent's action, and which rows track it; None where every tracked agent has one part.
-        self.parts: list[tuple[torch.Tensor, list[slice]]] | None = None
+        self.parts: list[tuple[torch.Tensor, tuple[slice, ...]]] | None = None
         if first.multi_part:
             k, s = len(first.tracked), first.num_seeds
             tracked_of_row = (torch.arange(len(members) * k * s) // s) % k
-            self.parts = [(torch.nonzero(tracked_of_row == j).squeeze(1), _slices(first.parts[j])) for j in range(k)]
+            self.parts = [(torch.nonzero(tracked_of_row == j).squeeze(1), consecutive(first.parts[j]))
+                          for j in range(k)]  # fmt: skip
         # [G, 1, act_dim]: every member's mask (see OpponentApproximator.mask), rows in the stack's order
         self.mask = None if first.mask is None else first.mask.view(len(first.tracked), 1, -1).repeat_interleave(
             first.num_seeds, 0).repeat(len(members), 1, 1)

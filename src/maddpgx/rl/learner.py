@@ -42,6 +42,7 @@ from maddpgx.rl.networks import (
     adam,
     by_part,
     clip_grad_norm_per_seed,
+    consecutive,
     init_generators,
     one_hot_argmax,
     soft_update,
@@ -369,7 +370,6 @@ class Learner:
             index = noisy.argmax(-1)
         one_hot = self._one_hot[index]
         if self._multi_part:  # one-hots per part (the vector pathway's; the env takes the vector)
-            one_hot = one_hot.copy()
             if self.train.explore == "gumbel":
                 self._by_part(out, entropy, one_hot, logits=noisy)
             else:
@@ -382,24 +382,18 @@ class Learner:
         the vectorised pass's over the whole vector: the entropy (the parts' sum) and the action, the soft
         sample (``gumbel_soft``) or a one-hot per part. ``logits``: the logits with the step's Gumbel noise;
         ``noise``: ``softmax_noise``'s, added to each part's own probabilities."""
-        soft = self.train.explore == "gumbel_soft"
         for i in self._multi_part:
-            start, total = 0, np.zeros(out.shape[0], dtype=np.float32)
-            for width in self.spec.parts(i):
-                cols = slice(start, start + width)
+            total = np.zeros(out.shape[0], dtype=np.float32)
+            for cols in consecutive(self.spec.parts(i)):
                 lp = out[:, i, cols] - out[:, i, cols].max(-1, keepdims=True)
                 lp -= np.log(np.exp(lp).sum(-1, keepdims=True))
                 total += -(np.exp(lp) * lp).sum(-1)
-                if logits is not None:
-                    x = np.exp(logits[:, i, cols] - logits[:, i, cols].max(-1, keepdims=True))
-                    chosen = None if soft else x.argmax(-1)
-                    if soft:
-                        action[:, i, cols] = x / x.sum(-1, keepdims=True)
+                if self.train.explore == "gumbel_soft":
+                    x = np.exp(logits[:, i, cols] - logits[:, i, cols].max(-1, keepdims=True))  # type: ignore[index]
+                    action[:, i, cols] = x / x.sum(-1, keepdims=True)
                 else:
-                    chosen = (np.exp(lp) + noise[:, i, cols]).argmax(-1)  # type: ignore[index]
-                if chosen is not None:
-                    action[:, i, cols] = np.eye(width, dtype=np.float32)[chosen]
-                start += width
+                    score = logits[:, i, cols] if logits is not None else np.exp(lp) + noise[:, i, cols]  # type: ignore[index]
+                    action[:, i, cols] = np.eye(cols.stop - cols.start, dtype=np.float32)[score.argmax(-1)]
             entropy[:, i] = total
 
     def packed(self, actions: np.ndarray) -> np.ndarray:

@@ -182,17 +182,23 @@ def one_hot_argmax(x: torch.Tensor) -> torch.Tensor:
     return torch.zeros_like(x).scatter_(-1, x.argmax(-1, keepdim=True), 1.0)
 
 
+def consecutive(widths: Sequence[int], start: int = 0) -> tuple[slice, ...]:
+    """The slices of fields of these widths laid side by side from ``start`` (a replay row's fields, an
+    action's parts)."""
+    slices = []
+    for w in widths:
+        slices.append(slice(start, start + w))
+        start += w
+    return tuple(slices)
+
+
 def by_part(f, x: torch.Tensor, parts: Sequence[int]) -> torch.Tensor:
     """``f`` (softmax, log_softmax, one_hot_argmax) on each part of the last dimension on its own: an agent that
     moves and speaks in the original pathway has a move part and a speech part, each its own softmax
     (openai/maddpg's SoftMultiCategoricalPdType); one part is ``f`` itself."""
     if len(parts) == 1:
         return f(x)
-    out, start = [], 0
-    for width in parts:
-        out.append(f(x[..., start : start + width]))
-        start += width
-    return torch.cat(out, dim=-1)
+    return torch.cat([f(x[..., cols]) for cols in consecutive(parts)], dim=-1)
 
 
 # The smallest normal float32. Adam's second moments are 0 or at least this (denormals flush

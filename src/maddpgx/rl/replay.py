@@ -17,6 +17,8 @@ from dataclasses import dataclass
 
 import torch
 
+from maddpgx.rl.networks import consecutive
+
 
 @dataclass
 class Batch:
@@ -47,10 +49,10 @@ class RowLayout:
         widths = [act_dims] * n if isinstance(act_dims, int) else list(act_dims)
         rewards = slice(obs_total + sum(widths), obs_total + sum(widths) + n)
         return cls(
-            obs=_consecutive(0, obs_dims),
-            actions=_consecutive(obs_total, widths),
+            obs=consecutive(obs_dims),
+            actions=consecutive(widths, obs_total),
             rewards=rewards,
-            next_obs=_consecutive(rewards.stop, obs_dims),
+            next_obs=consecutive(obs_dims, rewards.stop),
         )
 
     @property
@@ -168,10 +170,3 @@ class ReplayBuffer:
         """Views of everything stored so far ``[S, size, dim]``."""
         return self.fields(self.rows[:, : self.size])
 
-
-def _consecutive(start: int, widths: Sequence[int]) -> tuple[slice, ...]:
-    slices = []
-    for w in widths:
-        slices.append(slice(start, start + w))
-        start += w
-    return tuple(slices)

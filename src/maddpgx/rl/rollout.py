@@ -158,15 +158,16 @@ def greedy_stats(
 def greedy_measures(
     params: Params, config: str, models: dict[str, object], episodes: int = 20, reset_seeds: Sequence[int] | None = None
 ) -> pd.DataFrame:
-    """Per seed, greedy episodes of its final policies on any game (``env.scenario``), from resets no
+    """Per seed, greedy episodes of its final policies on any two-team game (``env.scenario``), from resets no
     training episode used (by default), read with the measures of maddpgx.analysis.measures: the share of
     episodes whose good team's reward is above zero and above the adversaries' sum, and the game's own
     outcome (simple_tag: touches per episode; another game: each team's success at the episode's end)."""
+    if params.env.one_team:  # no adversaries: its measures are the episodes file's (maddpgx.rl.greedy)
+        raise ParamsError(f"{config}: {params.env.scenario} is a one-team game, whose counts do not apply; "
+                          "its greedy measures are maddpgx.rl.greedy.greedy_episodes'")  # fmt: skip
     seeds = list(models["seeds"])  # type: ignore[call-overload]
     env = make_batched_env(params.env, len(seeds))
     learner = load_learner(params, config, models, env)
-    if params.env.one_team:
-        return _team_measures(learner, env, params, seeds, episodes, reset_seeds)
     adversaries, good = params.env.sides
     good_idx = [i for i, t in enumerate(env.teams) if t == good]
     adversary_idx = [i for i, t in enumerate(env.teams) if t == adversaries]
@@ -190,26 +191,6 @@ def greedy_measures(
             outcomes["adversary_success"] += success[1]
         episode_reward[:] = 0.0
     return pd.DataFrame({"seed": seeds, **{k: v / episodes for k, v in {**sums, **outcomes}.items()}})
-
-
-def _team_measures(
-    learner: Learner, env: BatchedEnv, params: Params, seeds: list[int], episodes: int,
-    reset_seeds: Sequence[int] | None,
-) -> pd.DataFrame:
-    """greedy_measures on a one-team game: per seed, the means per episode of maddpgx.analysis.measures'
-    TEAM_MEASURES (the team's reward, its outcome and distance at the episode's end, its agents' contacts)."""
-    names = ("good", "good_success", "good_distance", "good_distance_mean", "collisions")
-    totals = {name: np.zeros(len(seeds)) for name in names}
-    obs = env.reset(list(reset_seeds) if reset_seeds is not None else unused_resets(seeds))
-    for step, (_, rewards, contacts) in enumerate(greedy_play(learner, env, obs, episodes, params.env), start=1):
-        totals["good"] += rewards.sum(1)
-        if contacts is not None:
-            totals["collisions"] += contacts
-        totals["good_distance_mean"] += env.distances()[0] / params.env.max_cycles  # type: ignore[union-attr]
-        if step % params.env.max_cycles == 0:
-            totals["good_success"] += env.outcome()[0]  # type: ignore[union-attr]
-            totals["good_distance"] += env.distances()[0]  # type: ignore[union-attr]
-    return pd.DataFrame({"seed": seeds, **{k: v / episodes for k, v in totals.items()}})
 
 
 def random_play(params: Params, episodes: int = 100) -> pd.DataFrame:

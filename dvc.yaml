@@ -8,7 +8,8 @@ vars:
   - params.extra.yaml  # its blocks: the train_extra@ stages
   - params.games.yaml:trained,extensions  # the games grid's trained configurations and their extensions:
     # the train_games@ and train_games_extension@ stages
-  - params.paper.yaml:paper_runs  # issue #62's committed runs: the train_paper@ stages
+  - params.paper.yaml:paper_runs,entropy_block  # issue #62's committed runs: the train_paper@ stages, and
+    # what git keeps of each
 stages:
   train:
     foreach: ${configs}
@@ -376,14 +377,17 @@ stages:
     foreach: ${paper_runs}
     do:
       cmd:
-        - python stages/train.py --params data/paper/params/${item.game}-${item.setup}.yaml --config ${item.config} --out-dir data/paper/summary/${item.game}-${item.setup} --checkpoints-dir data/paper/checkpoints/${item.game}-${item.setup}
+        - python stages/train.py --params data/paper/params/${item.game}-${item.setup}.yaml --config ${item.config} --out-dir data/paper/full/${item.game}-${item.setup} --checkpoints-dir data/paper/checkpoints/${item.game}-${item.setup}
+        - python stages/compact_run.py --config ${item.config} --full-dir data/paper/full/${item.game}-${item.setup} --entropy-block ${entropy_block} --out-dir data/paper/summary/${item.game}-${item.setup}
         - python stages/record_machine.py --out data/paper/summary/${item.game}-${item.setup}/machine/${item.config}.json
       deps:
         - stages/train.py
+        - stages/compact_run.py
         - stages/record_machine.py
         - src/maddpgx/__init__.py
         - src/maddpgx/atomic.py
         - src/maddpgx/cli.py
+        - src/maddpgx/compact.py
         - src/maddpgx/config.py
         - src/maddpgx/envs/__init__.py
         - src/maddpgx/envs/adversary.py
@@ -432,6 +436,8 @@ stages:
             - train.device
             - train.target_update
             - env
+        - params.paper.yaml:
+            - entropy_block
       outs:
         - data/paper/summary/${item.game}-${item.setup}/episodes/${item.config}.parquet:
             cache: false
@@ -456,6 +462,7 @@ stages:
         - src/maddpgx/analysis/power.py
         - src/maddpgx/atomic.py
         - src/maddpgx/cli.py
+        - src/maddpgx/compact.py
         - src/maddpgx/config.py
         - src/maddpgx/envs/__init__.py
         - src/maddpgx/envs/adversary.py
@@ -1457,6 +1464,7 @@ stages:
       - src/maddpgx/analysis/tables.py
       - src/maddpgx/atomic.py
       - src/maddpgx/cli.py
+      - src/maddpgx/compact.py
       - src/maddpgx/config.py
       - src/maddpgx/envs/__init__.py
       - src/maddpgx/envs/adversary.py
@@ -1511,6 +1519,8 @@ stages:
       - reports/paper_readings.csv:
           cache: false
       - reports/paper_screens.csv:
+          cache: false
+      - reports/paper_entropy.csv:
           cache: false
       - reports/paper:
           cache: false

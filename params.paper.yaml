@@ -38,6 +38,9 @@ screens:
   after_all: {train: {target_update: after_all}}  # Algorithm 1's target updates
 screen_games:
   simple_tag: [adversary_maddpg, good_maddpg]
+# What git keeps of a run (maddpgx.compact; issue #62: at most 0.5 MB a run): every episode's outcomes,
+# rewards and distances in float16, each team's action entropy as its mean over blocks of this many episodes.
+entropy_block: 100
 # The train stages (dvc.yaml: train_paper@<game>-<setup>-<config>), one line added as each run is committed
 # with its outputs, so that a fresh clone trains nothing.
 paper_runs:

@@ -5,7 +5,8 @@ data/paper/eval/<key>.csv), episodes and machine record (data/paper/summary/<gam
 recipe for predator-prey's all-at-once screen (data/games/summary/simple_tag: adversary_maddpg, good_maddpg, where
 params.games.yaml's trained lists them);
 writes reports/PAPER.md, reports/paper_values.csv (every seed's measures in every window),
-reports/paper_figures.csv, reports/paper_readings.csv, reports/paper_screens.csv and reports/paper/<game>.png
+reports/paper_figures.csv, reports/paper_readings.csv, reports/paper_screens.csv, reports/paper_entropy.csv
+(each run's end-of-training entropy) and reports/paper/<game>.png
 (learning curves). A game none of whose runs is trained yet shows "not trained yet".
 """
 
@@ -19,6 +20,7 @@ import pandas as pd
 from maddpgx.analysis import paper as reading
 from maddpgx.atomic import write_text
 from maddpgx.cli import guarded, stage_args
+from maddpgx.compact import read_compact
 from maddpgx.config import read_yaml
 from maddpgx.errors import ParamsError
 from maddpgx.games_params import parse_games
@@ -39,16 +41,18 @@ def main() -> None:
     plan = paper.plan
     if plan is None:
         raise ParamsError(f"{args.paper}: no plan; stage paper reads data/paper_plan.md's `plan`")
-    values, episodes, machines = [], {}, {}
+    values, episodes, by_run, machines, sizes = [], {}, {}, {}, {}
     for key, run in paper.paper_runs.items():  # everything read and checked before anything is written
         evaluation = Path(args.eval_dir) / f"{key}.csv"
         values.append(read_upstream_csv(evaluation, reading.VALUE_COLUMNS, f"paper_eval@{key}"))
         folder = Path(args.summary_dir) / f"{run.game}-{run.setup}"
+        files = [folder / "episodes" / f"{run.config}.parquet", folder / "policies" / f"{run.config}.pt"]
+        by_run[key] = read_compact(files[0], f"train_paper@{key}")
         if run.setup == SETUP:
-            episodes.setdefault(run.game, {})[run.config] = read_stage_episodes(
-                folder / "episodes" / f"{run.config}.parquet", f"train_paper@{key}")
+            episodes.setdefault(run.game, {})[run.config] = by_run[key]
         m = read_machine(folder / "machine" / f"{run.config}.json", f"train_paper@{key}")
         machines[key] = f"{m['cpu']}, {m['vector_capability']}"
+        sizes[key] = sum(f.stat().st_size for f in files if f.is_file()) / by_run[key].seed.nunique()
     # #51's recipe, its last training episodes, where the games grid trained them (a pipeline copy has none).
     games_trained = parse_games(read_yaml(args.games), source=args.games).trained
     screened = "simple_tag" in paper.screen_games
@@ -73,12 +77,14 @@ def main() -> None:
         measures = list(dict.fromkeys(f.measure for f in plan.figures if f.game == game))
         plots.save(page.plot_curves(episodes.get(game, {}), measures, game, plan.window), out / "paper" / f"{game}.png")
         curves[game] = f"paper/{game}.png"
+    entropies = reading.end_of_training(by_run, plan.window)
     text = page.render(figures, readings, direction, screens, secondary, machines, len(paper.paper_runs),
-                       len(paper.planned()), curves)  # fmt: skip
+                       len(paper.planned()), curves, entropies, sizes, plan.window)  # fmt: skip
     table.to_csv(out / "paper_values.csv", index=False)
     figures.to_csv(out / "paper_figures.csv", index=False)
     readings.to_csv(out / "paper_readings.csv", index=False)
     screens.to_csv(out / "paper_screens.csv", index=False)
+    entropies.to_csv(out / "paper_entropy.csv", index=False)
     write_text(out / "PAPER.md", text)
 
 

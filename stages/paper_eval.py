@@ -16,7 +16,7 @@ import sys
 
 import pandas as pd
 
-from maddpgx import summary
+from maddpgx import compact, summary
 from maddpgx.analysis.paper import long_values, seed_values
 from maddpgx.atomic import write_text
 from maddpgx.cli import guarded
@@ -45,7 +45,7 @@ def main() -> None:
         raise ParamsError(f"{args.paper}: paper_runs has no {args.run} (trained runs: {known})")
     plan, folder = paper.plan, f"{args.summary_dir}/{run.game}-{run.setup}"
     params = load_params(paper_params_file(run.game, run.setup, args.params_dir))
-    episodes = summary.read_episodes(f"{folder}/episodes/{run.config}.parquet")
+    episodes = compact.read_compact(f"{folder}/episodes/{run.config}.parquet", f"train_paper@{args.run}")
     if plan.window > episodes.episode.max() + 1:
         raise ParamsError(f"{args.paper}: plan.window ({plan.window}) is longer than the run ({args.run})")
     configure_process()

@@ -21,6 +21,18 @@ RAW = read_yaml(ROOT / PAPER_FILE)
 PLAN = parse_paper(RAW).plan
 
 
+def _train_paper_run(cwd, game: str, config: str) -> None:
+    """train_paper@'s commands on params/<game>-openai.yaml: train into full/, the compact copy into summary/."""
+    for stage, *args in (
+        ("train", "--params", f"params/{game}-openai.yaml", "--config", config, "--out-dir", f"full/{game}-openai"),
+        ("compact_run", "--config", config, "--full-dir", f"full/{game}-openai", "--entropy-block",
+         str(RAW["entropy_block"]), "--out-dir", f"summary/{game}-openai"),
+        ("record_machine", "--out", f"summary/{game}-openai/machine/{config}.json"),
+    ):  # fmt: skip
+        proc = run_stage(stage, cwd, *args)
+        assert proc.returncode == 0, proc.stderr
+
+
 def _values(game: str, measure: str, by_config: dict[str, np.ndarray], setup: str = "openai",
             window: str = "stochastic") -> pd.DataFrame:  # fmt: skip
     rows = [{"game": game, "setup": setup, "config": config, "window": window, "seed": seed, "measure": measure,
@@ -112,9 +124,7 @@ def test_the_evaluation_stage_writes_every_seeds_measures_in_three_windows(tmp_p
     params["train"].update({**TINY_PIPELINE_TRAIN, "episodes": 4, "seeds": [0, 1], "checkpoint_every": 0})
     (tmp_path / "params").mkdir()
     (tmp_path / "params" / f"{game}-openai.yaml").write_text(yaml.safe_dump(params))
-    out = f"summary/{game}-openai"
-    proc = run_stage("train", tmp_path, "--params", f"params/{game}-openai.yaml", "--config", config, "--out-dir", out)
-    assert proc.returncode == 0, proc.stderr
+    _train_paper_run(tmp_path, game, config)
     args = ["--run", f"{game}-openai-{config}", "--paper", "params.paper.yaml", "--params-dir", "params",
             "--summary-dir", "summary", "--out-dir", "eval"]  # fmt: skip
     proc = run_stage("paper_eval", tmp_path, *args)
@@ -142,10 +152,7 @@ def test_the_page_gives_each_figure_beside_ours_and_says_what_is_not_trained(tmp
     params["train"].update({**TINY_PIPELINE_TRAIN, "episodes": 4, "checkpoint_every": 0})
     (tmp_path / "params").mkdir()
     (tmp_path / "params" / f"{game}-openai.yaml").write_text(yaml.safe_dump(params))
-    out = f"summary/{game}-openai"
-    assert run_stage("train", tmp_path, "--params", f"params/{game}-openai.yaml", "--config", config,
-                     "--out-dir", out).returncode == 0  # fmt: skip
-    assert run_stage("record_machine", tmp_path, "--out", f"{out}/machine/{config}.json").returncode == 0
+    _train_paper_run(tmp_path, game, config)
     assert run_stage("paper_eval", tmp_path, "--run", key, "--paper", "params.paper.yaml", "--params-dir", "params",
                      "--summary-dir", "summary", "--out-dir", "eval").returncode == 0  # fmt: skip
     args = ["--paper", "params.paper.yaml", "--games", str(ROOT / "params.games.yaml"), "--eval-dir", "eval",
@@ -161,8 +168,22 @@ def test_the_page_gives_each_figure_beside_ours_and_says_what_is_not_trained(tmp
     assert "all at once (#51's recipe)" in text  # predator-prey's screen reads #51's committed runs
     assert sorted(p.name for p in (tmp_path / "reports" / "paper").glob("*.png")) == sorted(
         f"{g}.png" for g in RAW["games"])
+    runs = text.split("## The runs")[1].split("## ")[0]
+    assert f"| `{key}` | " in runs and "| good " in runs and " of 2) |" in runs  # its entropy, 2 seeds
+    entropy = pd.read_csv(tmp_path / "reports" / "paper_entropy.csv")
+    assert entropy.run.tolist() == [key] and entropy.side.tolist() == ["good"] and entropy.entropy.between(0, 2).all()
     figures = pd.read_csv(tmp_path / "reports" / "paper_figures.csv")
     assert set(figures.loc[figures.config.eq(config) & figures.game.eq(game), "where"]) <= {"inside", "above", "below"}
     (tmp_path / "eval" / f"{key}.csv").unlink()
     proc = run_stage("paper", tmp_path, *args)
     assert proc.returncode == 2 and f"paper_eval@{key}" in proc.stderr and len(proc.stderr.splitlines()) == 1
+
+
+def test_end_of_training_entropy_counts_the_collapsed_seeds():
+    episodes = pd.DataFrame({"seed": np.repeat([0, 1, 2], 4), "episode": np.tile(range(4), 3),
+                             "adversary_entropy": [1.0, 1.0, 0.05, 0.05, 1.0, 1.0, 0.5, 0.5, 1.0, 1.0, 0.02, 0.06],
+                             "good_entropy": np.full(12, 1.5)})  # fmt: skip
+    table = paper.end_of_training({"g-openai-c": episodes}, window=2).set_index("side")
+    assert table.loc["adversary", "entropy"] == pytest.approx((0.05 + 0.5 + 0.04) / 3)
+    assert table.loc["adversary", "collapsed"] == 2 and table.loc["good", "collapsed"] == 0
+    assert (table.runs == 3).all()

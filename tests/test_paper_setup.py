@@ -8,6 +8,8 @@ import copy
 import pytest
 import yaml
 
+from maddpgx import compact
+from maddpgx.compact import read_compact
 from maddpgx.config import parse_params, read_yaml
 from maddpgx.errors import ParamsError
 from maddpgx.paper_params import PAPER_DIR, PAPER_FILE, load_paper, paper_params_file, parse_paper
@@ -113,6 +115,13 @@ def test_a_paper_run_trains_from_its_params_file(tmp_path, game):
     raw["train"].update({**TINY_PIPELINE_TRAIN, "episodes": 4, "seeds": [0], "checkpoint_every": 0})
     params = tmp_path / "p.yaml"
     params.write_text(yaml.safe_dump(raw))
-    proc = run_stage("train", tmp_path, "--params", str(params), "--config", "maddpg", "--out-dir", "out")
+    proc = run_stage("train", tmp_path, "--params", str(params), "--config", "maddpg", "--out-dir", "full")
     assert proc.returncode == 0, proc.stderr
-    assert read_episodes(tmp_path / "out" / "episodes" / "maddpg.parquet").episode.max() == 3
+    # train_paper@'s second command: what git keeps of the run
+    proc = run_stage("compact_run", tmp_path, "--config", "maddpg", "--full-dir", "full", "--entropy-block",
+                     str(RAW["entropy_block"]), "--out-dir", "out")  # fmt: skip
+    assert proc.returncode == 0, proc.stderr
+    full = read_episodes(tmp_path / "full" / "episodes" / "maddpg.parquet")
+    assert compact.equal_tables(read_compact(tmp_path / "out" / "episodes" / "maddpg.parquet", "train_paper@x"),
+                                compact.compact_episodes(full, RAW["entropy_block"]))  # fmt: skip
+    assert (tmp_path / "out/policies/maddpg.pt").read_bytes() == (tmp_path / "full/policies/maddpg.pt").read_bytes()

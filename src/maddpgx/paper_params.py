@@ -106,6 +106,9 @@ class PaperParams(_Strict):
     screens: dict[str, Overrides] = Field(default_factory=dict)  # each one departure from the setup
     screen_games: dict[Scenario, list[str]] = Field(default_factory=dict)  # a game's screened configurations
     paper_runs: dict[str, PaperRun] = Field(default_factory=dict)
+    # What git keeps of a run's 60,000 episodes (maddpgx.compact): each team's action entropy as the mean
+    # over blocks of this many episodes, the rest per episode.
+    entropy_block: PositiveInt = 100
     plan: PaperPlan | None = None
 
     def configs_of(self, game: str) -> dict[str, RunConfig]:

@@ -30,6 +30,8 @@ BETTER = {
     "bob_over_eve": ("good", 1),
 }
 VALUE_COLUMNS = ["game", "setup", "config", "window", "seed", "measure", "value"]
+COLLAPSED_BELOW = 0.1  # nats of mean action entropy: a collapsed side, as the grids' pages say it
+RUN_COLUMNS = ["run", "side", "entropy", "runs", "collapsed"]
 
 
 def seed_values(episodes: pd.DataFrame, game: str, max_cycles: int) -> pd.DataFrame:
@@ -187,3 +189,17 @@ def _of_all(values: pd.DataFrame, game: str, measure: str) -> dict[tuple[str, st
     rows = values[(values.game == game) & (values.measure == measure)]
     return {key: group.set_index("seed").value.sort_index()
             for key, group in rows.groupby(["setup", "config", "window"])}  # fmt: skip
+
+
+def end_of_training(episodes: dict[str, pd.DataFrame], window: int) -> pd.DataFrame:
+    """Per run (its stage key) and side: the mean over seeds of each seed's mean action entropy over its last
+    ``window`` training episodes, the seeds, and the seeds below COLLAPSED_BELOW (the plan's "also reported")."""
+    rows = []
+    for key, ep in episodes.items():
+        last = ep[ep.episode > ep.episode.max() - window]
+        columns = [c for c in ep.columns if c.endswith("_entropy")]
+        per_seed = last[columns].astype("float64").groupby(last.seed).mean()
+        rows += [{"run": key, "side": c.removesuffix("_entropy"), "entropy": float(per_seed[c].mean()),
+                  "runs": len(per_seed), "collapsed": int((per_seed[c] < COLLAPSED_BELOW).sum())}
+                 for c in columns]  # fmt: skip
+    return pd.DataFrame(rows, columns=RUN_COLUMNS)

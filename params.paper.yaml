@@ -38,6 +38,9 @@ screens:
   after_all: {train: {target_update: after_all}}  # Algorithm 1's target updates
 screen_games:
   simple_tag: [adversary_maddpg, good_maddpg]
+  # Revision 1 (data/paper_plan.md): cooperative communication's figures lie outside our intervals; its
+  # screens are every one but shaped (simple_tag's key alone).
+  simple_speaker_listener: [maddpg, ddpg]
 # What git keeps of a run (maddpgx.compact; issue #62: at most 0.5 MB a run): every episode's outcomes,
 # rewards and distances in float16, each team's action entropy as its mean over blocks of this many episodes.
 entropy_block: 100
@@ -76,6 +79,9 @@ plan:
     - {game: simple_adversary, measure: adversary_success, config: good_maddpg, value: 0.164}
     - {game: simple_crypto, measure: bob_over_eve, config: maddpg, value: 0.524}
     - {game: simple_crypto, measure: bob_over_eve, config: ddpg, value: 0.251}
+  screen_measures:  # what each screened game's screens are read on
+    simple_tag: [touches]
+    simple_speaker_listener: [target_reached, distance]  # revision 1
   comparisons:
     - {game: simple_speaker_listener, treated: maddpg, baseline: ddpg, side: good, measure: target_reached, direction: true}
     - {game: simple_speaker_listener, treated: maddpg, baseline: ddpg, side: good, measure: distance, primary: false}

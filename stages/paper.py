@@ -69,8 +69,9 @@ def main() -> None:
                  "the training window": reading.figures(table, plan, "training")}  # fmt: skip
     readings = reading.comparisons(table, plan)
     direction = reading.direction(readings)
-    screens = pd.concat([reading.screens(table, plan, game, list(paper.screens), configs, "touches")
-                         for game, configs in paper.screen_games.items()], ignore_index=True)  # fmt: skip
+    screens = pd.concat([reading.screens(table, plan, game, paper.screens_of(game), configs, measure)
+                         for game, configs in paper.screen_games.items()
+                         for measure in plan.screen_measures[game]], ignore_index=True)  # fmt: skip
     out = Path(args.out_dir)
     curves = {}
     for game in paper.games:  # every game's figure, empty until a run of it is trained

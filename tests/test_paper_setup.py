@@ -70,6 +70,25 @@ def test_each_screen_departs_from_the_setup_in_one_thing_only():
     }
 
 
+def test_revision_1_screens_cooperative_communication_with_every_screen_but_simple_tags_own():
+    """data/paper_plan.md's revision 1: speaker-listener's figures lie outside our intervals, so its two
+    configurations get the screens that apply to it; ``shaped`` sets only simple_tag's reward key."""
+    paper, _ = load_paper(ROOT / PAPER_FILE)
+    game = "simple_speaker_listener"
+    assert paper.screens_of(game) == ["discrete", "episodes_25k", "after_all"]
+    assert paper.screens_of("simple_tag") == list(paper.screens) and paper.screens_of("simple_spread") == []
+    assert not (ROOT / paper_params_file(game, "shaped")).exists()
+    setup = _paper_file(game, "openai")
+    for screen, (section, key, value) in {"discrete": ("env", "action_input", "mpe2"),
+                                          "episodes_25k": ("train", "episodes", 25_000),
+                                          "after_all": ("train", "target_update", "after_all")}.items():  # fmt: skip
+        params = _paper_file(game, screen)
+        assert list(params.configs) == ["maddpg", "ddpg"] and getattr(getattr(params, section), key) == value
+        assert getattr(getattr(setup, section), key) != value
+    assert len(paper.planned()) == 16 + 4 * 2 + 3 * 2
+    assert set(paper.plan.screen_measures[game]) == {"target_reached", "distance"}
+
+
 def _bad(edit) -> str:
     raw = copy.deepcopy(RAW)
     edit(raw)
@@ -94,24 +113,33 @@ def test_a_mistyped_paper_file_is_one_line_naming_the_key():
             "game": "simple_spread", "setup": "shaped", "config": "maddpg"}}))
     assert "screen_games.simple_push is not one of games" in _bad(
         lambda r: r["screen_games"].update(simple_push=["maddpg"]))
+    assert "plan.screen_measures has no simple_spread: what are its screens read on?" in _bad(
+        lambda r: r["screen_games"].update(simple_spread=["maddpg"]))
+    assert "plan.screen_measures.simple_tag: 'touchs' is not one of its figures' measures (touches)" in _bad(
+        lambda r: r["plan"]["screen_measures"].update(simple_tag=["touchs"]))
+    assert "plan.screen_measures.simple_crypto is not one of screen_games" in _bad(
+        lambda r: r["plan"]["screen_measures"].update(simple_crypto=["bob_over_eve"]))
 
 
 def test_a_screen_that_breaks_a_game_is_refused_before_any_file_is_written(tmp_path):
     raw = copy.deepcopy(RAW)
-    raw["screen_games"]["simple_spread"] = ["maddpg"]  # shaped_reward is simple_tag's
+    raw["screen_games"]["simple_spread"] = ["maddpg"]
+    raw["plan"]["screen_measures"]["simple_spread"] = ["distance"]
+    raw["screens"]["shaped"]["train"] = {"episodes": 25_000}  # half of it applies; shaped_reward is simple_tag's
     (tmp_path / "params.paper.yaml").write_text(yaml.safe_dump(raw))
     out = tmp_path / "out"
     proc = run_stage("paper_params", ROOT, "--paper", str(tmp_path / "params.paper.yaml"), "--out-dir", str(out))
     assert proc.returncode == 2
-    assert "screens.shaped sets shaped_reward, simple_tag's; it would do nothing on simple_spread" in proc.stderr
+    assert "screens.shaped sets shaped_reward, simple_tag's; it would do nothing on simple_" in proc.stderr
     assert len(proc.stderr.strip().splitlines()) == 1 and not out.exists()
 
 
-@pytest.mark.parametrize("game", ["simple_speaker_listener", "simple_spread", "simple_tag"])
-def test_a_paper_run_trains_from_its_params_file(tmp_path, game):
-    """The setup's params file on a tiny schedule, through stages/train.py: the original pathway, the openai
+@pytest.mark.parametrize("game, setup", [("simple_speaker_listener", "openai"), ("simple_spread", "openai"),
+                                         ("simple_tag", "openai"), ("simple_speaker_listener", "discrete")])
+def test_a_paper_run_trains_from_its_params_file(tmp_path, game, setup):
+    """The setup's (or a screen's) params file on a tiny schedule, through stages/train.py: the original pathway, the openai
     reward and per-agent target updates together, update rounds included."""
-    raw = read_yaml(ROOT / paper_params_file(game, "openai"))
+    raw = read_yaml(ROOT / paper_params_file(game, setup))
     raw["train"].update({**TINY_PIPELINE_TRAIN, "episodes": 4, "seeds": [0], "checkpoint_every": 0})
     params = tmp_path / "p.yaml"
     params.write_text(yaml.safe_dump(raw))

@@ -93,6 +93,8 @@ class PaperPlan(_Strict):
     delta: dict[str, Positive]
     figures: Annotated[list[PaperFigure], Field(min_length=1)]
     comparisons: Annotated[list[PaperComparison], Field(min_length=1)]
+    # Each screened game's measures its screens are read on (simple_tag: touches; a revision adds a game).
+    screen_measures: dict[Scenario, Annotated[list[str], Field(min_length=1)]]
 
 
 class PaperParams(_Strict):
@@ -115,16 +117,28 @@ class PaperParams(_Strict):
         """The configurations a game's runs may name: a one-team game's ``team_configs``, else ``configs``."""
         return self.team_configs if len(SIDES[game]) == 1 else self.configs
 
+    def screens_of(self, game: str) -> list[str]:
+        """The screens a game trains: none unless it is screened; every one on simple_tag; elsewhere every one
+        but those that set only simple_tag's keys (``shaped``: nothing to depart from there)."""
+        if game not in self.screen_games:
+            return []
+        return [name for name, screen in self.screens.items() if game == "simple_tag" or not _tag_only(screen)]
+
     def setups(self, game: str) -> list[str]:
-        """The setups a game's params files are written for: the plan's, and each screen if it is screened."""
-        return [SETUP] + (list(self.screens) if game in self.screen_games else [])
+        """The setups a game's params files are written for: the plan's, and each of its screens."""
+        return [SETUP, *self.screens_of(game)]
 
     def planned(self) -> dict[str, PaperRun]:
         """Every run the plan trains, by stage key: the grid's, then the screens'."""
         runs = [PaperRun(game=g, setup=SETUP, config=c) for g, names in self.games.items() for c in names]
         runs += [PaperRun(game=g, setup=s, config=c) for g, names in self.screen_games.items()
-                 for s in self.screens for c in names]  # fmt: skip
+                 for s in self.screens_of(g) for c in names]  # fmt: skip
         return {stage_key(r.game, r.setup, r.config): r for r in runs}
+
+
+def _tag_only(screen: Overrides) -> bool:
+    """A screen of simple_tag's env keys alone."""
+    return not screen.train and bool(screen.env) and all(k in TAG_ONLY for k in screen.env)
 
 
 def stage_key(game: str, setup: str, config: str) -> str:
@@ -191,6 +205,17 @@ def _check_plan(plan: PaperPlan, paper: PaperParams, source: str) -> None:
             for config in configs:
                 if config not in paper.games[row.game]:
                     raise ParamsError(f"{where}: {config!r} is not one of games.{row.game}")
+    for game in paper.screen_games:
+        if game not in plan.screen_measures:
+            raise ParamsError(f"{source}: plan.screen_measures has no {game}: what are its screens read on?")
+    for game, measures in plan.screen_measures.items():
+        if game not in paper.screen_games:
+            raise ParamsError(f"{source}: plan.screen_measures.{game} is not one of screen_games")
+        figured = {f.measure for f in plan.figures if f.game == game}
+        for measure in measures:
+            if measure not in figured:
+                raise ParamsError(f"{source}: plan.screen_measures.{game}: {measure!r} is not one of its figures' "
+                                  f"measures ({', '.join(sorted(figured))})")  # fmt: skip
 
 
 def load_paper(path: str | Path = PAPER_FILE) -> tuple[PaperParams, dict[str, Any]]:

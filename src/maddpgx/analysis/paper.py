@@ -164,14 +164,15 @@ def screens(values: pd.DataFrame, plan: PaperPlan, game: str, screen_names: list
     """data/paper_plan.md's screens on ``game``: per screen and configuration, the paired effect (screen - the
     plan's setup, same seeds) on ``measure`` in the evaluation window; the two window screens (the training
     window, greedy play, against the evaluation episodes of the same runs); and ``all at once`` where
-    ``values`` holds setup ``recipe_51`` (#51's recipe, read on its last training episodes)."""
+    ``values`` holds setup ``recipe_51`` on ``game`` (#51's recipe, read on its last training episodes)."""
     rows = []
     setup = _of_all(values, game, measure)
+    recipe = any(key[0] == "recipe_51" for key in setup)  # #51 trained simple_tag, not every game
     for config in configs:
         base = setup.get((SETUP, config, PRIMARY_WINDOW))
         changes = [(s, (s, config, PRIMARY_WINDOW)) for s in screen_names]
-        changes += [("training window", (SETUP, config, "training")), ("greedy play", (SETUP, config, "greedy")),
-                    ("all at once (#51's recipe)", ("recipe_51", config, "training"))]  # fmt: skip
+        changes += [("training window", (SETUP, config, "training")), ("greedy play", (SETUP, config, "greedy"))]
+        changes += [("all at once (#51's recipe)", ("recipe_51", config, "training"))] * recipe
         for name, key in changes:
             other = setup.get(key)
             if base is None or other is None:

@@ -74,12 +74,13 @@ def screens_markdown(screens: pd.DataFrame, game: str) -> list[str]:
     rows = screens[screens.game == game]
     if rows.empty:
         return []
-    lines = ["| configuration | screen: the one departure | ours | effect on it [95 % interval] | verdict |",
-             "|---|---|---|---|---|"]  # fmt: skip
+    lines = ["| measure | configuration | screen: the one departure | ours | effect on it [95 % interval] | verdict |",
+             "|---|---|---|---|---|---|"]  # fmt: skip
     for r in rows.itertuples():
-        ours = "–" if pd.isna(r.value) else f"{r.value:.2f}"
-        diff = "–" if pd.isna(r.mean) else interval(r.mean, r.low, r.high, 2)
-        lines.append(f"| `{r.config}` | {r.screen} | {ours} | {diff} | {r.verdict} |")
+        digits = _digits(r.measure)
+        ours = "–" if pd.isna(r.value) else f"{r.value:.{digits}f}"
+        diff = "–" if pd.isna(r.mean) else interval(r.mean, r.low, r.high, digits)
+        lines.append(f"| {LABELS[r.measure]} | `{r.config}` | {r.screen} | {ours} | {diff} | {r.verdict} |")
     return lines
 
 
@@ -147,8 +148,8 @@ def render(figures: pd.DataFrame, readings: pd.DataFrame, direction: Mapping[str
     if machines:
         out += ["## The runs", "",
                 f"Each run's CPU, what git keeps of it (episodes and policies, per seed; the plan: at most 0.5 MB) "
-                f"and each side's action entropy over its last {last_episodes:,} training episodes, the mean over seeds "
-                f"with the seeds below {COLLAPSED_BELOW} nats (collapsed onto one action).", "",
+                f"and each side's action entropy over its last {last_episodes:,} training episodes, the mean over "
+                f"seeds with the seeds below {COLLAPSED_BELOW} nats (collapsed onto one action).", "",
                 "| run | CPU | MB in git a seed | action entropy, nats (seeds collapsed) |",
                 "|---|---|---|---|"]  # fmt: skip
         for key, cpu in sorted(machines.items()):

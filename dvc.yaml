@@ -456,10 +456,8 @@ stages:
         - stages/paper_eval.py
         - src/maddpgx/__init__.py
         - src/maddpgx/analysis/__init__.py
-        - src/maddpgx/analysis/games.py
         - src/maddpgx/analysis/measures.py
-        - src/maddpgx/analysis/paper.py
-        - src/maddpgx/analysis/power.py
+        - src/maddpgx/analysis/paper_values.py
         - src/maddpgx/atomic.py
         - src/maddpgx/cli.py
         - src/maddpgx/compact.py
@@ -1460,6 +1458,7 @@ stages:
       - src/maddpgx/analysis/measures.py
       - src/maddpgx/analysis/metrics.py
       - src/maddpgx/analysis/paper.py
+      - src/maddpgx/analysis/paper_values.py
       - src/maddpgx/analysis/power.py
       - src/maddpgx/analysis/tables.py
       - src/maddpgx/atomic.py

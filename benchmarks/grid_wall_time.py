@@ -11,6 +11,7 @@ stage: no number of cores does better than it.
 
     python benchmarks/grid_wall_time.py                       # every grid, 1 to 64 cores
     python benchmarks/grid_wall_time.py --grids paper --episodes 10 --cores 1 2 16
+    python benchmarks/grid_wall_time.py --grids paper --per-stage   # and each stage's predicted minutes
 """
 
 from __future__ import annotations
@@ -68,6 +69,7 @@ def main() -> None:
     parser.add_argument("--grids", nargs="+", default=grids, choices=grids)
     parser.add_argument("--episodes", type=int, default=20, help="timed per distinct stage, then scaled")
     parser.add_argument("--cores", type=int, nargs="+", default=[1, 2, 4, 8, 16, 32, 64])
+    parser.add_argument("--per-stage", action="store_true", help="also print each stage's predicted minutes alone")
     args = parser.parse_args()
     if args.episodes < 1 or min(args.cores) < 1:
         parser.error("--episodes and --cores must be at least 1")
@@ -102,6 +104,11 @@ def main() -> None:
             continue
         walls = " | ".join(f"{makespan(hours, n):.1f} h" for n in args.cores)
         print(f"| {grid} | {len(hours)} | {sum(hours):.1f} | {walls} | {max(hours):.1f} h |", flush=True)
+    if args.per_stage:
+        print("\n| stage | predicted minutes, alone |\n|---|---|")
+        for grid in args.grids:
+            for address, m in minutes[grid].items():
+                print(f"| `{address}` | {m:.0f} |")
 
 
 if __name__ == "__main__":

@@ -18,6 +18,7 @@ from pathlib import Path
 import pandas as pd
 
 from maddpgx.analysis import paper as reading
+from maddpgx.analysis.paper_values import VALUE_COLUMNS, long_values, seed_values
 from maddpgx.atomic import write_text
 from maddpgx.cli import guarded, stage_args
 from maddpgx.compact import read_compact
@@ -44,7 +45,7 @@ def main() -> None:
     values, episodes, by_run, machines, sizes = [], {}, {}, {}, {}
     for key, run in paper.paper_runs.items():  # everything read and checked before anything is written
         evaluation = Path(args.eval_dir) / f"{key}.csv"
-        values.append(read_upstream_csv(evaluation, reading.VALUE_COLUMNS, f"paper_eval@{key}"))
+        values.append(read_upstream_csv(evaluation, VALUE_COLUMNS, f"paper_eval@{key}"))
         folder = Path(args.summary_dir) / f"{run.game}-{run.setup}"
         files = [folder / "episodes" / f"{run.config}.parquet", folder / "policies" / f"{run.config}.pt"]
         by_run[key] = read_compact(files[0], f"train_paper@{key}")
@@ -61,9 +62,8 @@ def main() -> None:
                                  f"train_games@simple_tag-{config}")  # fmt: skip
         last = ep[ep.episode > ep.episode.max() - plan.window]
         # max_cycles only scales spread's collisions; simple_tag's touches are per episode whatever it is
-        values.append(reading.long_values(reading.seed_values(last, "simple_tag", 25), "simple_tag", "recipe_51",
-                                          config, "training"))  # fmt: skip
-    table = pd.concat(values, ignore_index=True) if values else pd.DataFrame(columns=reading.VALUE_COLUMNS)
+        values.append(long_values(seed_values(last, "simple_tag", 25), "simple_tag", "recipe_51", config, "training"))
+    table = pd.concat(values, ignore_index=True) if values else pd.DataFrame(columns=VALUE_COLUMNS)
     figures = reading.figures(table, plan)
     secondary = {"greedy play": reading.figures(table, plan, "greedy"),
                  "the training window": reading.figures(table, plan, "training")}  # fmt: skip

@@ -6,7 +6,7 @@ The run's final policies (data/paper/summary/<game>-<setup>/policies/<config>.pt
 episodes a seed acting as in training (each agent samples its Gumbel-softmax policy, nothing learns: the MADDPG
 paper's evaluation, openai/maddpg's benchmark mode) and plan.greedy_episodes greedily, from resets no training
 episode used; with the last plan.window training episodes (its episodes file), every seed's plan measures
-(maddpgx.analysis.paper.seed_values) in each of the three windows go to data/paper/eval/<key>.csv.
+(maddpgx.analysis.paper_values.seed_values) in each of the three windows go to data/paper/eval/<key>.csv.
 """
 
 from __future__ import annotations
@@ -17,7 +17,7 @@ import sys
 import pandas as pd
 
 from maddpgx import compact, summary
-from maddpgx.analysis.paper import long_values, seed_values
+from maddpgx.analysis.paper_values import long_values, seed_values
 from maddpgx.atomic import write_text
 from maddpgx.cli import guarded
 from maddpgx.config import load_params, read_yaml

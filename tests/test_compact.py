@@ -9,7 +9,7 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 import pytest
 
-from maddpgx.analysis.paper import seed_values
+from maddpgx.analysis.paper_values import seed_values
 from maddpgx.compact import BLOCK_KEY, compact_episodes, equal_tables, read_compact, write_compact
 from maddpgx.errors import LogError
 from maddpgx.rl.train import run

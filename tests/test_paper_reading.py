@@ -9,7 +9,7 @@ import pandas as pd
 import pytest
 import yaml
 
-from maddpgx.analysis import paper
+from maddpgx.analysis import paper, paper_values
 from maddpgx.analysis.power import EQUIVALENT, HOLDS, REVERSED
 from maddpgx.config import read_yaml
 from maddpgx.errors import ParamsError
@@ -37,7 +37,7 @@ def _values(game: str, measure: str, by_config: dict[str, np.ndarray], setup: st
             window: str = "stochastic") -> pd.DataFrame:  # fmt: skip
     rows = [{"game": game, "setup": setup, "config": config, "window": window, "seed": seed, "measure": measure,
              "value": float(v)} for config, values in by_config.items() for seed, v in enumerate(values)]  # fmt: skip
-    return pd.DataFrame(rows, columns=paper.VALUE_COLUMNS)
+    return pd.DataFrame(rows, columns=paper_values.VALUE_COLUMNS)
 
 
 def test_the_papers_figure_lies_inside_above_or_below_our_interval():
@@ -132,7 +132,7 @@ def test_the_evaluation_stage_writes_every_seeds_measures_in_three_windows(tmp_p
     table = pd.read_csv(tmp_path / "eval" / f"{game}-openai-{config}.csv")
     measures = {"simple_speaker_listener": {"target_reached", "distance"}, "simple_spread": {"distance", "collisions"},
                 "simple_crypto": {"good_success", "adversary_success", "bob_over_eve"}}[game]  # fmt: skip
-    assert set(table.measure) == measures and set(table.window) == set(paper.WINDOWS)
+    assert set(table.measure) == measures and set(table.window) == set(paper_values.WINDOWS)
     assert len(table) == len(measures) * 3 * 2 and set(table.seed) == {0, 1} and table.value.notna().all()
     crypto = table.pivot_table(index=["window", "seed"], columns="measure", values="value")
     if game == "simple_crypto":

@@ -137,8 +137,8 @@ def test_a_screen_that_breaks_a_game_is_refused_before_any_file_is_written(tmp_p
 @pytest.mark.parametrize("game, setup", [("simple_speaker_listener", "openai"), ("simple_spread", "openai"),
                                          ("simple_tag", "openai"), ("simple_speaker_listener", "discrete")])
 def test_a_paper_run_trains_from_its_params_file(tmp_path, game, setup):
-    """The setup's (or a screen's) params file on a tiny schedule, through stages/train.py: the original pathway, the openai
-    reward and per-agent target updates together, update rounds included."""
+    """The setup's (or a screen's) params file on a tiny schedule, through stages/train.py: the original
+    pathway, the openai reward and per-agent target updates together, update rounds included."""
     raw = read_yaml(ROOT / paper_params_file(game, setup))
     raw["train"].update({**TINY_PIPELINE_TRAIN, "episodes": 4, "seeds": [0], "checkpoint_every": 0})
     params = tmp_path / "p.yaml"

@@ -1,10 +1,6 @@
-"""Issue #62's reading (data/paper_plan.md): the plan's measures per seed, the MADDPG paper's figures beside
-ours, the paired comparisons, and each game's direction verdict. Pure functions of tables.
-
-A *values* table is long: ``game, setup, config, window, seed, measure, value``, where ``setup`` is ``openai``
-(the plan's) or a screen's name and ``window`` is ``stochastic`` (the evaluation episodes, primary), ``greedy``
-or ``training`` (the last training episodes).
-"""
+"""Issue #62's reading (data/paper_plan.md) of a values table (maddpgx.analysis.paper_values): the MADDPG
+paper's figures beside ours, the paired comparisons, each game's direction verdict, the screens and the runs'
+end-of-training entropy. Pure functions of tables."""
 
 from __future__ import annotations
 
@@ -13,12 +9,10 @@ import pandas as pd
 from scipy import stats
 
 from maddpgx.analysis.games import extension_needed
-from maddpgx.analysis.measures import episode_measures
 from maddpgx.analysis.power import HOLDS, REVERSED, read
 from maddpgx.paper_params import SETUP, PaperComparison, PaperPlan
 
 PRIMARY_WINDOW = "stochastic"
-WINDOWS = ("stochastic", "greedy", "training")
 # Each measure's side, and whether more is better for it.
 BETTER = {
     "target_reached": ("good", 1),
@@ -29,35 +23,8 @@ BETTER = {
     "adversary_success": ("adversary", 1),
     "bob_over_eve": ("good", 1),
 }
-VALUE_COLUMNS = ["game", "setup", "config", "window", "seed", "measure", "value"]
 COLLAPSED_BELOW = 0.1  # nats of mean action entropy: a collapsed side, as the grids' pages say it
 RUN_COLUMNS = ["run", "side", "entropy", "runs", "collapsed"]
-
-
-def seed_values(episodes: pd.DataFrame, game: str, max_cycles: int) -> pd.DataFrame:
-    """Index seed; a column per plan measure ``game`` has, each the mean over ``episodes`` (an episodes file's
-    rows, or maddpgx.rl.greedy.greedy_episodes')."""
-    m = episode_measures(episodes)
-    if game == "simple_speaker_listener":
-        out = {"target_reached": m.good_success, "distance": m.good_distance_mean}
-    elif game == "simple_spread":  # collisions: pairs a step (mpe2 counts a pair once for each of its agents)
-        out = {"distance": m.good_distance_mean, "collisions": m.collisions / 2 / max_cycles}
-    elif game == "simple_tag":
-        out = {"touches": m.touches}
-    elif game == "simple_adversary":
-        out = {"good_success": m.good_success, "adversary_success": m.adversary_success}
-    elif game == "simple_crypto":
-        out = {"good_success": m.good_success, "adversary_success": m.adversary_success,
-               "bob_over_eve": m.good_success - m.adversary_success}  # fmt: skip
-    else:
-        raise ValueError(f"{game} is not one of the plan's games")
-    return pd.DataFrame(out).astype(float)
-
-
-def long_values(per_seed: pd.DataFrame, game: str, setup: str, config: str, window: str) -> pd.DataFrame:
-    """:func:`seed_values`' table in the long layout of a values table."""
-    table = per_seed.rename_axis("seed").reset_index().melt(id_vars="seed", var_name="measure", value_name="value")
-    return table.assign(game=game, setup=setup, config=config, window=window)[VALUE_COLUMNS]
 
 
 def _of(values: pd.DataFrame, game: str, config: str, measure: str, window: str, setup: str = SETUP) -> pd.Series:

@@ -51,6 +51,8 @@ paper_runs:
   simple_tag-openai-adversary_maddpg: {game: simple_tag, setup: openai, config: adversary_maddpg}
   simple_speaker_listener-openai-ddpg: {game: simple_speaker_listener, setup: openai, config: ddpg}
   simple_speaker_listener-openai-maddpg: {game: simple_speaker_listener, setup: openai, config: maddpg}
+  simple_spread-openai-maddpg: {game: simple_spread, setup: openai, config: maddpg}
+  simple_spread-openai-ddpg: {game: simple_spread, setup: openai, config: ddpg}
 # data/paper_plan.md's reading (stages paper_eval and paper): N and its cap, the evaluation episodes a seed
 # (stochastic: the primary window; greedy), the training window, δ per measure, the paper's figures (in our
 # measures' units: shares 0-1) and the paired comparisons; `direction`: one the paper's figures order (a game's

@@ -161,7 +161,7 @@ def test_the_page_gives_each_figure_beside_ours_and_says_what_is_not_trained(tmp
     proc = run_stage("paper", tmp_path, *args)
     assert proc.returncode == 0, proc.stderr
     text = (tmp_path / "reports" / "PAPER.md").read_text()
-    assert "1 of the plan's 30 runs" in text
+    assert "1 of the plan's 36 runs" in text
     listener = text.split("## Cooperative communication")[1].split("## ")[0]
     assert "| target reached (share) | `maddpg` | 0.84 | " in listener and "(2) |" in listener  # ours, 2 runs
     assert "| target reached (share) | `ddpg` | 0.32 | not trained yet | – |" in listener

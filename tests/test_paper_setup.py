@@ -76,7 +76,8 @@ def test_revision_1_screens_cooperative_communication_with_every_screen_but_simp
     paper, _ = load_paper(ROOT / PAPER_FILE)
     game = "simple_speaker_listener"
     assert paper.screens_of(game) == ["discrete", "episodes_25k", "after_all"]
-    assert paper.screens_of("simple_tag") == list(paper.screens) and paper.screens_of("simple_spread") == []
+    assert paper.screens_of("simple_tag") == list(paper.screens) and paper.screens_of("simple_crypto") == []
+    assert paper.screens_of("simple_spread") == paper.screens_of(game)  # revision 2
     assert not (ROOT / paper_params_file(game, "shaped")).exists()
     setup = _paper_file(game, "openai")
     for screen, (section, key, value) in {"discrete": ("env", "action_input", "mpe2"),
@@ -85,7 +86,7 @@ def test_revision_1_screens_cooperative_communication_with_every_screen_but_simp
         params = _paper_file(game, screen)
         assert list(params.configs) == ["maddpg", "ddpg"] and getattr(getattr(params, section), key) == value
         assert getattr(getattr(setup, section), key) != value
-    assert len(paper.planned()) == 16 + 4 * 2 + 3 * 2
+    assert len(paper.planned()) == 16 + 4 * 2 + 3 * 2 * 2
     assert set(paper.plan.screen_measures[game]) == {"target_reached", "distance"}
 
 
@@ -113,8 +114,8 @@ def test_a_mistyped_paper_file_is_one_line_naming_the_key():
             "game": "simple_spread", "setup": "shaped", "config": "maddpg"}}))
     assert "screen_games.simple_push is not one of games" in _bad(
         lambda r: r["screen_games"].update(simple_push=["maddpg"]))
-    assert "plan.screen_measures has no simple_spread: what are its screens read on?" in _bad(
-        lambda r: r["screen_games"].update(simple_spread=["maddpg"]))
+    assert "plan.screen_measures has no simple_adversary: what are its screens read on?" in _bad(
+        lambda r: r["screen_games"].update(simple_adversary=["maddpg"]))
     assert "plan.screen_measures.simple_tag: 'touchs' is not one of its figures' measures (touches)" in _bad(
         lambda r: r["plan"]["screen_measures"].update(simple_tag=["touchs"]))
     assert "plan.screen_measures.simple_crypto is not one of screen_games" in _bad(
@@ -123,8 +124,8 @@ def test_a_mistyped_paper_file_is_one_line_naming_the_key():
 
 def test_a_screen_that_breaks_a_game_is_refused_before_any_file_is_written(tmp_path):
     raw = copy.deepcopy(RAW)
-    raw["screen_games"]["simple_spread"] = ["maddpg"]
-    raw["plan"]["screen_measures"]["simple_spread"] = ["distance"]
+    raw["screen_games"]["simple_adversary"] = ["maddpg"]
+    raw["plan"]["screen_measures"]["simple_adversary"] = ["good_success"]
     raw["screens"]["shaped"]["train"] = {"episodes": 25_000}  # half of it applies; shaped_reward is simple_tag's
     (tmp_path / "params.paper.yaml").write_text(yaml.safe_dump(raw))
     out = tmp_path / "out"

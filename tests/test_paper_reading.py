@@ -187,3 +187,16 @@ def test_end_of_training_entropy_counts_the_collapsed_seeds():
     assert table.loc["adversary", "entropy"] == pytest.approx((0.05 + 0.5 + 0.04) / 3)
     assert table.loc["adversary", "collapsed"] == 2 and table.loc["good", "collapsed"] == 0
     assert (table.runs == 3).all()
+
+
+def test_the_pilot_flags_a_comparison_it_extends_until_its_seeds_are_in():
+    """Widely spread pairs at N: the pilot asks for more, the verdict at N is provisional; with the extra
+    seeds trained, it is read on them; tight pairs need no extension."""
+    c = next(c for c in PLAN.comparisons if c.game == "simple_speaker_listener" and c.measure == "target_reached")
+    rng = np.random.default_rng(0)
+    wide = _values(c.game, c.measure, {"maddpg": rng.uniform(0, 0.4, 8), "ddpg": np.full(8, 0.02)})
+    assert paper.pilot(wide, c, PLAN) == "extend"
+    longer = _values(c.game, c.measure, {"maddpg": rng.uniform(0, 0.4, 16), "ddpg": np.full(16, 0.02)})
+    assert paper.pilot(longer, c, PLAN) == "extended" and paper.comparisons(longer, PLAN).iloc[0].n == 16
+    tight = _values(c.game, c.measure, {"maddpg": 0.5 + rng.uniform(0, 0.001, 8), "ddpg": np.full(8, 0.02)})
+    assert paper.pilot(tight, c, PLAN) == ""

@@ -77,14 +77,26 @@ def pairs(values: pd.DataFrame, c: PaperComparison, plan: PaperPlan, window: str
     return first
 
 
+def pilot(values: pd.DataFrame, c: PaperComparison, plan: PaperPlan) -> str:
+    """The internal pilot's word on a comparison: ``extend`` (its first N primary pairs ask for up to
+    ``plan.max_runs`` and they are not all trained: the verdict at N is provisional), ``extended`` (read at
+    more than N), or ``""`` (N is enough, or under N pairs yet)."""
+    d = pairs(values, c, plan, PRIMARY_WINDOW)
+    if len(d) > plan.runs:
+        return "extended"
+    if len(d) == plan.runs and np.ptp(d) > 0 and extension_needed(d, plan.delta[c.measure], plan):  # type: ignore[arg-type]
+        return "extend"
+    return ""
+
+
 def comparisons(values: pd.DataFrame, plan: PaperPlan, window: str = PRIMARY_WINDOW) -> pd.DataFrame:
     """Each planned comparison read by the plan (maddpgx.analysis.power.read; where an interval off zero lies
     inside ±δ, *no effect larger than δ* wins): N, the mean paired difference signed as measured, its 95 %
-    interval, p and the verdict; ``not run`` where under 2 pairs exist."""
+    interval, p, the verdict and the pilot's word (:func:`pilot`); ``not run`` where under 2 pairs exist."""
     rows = []
     for c in plan.comparisons:
         row = {"game": c.game, "treated": c.treated, "baseline": c.baseline, "side": c.side, "measure": c.measure,
-               "primary": c.primary, "direction": c.direction}  # fmt: skip
+               "primary": c.primary, "direction": c.direction, "pilot": pilot(values, c, plan)}  # fmt: skip
         d = pairs(values, c, plan, window)
         if len(d) < 2 or np.ptp(d) == 0:
             rows.append({**row, "n": len(d), "mean": np.nan, "low": np.nan, "high": np.nan, "p": np.nan,

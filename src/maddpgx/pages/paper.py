@@ -57,6 +57,10 @@ def figures_markdown(figures: pd.DataFrame, game: str) -> list[str]:
     return lines
 
 
+PILOT = {"extend": " (provisional: the pilot extends it to plan.max_runs pairs; those seeds are not trained yet)",
+         "extended": " (the pilot extended it)", "": ""}
+
+
 def readings_markdown(readings: pd.DataFrame, game: str) -> list[str]:
     rows = readings[readings.game == game]
     lines = ["| treated vs baseline | side | measure | pairs | mean difference [95 % interval] | p | verdict |",
@@ -65,8 +69,9 @@ def readings_markdown(readings: pd.DataFrame, game: str) -> list[str]:
         kind = "" if r.primary else " (secondary)"
         p = "–" if pd.isna(r.p) else f"{r.p:.3f}"
         diff = "–" if pd.isna(r.mean) else interval(r.mean, r.low, r.high, _digits(r.measure))
+        verdict = f"{r.verdict}{PILOT[r.pilot] if r.verdict != 'not run' else ''}"
         lines.append(f"| `{r.treated}` vs `{r.baseline}` | {r.side} | {LABELS[r.measure]}{kind} | {r.n} | {diff} | "
-                     f"{p} | {r.verdict} |")  # fmt: skip
+                     f"{p} | {verdict} |")  # fmt: skip
     return lines
 
 

@@ -8,8 +8,8 @@ vars:
   - params.extra.yaml  # its blocks: the train_extra@ stages
   - params.games.yaml:trained,extensions  # the games grid's trained configurations and their extensions:
     # the train_games@ and train_games_extension@ stages
-  - params.paper.yaml:paper_runs,entropy_block  # issue #62's committed runs: the train_paper@ stages, and
-    # what git keeps of each
+  - params.paper.yaml:paper_runs,paper_extensions,entropy_block  # issue #62's committed runs and their
+    # extensions: the train_paper@ and train_paper_extension@ stages, and what git keeps of each
 stages:
   train:
     foreach: ${configs}
@@ -499,6 +499,138 @@ stages:
             - plan.greedy_episodes
             - plan.window
         - data/paper/params/${item.game}-${item.setup}.yaml:
+            - configs.${item.config}
+            - env
+            - train.hidden
+      outs:
+        - data/paper/eval/${key}.csv:
+            cache: false
+
+  # More seeds of a committed paper run (params.paper.yaml: paper_extensions; the plan's internal pilot).
+  train_paper_extension:
+    foreach: ${paper_extensions}
+    do:
+      cmd:
+        - python stages/train.py --params data/paper/params/${item.game}-${item.setup}-seeds${item.first}-${item.last}.yaml --config ${item.config} --out-dir data/paper/full/${item.game}-${item.setup}/seeds${item.first}-${item.last} --checkpoints-dir data/paper/checkpoints/${item.game}-${item.setup}/seeds${item.first}-${item.last}
+        - python stages/compact_run.py --config ${item.config} --full-dir data/paper/full/${item.game}-${item.setup}/seeds${item.first}-${item.last} --entropy-block ${entropy_block} --out-dir data/paper/summary/${item.game}-${item.setup}/seeds${item.first}-${item.last}
+        - python stages/record_machine.py --out data/paper/summary/${item.game}-${item.setup}/seeds${item.first}-${item.last}/machine/${item.config}.json
+      deps:
+        - stages/train.py
+        - stages/compact_run.py
+        - stages/record_machine.py
+        - src/maddpgx/__init__.py
+        - src/maddpgx/atomic.py
+        - src/maddpgx/cli.py
+        - src/maddpgx/compact.py
+        - src/maddpgx/config.py
+        - src/maddpgx/envs/__init__.py
+        - src/maddpgx/envs/adversary.py
+        - src/maddpgx/envs/base.py
+        - src/maddpgx/envs/crypto.py
+        - src/maddpgx/envs/mpe2_tag.py
+        - src/maddpgx/envs/physics.py
+        - src/maddpgx/envs/push.py
+        - src/maddpgx/envs/reference.py
+        - src/maddpgx/envs/speaker_listener.py
+        - src/maddpgx/envs/spread.py
+        - src/maddpgx/envs/tag.py
+        - src/maddpgx/envs/world_comm.py
+        - src/maddpgx/errors.py
+        - src/maddpgx/logs.py
+        - src/maddpgx/machine.py
+        - src/maddpgx/rl/__init__.py
+        - src/maddpgx/rl/approximator.py
+        - src/maddpgx/rl/checkpoint.py
+        - src/maddpgx/rl/history.py
+        - src/maddpgx/rl/learner.py
+        - src/maddpgx/rl/networks.py
+        - src/maddpgx/rl/replay.py
+        - src/maddpgx/rl/train.py
+        - src/maddpgx/rng.py
+        - src/maddpgx/summary.py
+      params:
+        - data/paper/params/${item.game}-${item.setup}-seeds${item.first}-${item.last}.yaml:
+            - configs.${item.config}
+            - train.episodes
+            - train.seeds
+            - train.lr
+            - train.gamma
+            - train.tau
+            - train.batch_size
+            - train.hidden
+            - train.buffer_size
+            - train.update_every
+            - train.warmup_steps
+            - train.grad_clip
+            - train.logits_l2
+            - train.explore
+            - train.noise_std
+            - train.noise
+            - train.ou_theta
+            - train.device
+            - train.target_update
+            - env
+        - params.paper.yaml:
+            - entropy_block
+      outs:
+        - data/paper/summary/${item.game}-${item.setup}/seeds${item.first}-${item.last}/episodes/${item.config}.parquet:
+            cache: false
+        - data/paper/summary/${item.game}-${item.setup}/seeds${item.first}-${item.last}/policies/${item.config}.pt:
+            cache: false
+        - data/paper/summary/${item.game}-${item.setup}/seeds${item.first}-${item.last}/machine/${item.config}.json:
+            cache: false
+
+  paper_eval_extension:
+    foreach: ${paper_extensions}
+    do:
+      cmd: python stages/paper_eval.py --run ${key}
+      deps:
+        - stages/paper_eval.py
+        - src/maddpgx/__init__.py
+        - src/maddpgx/analysis/__init__.py
+        - src/maddpgx/analysis/measures.py
+        - src/maddpgx/analysis/paper_values.py
+        - src/maddpgx/atomic.py
+        - src/maddpgx/cli.py
+        - src/maddpgx/compact.py
+        - src/maddpgx/config.py
+        - src/maddpgx/envs/__init__.py
+        - src/maddpgx/envs/adversary.py
+        - src/maddpgx/envs/base.py
+        - src/maddpgx/envs/crypto.py
+        - src/maddpgx/envs/mpe2_tag.py
+        - src/maddpgx/envs/physics.py
+        - src/maddpgx/envs/push.py
+        - src/maddpgx/envs/reference.py
+        - src/maddpgx/envs/speaker_listener.py
+        - src/maddpgx/envs/spread.py
+        - src/maddpgx/envs/tag.py
+        - src/maddpgx/envs/world_comm.py
+        - src/maddpgx/errors.py
+        - src/maddpgx/games_params.py
+        - src/maddpgx/grids.py
+        - src/maddpgx/logs.py
+        - src/maddpgx/paper_params.py
+        - src/maddpgx/rl/__init__.py
+        - src/maddpgx/rl/approximator.py
+        - src/maddpgx/rl/checkpoint.py
+        - src/maddpgx/rl/greedy.py
+        - src/maddpgx/rl/history.py
+        - src/maddpgx/rl/learner.py
+        - src/maddpgx/rl/networks.py
+        - src/maddpgx/rl/replay.py
+        - src/maddpgx/rl/rollout.py
+        - src/maddpgx/rl/train.py
+        - src/maddpgx/rng.py
+        - src/maddpgx/summary.py
+        - data/paper/summary/${item.game}-${item.setup}/seeds${item.first}-${item.last}/policies/${item.config}.pt
+        - data/paper/summary/${item.game}-${item.setup}/seeds${item.first}-${item.last}/episodes/${item.config}.parquet
+      params:
+        - params.paper.yaml:
+            - plan.stochastic_episodes
+            - plan.greedy_episodes
+            - plan.window
+        - data/paper/params/${item.game}-${item.setup}-seeds${item.first}-${item.last}.yaml:
             - configs.${item.config}
             - env
             - train.hidden

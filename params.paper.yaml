@@ -54,6 +54,9 @@ paper_runs:
   simple_speaker_listener-openai-maddpg: {game: simple_speaker_listener, setup: openai, config: maddpg}
   simple_spread-openai-maddpg: {game: simple_spread, setup: openai, config: maddpg}
   simple_spread-openai-ddpg: {game: simple_spread, setup: openai, config: ddpg}
+# More seeds of a committed run (the plan's internal pilot extends a comparison to plan.max_runs pairs; dvc.yaml:
+# train_paper_extension@<game>-<setup>-<config>-seeds<first>-<last>), one line as each is committed.
+paper_extensions: {}
 # data/paper_plan.md's reading (stages paper_eval and paper): N and its cap, the evaluation episodes a seed
 # (stochastic: the primary window; greedy), the training window, δ per measure, the paper's figures (in our
 # measures' units: shares 0-1) and the paired comparisons; `direction`: one the paper's figures order (a game's

@@ -63,13 +63,16 @@ GAMES_PREFIX = "train_games@"  # the games grid's stages, train_games@<game>-<co
 # More seeds of a trained games configuration: train_games_extension@<game>-<config>-seeds<a>-<b>.
 EXTENSION_PREFIX = "train_games_extension@"
 PAPER_PREFIX = "train_paper@"  # issue #62's runs, train_paper@<game>-<setup>-<config>, each on <game>-<setup>.yaml
+# More seeds of a paper run: train_paper_extension@<game>-<setup>-<config>-seeds<a>-<b> (the same code, other seeds).
+PAPER_EXTENSION_PREFIX = "train_paper_extension@"
 
 
 def stage_prefixes() -> tuple[str, ...]:
     """The addresses' prefixes of every grid's train stages, and of the extra blocks' (their lock entries
     are certified). A block runs the same script on its grid's params with other seeds
     (src/maddpgx/extra_runs.py), so the grid's short runs certify it too."""
-    return (*(f"train{g.stage_suffix}@" for g in GRIDS), "train_extra@", GAMES_PREFIX, EXTENSION_PREFIX, PAPER_PREFIX)
+    return (*(f"train{g.stage_suffix}@" for g in GRIDS), "train_extra@", GAMES_PREFIX, EXTENSION_PREFIX, PAPER_PREFIX,
+            PAPER_EXTENSION_PREFIX)
 
 
 def certified(addresses: Iterable[str], locked: Iterable[str]) -> list[str]:
@@ -130,14 +133,18 @@ def locked_games(locked: Iterable[str]) -> dict[str, list[str]]:
 
 
 def locked_paper(locked: Iterable[str]) -> dict[str, list[str]]:
-    """Issue #62's locked runs (``train_paper@<game>-<setup>-<config>``) as params file (``<game>-<setup>``,
-    data/paper/params) -> configurations."""
+    """Issue #62's locked runs (``train_paper@<game>-<setup>-<config>``, and their extensions'
+    ``train_paper_extension@...-seeds<a>-<b>``) as params file (``<game>-<setup>``, data/paper/params) ->
+    configurations."""
     files: dict[str, list[str]] = {}
     for address in sorted(locked):
+        if address.startswith(PAPER_EXTENSION_PREFIX):  # certified with its run, whose configuration it is
+            address = PAPER_PREFIX + re.sub(r"-seeds\d+-\d+$", "", address.removeprefix(PAPER_EXTENSION_PREFIX))
         if address.startswith(PAPER_PREFIX):
             stem, config = address.removeprefix(PAPER_PREFIX).rsplit("-", 1)
-            files.setdefault(stem, []).append(config)
-    return files
+            if config not in files.setdefault(stem, []):
+                files[stem].append(config)
+    return {stem: sorted(configs) for stem, configs in files.items()}
 
 
 def games_params_files(tree: Path, games: dict[str, list[str]], out_dir: Path, label: str,

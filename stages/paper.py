@@ -43,15 +43,20 @@ def main() -> None:
     if plan is None:
         raise ParamsError(f"{args.paper}: no plan; stage paper reads data/paper_plan.md's `plan`")
     values, episodes, by_run, machines, sizes = [], {}, {}, {}, {}
-    for key, run in paper.paper_runs.items():  # everything read and checked before anything is written
+    # Every committed run and extension, everything read and checked before anything is written; an extension's
+    # seeds join its run's (its evaluation's values, its curves).
+    for key in [*paper.paper_runs, *paper.paper_extensions]:
+        run, where, _, stage = paper.locate(key)
         evaluation = Path(args.eval_dir) / f"{key}.csv"
-        values.append(read_upstream_csv(evaluation, VALUE_COLUMNS, f"paper_eval@{key}"))
-        folder = Path(args.summary_dir) / f"{run.game}-{run.setup}"
+        evaluated_by = f"{'paper_eval_extension' if key in paper.paper_extensions else 'paper_eval'}@{key}"
+        values.append(read_upstream_csv(evaluation, VALUE_COLUMNS, evaluated_by))
+        folder = Path(args.summary_dir) / where
         files = [folder / "episodes" / f"{run.config}.parquet", folder / "policies" / f"{run.config}.pt"]
-        by_run[key] = read_compact(files[0], f"train_paper@{key}")
+        by_run[key] = read_compact(files[0], stage)
         if run.setup == SETUP:
-            episodes.setdefault(run.game, {})[run.config] = by_run[key]
-        m = read_machine(folder / "machine" / f"{run.config}.json", f"train_paper@{key}")
+            curves_of = episodes.setdefault(run.game, {})
+            curves_of[run.config] = pd.concat([curves_of.get(run.config), by_run[key]], ignore_index=True)
+        m = read_machine(folder / "machine" / f"{run.config}.json", stage)
         machines[key] = f"{m['cpu']}, {m['vector_capability']}"
         sizes[key] = sum(f.stat().st_size for f in files if f.is_file()) / by_run[key].seed.nunique()
     # #51's recipe, its last training episodes, where the games grid trained them (a pipeline copy has none).

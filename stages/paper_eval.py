@@ -22,7 +22,7 @@ from maddpgx.atomic import write_text
 from maddpgx.cli import guarded
 from maddpgx.config import load_params, read_yaml
 from maddpgx.errors import ParamsError
-from maddpgx.paper_params import PAPER_DIR, PAPER_FILE, paper_params_file, parse_paper
+from maddpgx.paper_params import PAPER_DIR, PAPER_FILE, parse_paper
 from maddpgx.rl.greedy import greedy_episodes
 from maddpgx.rl.train import configure_process
 
@@ -30,7 +30,7 @@ from maddpgx.rl.train import configure_process
 @guarded
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--run", required=True, help="a key of params.paper.yaml's paper_runs")
+    parser.add_argument("--run", required=True, help="a key of params.paper.yaml's paper_runs or paper_extensions")
     parser.add_argument("--paper", default=PAPER_FILE)
     parser.add_argument("--params-dir", default=PAPER_DIR)
     parser.add_argument("--summary-dir", default="data/paper/summary")
@@ -39,13 +39,10 @@ def main() -> None:
     paper = parse_paper(read_yaml(args.paper), source=args.paper)  # the grid's params file is not read here
     if paper.plan is None:
         raise ParamsError(f"{args.paper}: no plan: nothing says how many evaluation episodes to play")
-    run = paper.paper_runs.get(args.run)
-    if run is None:
-        known = ", ".join(paper.paper_runs) or "none yet"
-        raise ParamsError(f"{args.paper}: paper_runs has no {args.run} (trained runs: {known})")
-    plan, folder = paper.plan, f"{args.summary_dir}/{run.game}-{run.setup}"
-    params = load_params(paper_params_file(run.game, run.setup, args.params_dir))
-    episodes = compact.read_compact(f"{folder}/episodes/{run.config}.parquet", f"train_paper@{args.run}")
+    run, where, params_file, stage = paper.locate(args.run, args.params_dir)
+    plan, folder = paper.plan, f"{args.summary_dir}/{where}"
+    params = load_params(params_file)
+    episodes = compact.read_compact(f"{folder}/episodes/{run.config}.parquet", stage)
     if plan.window > episodes.episode.max() + 1:
         raise ParamsError(f"{args.paper}: plan.window ({plan.window}) is longer than the run ({args.run})")
     configure_process()

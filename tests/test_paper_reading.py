@@ -13,7 +13,7 @@ from maddpgx.analysis import paper, paper_values
 from maddpgx.analysis.power import EQUIVALENT, HOLDS, REVERSED
 from maddpgx.config import read_yaml
 from maddpgx.errors import ParamsError
-from maddpgx.paper_params import PAPER_FILE, paper_params_file, parse_paper
+from maddpgx.paper_params import PAPER_FILE, extension_raw, paper_params_file, parse_paper
 
 from .conftest import ROOT, TINY_PIPELINE_TRAIN, run_stage
 
@@ -21,13 +21,16 @@ RAW = read_yaml(ROOT / PAPER_FILE)
 PLAN = parse_paper(RAW).plan
 
 
-def _train_paper_run(cwd, game: str, config: str) -> None:
-    """train_paper@'s commands on params/<game>-openai.yaml: train into full/, the compact copy into summary/."""
+def _train_paper_run(cwd, game: str, config: str, block: str = "") -> None:
+    """train_paper@'s commands on params/<game>-openai.yaml (train_paper_extension@'s on
+    params/<game>-openai-<block>.yaml): train into full/, the compact copy into summary/."""
+    params = f"params/{game}-openai{'-' + block if block else ''}.yaml"
+    where = f"{game}-openai{'/' + block if block else ''}"
     for stage, *args in (
-        ("train", "--params", f"params/{game}-openai.yaml", "--config", config, "--out-dir", f"full/{game}-openai"),
-        ("compact_run", "--config", config, "--full-dir", f"full/{game}-openai", "--entropy-block",
-         str(RAW["entropy_block"]), "--out-dir", f"summary/{game}-openai"),
-        ("record_machine", "--out", f"summary/{game}-openai/machine/{config}.json"),
+        ("train", "--params", params, "--config", config, "--out-dir", f"full/{where}"),
+        ("compact_run", "--config", config, "--full-dir", f"full/{where}", "--entropy-block",
+         str(RAW["entropy_block"]), "--out-dir", f"summary/{where}"),
+        ("record_machine", "--out", f"summary/{where}/machine/{config}.json"),
     ):  # fmt: skip
         proc = run_stage(stage, cwd, *args)
         assert proc.returncode == 0, proc.stderr
@@ -200,3 +203,59 @@ def test_the_pilot_flags_a_comparison_it_extends_until_its_seeds_are_in():
     assert paper.pilot(longer, c, PLAN) == "extended" and paper.comparisons(longer, PLAN).iloc[0].n == 16
     tight = _values(c.game, c.measure, {"maddpg": 0.5 + rng.uniform(0, 0.001, 8), "ddpg": np.full(8, 0.02)})
     assert paper.pilot(tight, c, PLAN) == ""
+
+
+def test_an_extension_adds_its_seeds_to_its_runs_values_and_curves(tmp_path):
+    """A committed run (seeds 0-1 of a plan of N 2, cap 4) and its extension (seeds 2-3), each trained, compacted
+    and evaluated by its stages' commands: the page reads all four seeds, the comparison at the pilot's 4."""
+    game, config, key = "simple_speaker_listener", "maddpg", "simple_speaker_listener-openai-maddpg"
+    raw = copy.deepcopy(RAW)
+    raw["paper_runs"] = {key: {"game": game, "setup": "openai", "config": config}}
+    raw["paper_extensions"] = {f"{key}-seeds2-3": {"game": game, "setup": "openai", "config": config,
+                                                   "first": 2, "last": 3}}  # fmt: skip
+    raw["plan"].update(runs=2, max_runs=4, stochastic_episodes=3, greedy_episodes=2, window=2)
+    (tmp_path / "params.paper.yaml").write_text(yaml.safe_dump(raw))
+    paper_file = parse_paper(raw)
+    run_raw = read_yaml(ROOT / paper_params_file(game, "openai"))
+    run_raw["train"].update({**TINY_PIPELINE_TRAIN, "episodes": 4, "seeds": [0, 1], "checkpoint_every": 0})
+    ext = paper_file.paper_extensions[f"{key}-seeds2-3"]
+    (tmp_path / "params").mkdir()
+    (tmp_path / "params" / f"{game}-openai.yaml").write_text(yaml.safe_dump(run_raw))
+    (tmp_path / "params" / f"{game}-openai-seeds2-3.yaml").write_text(
+        yaml.safe_dump(extension_raw(run_raw, ext, [0, 1])))
+    with pytest.raises(ParamsError, match=r"seeds \[2, 3\] are the run's own train\.seeds"):
+        extension_raw(run_raw, ext, [0, 1, 2, 3])
+    _train_paper_run(tmp_path, game, config)
+    _train_paper_run(tmp_path, game, config, "seeds2-3")
+    for run in (key, f"{key}-seeds2-3"):
+        assert run_stage("paper_eval", tmp_path, "--run", run, "--paper", "params.paper.yaml", "--params-dir",
+                         "params", "--summary-dir", "summary", "--out-dir", "eval").returncode == 0  # fmt: skip
+    assert set(pd.read_csv(tmp_path / "eval" / f"{key}-seeds2-3.csv").seed) == {2, 3}
+    proc = run_stage("paper", tmp_path, "--paper", "params.paper.yaml", "--games", str(ROOT / "params.games.yaml"),
+                     "--eval-dir", "eval", "--summary-dir", "summary", "--games-summary",
+                     str(ROOT / "data/games/summary/simple_tag"), "--out-dir", "reports")  # fmt: skip
+    assert proc.returncode == 0, proc.stderr
+    figures = pd.read_csv(tmp_path / "reports" / "paper_figures.csv")
+    assert figures.loc[figures.config.eq(config) & figures.game.eq(game), "n"].eq(4).all()
+    text = (tmp_path / "reports" / "PAPER.md").read_text()
+    assert f"| `{key}-seeds2-3` | " in text.split("## The runs")[1]
+
+
+def test_a_mistyped_extension_is_one_line_naming_it():
+    run = {"game": "simple_tag", "setup": "openai", "config": "ddpg"}
+
+    def bad(key: str, first: int, last: int, runs: dict | None = None) -> str:
+        raw = copy.deepcopy(RAW)
+        raw["paper_runs"] = {"simple_tag-openai-ddpg": run} if runs is None else runs
+        raw["paper_extensions"] = {key: {**run, "first": first, "last": last}}
+        with pytest.raises(ParamsError) as err:
+            parse_paper(raw)
+        assert "\n" not in str(err.value)
+        return str(err.value)
+
+    assert "must be named simple_tag-openai-ddpg-seeds8-15" in bad("x", 8, 15)
+    assert "simple_tag-openai-ddpg is not in paper_runs; extend a committed run" in bad(
+        "simple_tag-openai-ddpg-seeds8-15", 8, 15, runs={})
+    assert "seeds 4-15 are not within the pilot's 8-15" in bad("simple_tag-openai-ddpg-seeds4-15", 4, 15)
+    assert "seeds 8-16 are not within" in bad("simple_tag-openai-ddpg-seeds8-16", 8, 16)
+    assert "last (8) is below first (9)" in bad("simple_tag-openai-ddpg-seeds9-8", 9, 8)

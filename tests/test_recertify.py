@@ -36,7 +36,8 @@ def test_every_grids_train_stages_are_certified():
     stages = yaml.safe_load((ROOT / "dvc.yaml").read_text())["stages"]
     scripts = {name: stage_scripts(s.get("do", s)) for name, s in stages.items()}
     trained = {name for name, used in scripts.items() if "stages/train.py" in used}
-    assert trained == {"train", "train_maddpg", "train_extra", "train_games", "train_games_extension", "train_paper"}
+    assert trained == {"train", "train_maddpg", "train_extra", "train_games", "train_games_extension", "train_paper",
+                       "train_paper_extension"}  # fmt: skip
     assert set(stage_prefixes()) == {f"{name}@" for name in trained}
 
 
@@ -111,9 +112,10 @@ def test_the_paper_runs_are_certified_on_their_game_and_setups_params(tmp_path):
     with its locked configurations only (a screen's file apart from the setup's)."""
     locked = ["train_paper@simple_tag-openai-adversary_maddpg", "train_paper@simple_tag-openai-ddpg",
               "train_paper@simple_tag-after_all-good_maddpg", "train_paper@simple_spread-openai-maddpg",
-              "train_games@simple_push-ddpg"]  # fmt: skip
+              "train_paper_extension@simple_spread-openai-maddpg-seeds8-15",  # its run's configuration, once
+              "train_paper_extension@simple_spread-openai-ddpg-seeds8-15", "train_games@simple_push-ddpg"]  # fmt: skip
     paper = locked_paper(locked)
-    assert paper == {"simple_spread-openai": ["maddpg"], "simple_tag-after_all": ["good_maddpg"],
+    assert paper == {"simple_spread-openai": ["ddpg", "maddpg"], "simple_tag-after_all": ["good_maddpg"],
                      "simple_tag-openai": ["adversary_maddpg", "ddpg"]}  # fmt: skip
     assert certified(locked, locked) == locked
     files = games_params_files(ROOT, paper, tmp_path, "after", PAPER_DIR)

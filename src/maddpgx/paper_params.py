@@ -30,7 +30,7 @@ from maddpgx.config import (
     validate_mapping,
 )
 from maddpgx.errors import ParamsError
-from maddpgx.games_params import GENERIC_SIDES, twin_env
+from maddpgx.games_params import GENERIC_SIDES, Extension, twin_env
 from maddpgx.grids import grid, known_grid
 
 PAPER_FILE = "params.paper.yaml"
@@ -51,6 +51,14 @@ class PaperRun(_Strict):
     game: Scenario
     setup: str
     config: str
+
+
+class PaperExtension(Extension):
+    """Seeds ``first`` .. ``last`` of a committed run, beyond its params' train.seeds: the plan's internal pilot
+    extends a comparison this way (dvc.yaml: ``train_paper_extension@<key>``; its files under the run's
+    summary folder's ``seeds<first>-<last>/``)."""
+
+    setup: str
 
 
 Positive = Annotated[float, Field(gt=0.0)]
@@ -108,6 +116,8 @@ class PaperParams(_Strict):
     screens: dict[str, Overrides] = Field(default_factory=dict)  # each one departure from the setup
     screen_games: dict[Scenario, list[str]] = Field(default_factory=dict)  # a game's screened configurations
     paper_runs: dict[str, PaperRun] = Field(default_factory=dict)
+    # More seeds of a committed run (the pilot's extension to plan.max_runs), one line as each is committed.
+    paper_extensions: dict[str, PaperExtension] = Field(default_factory=dict)
     # What git keeps of a run's 60,000 episodes (maddpgx.compact): each team's action entropy as the mean
     # over blocks of this many episodes, the rest per episode.
     entropy_block: PositiveInt = 100
@@ -128,6 +138,22 @@ class PaperParams(_Strict):
         """The setups a game's params files are written for: the plan's, and each of its screens."""
         return [SETUP, *self.screens_of(game)]
 
+    def locate(self, key: str, params_dir: str = PAPER_DIR) -> tuple[PaperRun, str, str, str]:
+        """A committed run's or extension's run (game, setup, config), its folder under the summary folder
+        (``<game>-<setup>``, an extension's ``<game>-<setup>/seeds<first>-<last>``), its params file and its
+        train stage; a key that is neither is a ParamsError naming the committed ones."""
+        if key in self.paper_runs:
+            run = self.paper_runs[key]
+            params_file = paper_params_file(run.game, run.setup, params_dir)
+            return run, f"{run.game}-{run.setup}", params_file, f"train_paper@{key}"
+        if key in self.paper_extensions:
+            ext = self.paper_extensions[key]
+            run = PaperRun(game=ext.game, setup=ext.setup, config=ext.config)
+            return (run, f"{ext.game}-{ext.setup}/{ext.block}", extension_params_file(ext, params_dir),
+                    f"train_paper_extension@{key}")  # fmt: skip
+        known = ", ".join([*self.paper_runs, *self.paper_extensions]) or "none yet"
+        raise ParamsError(f"{PAPER_FILE}: paper_runs has no {key}, nor paper_extensions (trained: {known})")
+
     def planned(self) -> dict[str, PaperRun]:
         """Every run the plan trains, by stage key: the grid's, then the screens'."""
         runs = [PaperRun(game=g, setup=SETUP, config=c) for g, names in self.games.items() for c in names]
@@ -144,6 +170,11 @@ def _tag_only(screen: Overrides) -> bool:
 def stage_key(game: str, setup: str, config: str) -> str:
     """A paper run's key in ``paper_runs`` (and its dvc.yaml name, ``train_paper@<key>``)."""
     return f"{game}-{setup}-{config}"
+
+
+def extension_key(ext: PaperExtension) -> str:
+    """An extension's key in ``paper_extensions`` (its dvc.yaml name: ``train_paper_extension@<key>``)."""
+    return f"{stage_key(ext.game, ext.setup, ext.config)}-{ext.block}"
 
 
 def paper_params_file(game: str, setup: str, root: str = PAPER_DIR) -> str:
@@ -179,6 +210,7 @@ def parse_paper(raw: Any, source: str = PAPER_FILE) -> PaperParams:
             raise ParamsError(f"{source}: screen_games.{game} is not one of games ({', '.join(paper.games)})")
     if paper.plan is not None:
         _check_plan(paper.plan, paper, source)
+    _check_extensions(paper, source)
     planned = paper.planned()
     for key, run in paper.paper_runs.items():
         if stage_key(run.game, run.setup, run.config) != key:
@@ -186,6 +218,25 @@ def parse_paper(raw: Any, source: str = PAPER_FILE) -> PaperParams:
         if key not in planned:
             raise ParamsError(f"{source}: paper_runs.{key} is not a run of the plan (games, or screen_games x screens)")
     return paper
+
+
+def _check_extensions(paper: PaperParams, source: str) -> None:
+    taken: dict[str, set[int]] = {}
+    for key, ext in paper.paper_extensions.items():
+        where, run = f"{source}: paper_extensions.{key}", stage_key(ext.game, ext.setup, ext.config)
+        if key != extension_key(ext):
+            raise ParamsError(f"{where} must be named {extension_key(ext)}")
+        if run not in paper.paper_runs:
+            raise ParamsError(f"{where}: {run} is not in paper_runs; extend a committed run")
+        if ext.last < ext.first:
+            raise ParamsError(f"{where}: last ({ext.last}) is below first ({ext.first})")
+        if paper.plan is not None and (ext.first < paper.plan.runs or ext.last >= paper.plan.max_runs):
+            raise ParamsError(f"{where}: seeds {ext.first}-{ext.last} are not within the pilot's "
+                              f"{paper.plan.runs}-{paper.plan.max_runs - 1} (plan.runs, plan.max_runs)")  # fmt: skip
+        seen = taken.setdefault(run, set())
+        if seen & set(ext.seeds):
+            raise ParamsError(f"{where}: seeds {sorted(seen & set(ext.seeds))} are another extension's")
+        seen |= set(ext.seeds)
 
 
 def _check_plan(plan: PaperPlan, paper: PaperParams, source: str) -> None:
@@ -222,6 +273,21 @@ def load_paper(path: str | Path = PAPER_FILE) -> tuple[PaperParams, dict[str, An
     """params.paper.yaml, validated, and its grid's params file as loaded (a mapping)."""
     paper = parse_paper(read_yaml(path), source=str(path))
     return paper, read_yaml(grid(paper.grid).params_file)
+
+
+def extension_raw(run_raw: dict[str, Any], ext: PaperExtension, run_seeds: list[int]) -> dict[str, Any]:
+    """An extension's params file: its run's (``paper_raw``) with train.seeds its seeds, which must not be
+    the run's own ``run_seeds``."""
+    if set(run_seeds) & set(ext.seeds):
+        raise ParamsError(f"{PAPER_FILE}: paper_extensions.{extension_key(ext)}: seeds "
+                          f"{sorted(set(run_seeds) & set(ext.seeds))} are the run's own train.seeds")  # fmt: skip
+    raw = copy.deepcopy(run_raw)
+    raw["train"] = {**raw.get("train", {}), "seeds": ext.seeds}
+    return raw
+
+
+def extension_params_file(ext: PaperExtension, root: str = PAPER_DIR) -> str:
+    return f"{root}/{ext.game}-{ext.setup}-{ext.block}.yaml"
 
 
 def paper_raw(base: dict[str, Any], game: str, setup: str, paper: PaperParams) -> dict[str, Any]:

@@ -54,6 +54,8 @@ paper_runs:
   simple_speaker_listener-openai-maddpg: {game: simple_speaker_listener, setup: openai, config: maddpg}
   simple_spread-openai-maddpg: {game: simple_spread, setup: openai, config: maddpg}
   simple_spread-openai-ddpg: {game: simple_spread, setup: openai, config: ddpg}
+  simple_adversary-openai-maddpg: {game: simple_adversary, setup: openai, config: maddpg}
+  simple_adversary-openai-ddpg: {game: simple_adversary, setup: openai, config: ddpg}
 # More seeds of a committed run (the plan's internal pilot extends a comparison to plan.max_runs pairs; dvc.yaml:
 # train_paper_extension@<game>-<setup>-<config>-seeds<first>-<last>), one line as each is committed.
 paper_extensions: {}

@@ -259,3 +259,11 @@ def test_a_mistyped_extension_is_one_line_naming_it():
     assert "seeds 4-15 are not within the pilot's 8-15" in bad("simple_tag-openai-ddpg-seeds4-15", 4, 15)
     assert "seeds 8-16 are not within" in bad("simple_tag-openai-ddpg-seeds8-16", 8, 16)
     assert "last (8) is below first (9)" in bad("simple_tag-openai-ddpg-seeds9-8", 9, 8)
+
+
+def test_a_screen_that_changes_nothing_reads_as_identical_runs():
+    """after_all on DDPG: its critics read no other agent's target actor, so the runs are the setup's, byte for
+    byte (as cooperative communication's are); the page says so instead of 'not run'."""
+    assert paper.effect(np.zeros(8), 0.05, 0.05)["verdict"] == paper.IDENTICAL
+    assert paper.effect(np.full(8, 0.1), 0.05, 0.05)["verdict"] == "no spread"
+    assert paper.effect(np.zeros(1), 0.05, 0.05)["verdict"] == "not run"

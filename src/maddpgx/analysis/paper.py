@@ -13,6 +13,7 @@ from maddpgx.analysis.power import HOLDS, REVERSED, read
 from maddpgx.paper_params import SETUP, PaperComparison, PaperPlan
 
 PRIMARY_WINDOW = "stochastic"
+IDENTICAL = "none: identical runs"
 # Each measure's side, and whether more is better for it.
 BETTER = {
     "target_reached": ("good", 1),
@@ -130,9 +131,14 @@ def direction(readings: pd.DataFrame) -> dict[str, str]:
 def effect(d: np.ndarray, delta: float, alpha: float) -> dict[str, object]:
     """A screen's effect on a measure (paired differences ``d``, screen - setup): N, the mean and its 95 %
     interval, and whether it ``moves`` the measure (the interval off zero, and no equivalence within ±δ
-    first), has ``no effect larger than δ``, or is ``undecided``; ``not run`` under 2 varying pairs."""
+    first), has ``no effect larger than δ``, or is ``undecided``; ``none: identical runs`` where every pair is
+    equal (a departure the configuration never reads: DDPG's critics and the target-update order), ``no
+    spread`` where the differences are one nonzero value, ``not run`` under 2 pairs."""
+    if len(d) >= 2 and not d.any():
+        return {"n": len(d), "mean": 0.0, "low": 0.0, "high": 0.0, "verdict": IDENTICAL}
     if len(d) < 2 or np.ptp(d) == 0:
-        return {"n": len(d), "mean": np.nan, "low": np.nan, "high": np.nan, "verdict": "not run"}
+        return {"n": len(d), "mean": np.nan, "low": np.nan, "high": np.nan,
+                "verdict": "not run" if len(d) < 2 else "no spread"}  # fmt: skip
     r = read(d, 1, delta, alpha, equivalence_first=True)
     verdict = "moves it" if r.verdict in (HOLDS, REVERSED) else r.verdict
     return {"n": r.n, "mean": r.mean, "low": r.low, "high": r.high, "verdict": verdict}

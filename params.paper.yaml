@@ -60,6 +60,8 @@ paper_runs:
   simple_speaker_listener-discrete-ddpg: {game: simple_speaker_listener, setup: discrete, config: ddpg}
   simple_speaker_listener-after_all-maddpg: {game: simple_speaker_listener, setup: after_all, config: maddpg}
   simple_speaker_listener-after_all-ddpg: {game: simple_speaker_listener, setup: after_all, config: ddpg}
+  simple_speaker_listener-episodes_25k-maddpg: {game: simple_speaker_listener, setup: episodes_25k, config: maddpg}
+  simple_speaker_listener-episodes_25k-ddpg: {game: simple_speaker_listener, setup: episodes_25k, config: ddpg}
 # More seeds of a committed run (the plan's internal pilot extends a comparison to plan.max_runs pairs; dvc.yaml:
 # train_paper_extension@<game>-<setup>-<config>-seeds<first>-<last>), one line as each is committed.
 paper_extensions: {}

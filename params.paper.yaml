@@ -64,7 +64,9 @@ paper_runs:
   simple_speaker_listener-episodes_25k-ddpg: {game: simple_speaker_listener, setup: episodes_25k, config: ddpg}
 # More seeds of a committed run (the plan's internal pilot extends a comparison to plan.max_runs pairs; dvc.yaml:
 # train_paper_extension@<game>-<setup>-<config>-seeds<first>-<last>), one line as each is committed.
-paper_extensions: {}
+paper_extensions:
+  simple_speaker_listener-openai-maddpg-seeds8-15: {game: simple_speaker_listener, setup: openai, config: maddpg, first: 8, last: 15}
+  simple_speaker_listener-openai-ddpg-seeds8-15: {game: simple_speaker_listener, setup: openai, config: ddpg, first: 8, last: 15}
 # data/paper_plan.md's reading (stages paper_eval and paper): N and its cap, the evaluation episodes a seed
 # (stochastic: the primary window; greedy), the training window, δ per measure, the paper's figures (in our
 # measures' units: shares 0-1) and the paired comparisons; `direction`: one the paper's figures order (a game's

@@ -121,6 +121,7 @@ def test_the_evaluation_stage_writes_every_seeds_measures_in_three_windows(tmp_p
     config = "maddpg"
     raw = copy.deepcopy(RAW)
     raw["paper_runs"] = {f"{game}-openai-{config}": {"game": game, "setup": "openai", "config": config}}
+    raw["paper_extensions"] = {}  # the committed ones extend runs not listed here
     raw["plan"].update(stochastic_episodes=3, greedy_episodes=2, window=2)
     (tmp_path / "params.paper.yaml").write_text(yaml.safe_dump(raw))
     params = read_yaml(ROOT / paper_params_file(game, "openai"))
@@ -149,6 +150,7 @@ def test_the_page_gives_each_figure_beside_ours_and_says_what_is_not_trained(tmp
     game, config, key = "simple_speaker_listener", "maddpg", "simple_speaker_listener-openai-maddpg"
     raw = copy.deepcopy(RAW)
     raw["paper_runs"] = {key: {"game": game, "setup": "openai", "config": config}}
+    raw["paper_extensions"] = {}  # the committed ones extend runs not listed here
     raw["plan"].update(stochastic_episodes=3, greedy_episodes=2, window=2)
     (tmp_path / "params.paper.yaml").write_text(yaml.safe_dump(raw))
     params = read_yaml(ROOT / paper_params_file(game, "openai"))

@@ -92,6 +92,7 @@ def test_revision_1_screens_cooperative_communication_with_every_screen_but_simp
 
 def _bad(edit) -> str:
     raw = copy.deepcopy(RAW)
+    raw["paper_extensions"] = {}  # the committed ones extend runs an edit may drop
     edit(raw)
     with pytest.raises(ParamsError) as err:
         parse_paper(raw)
@@ -151,6 +152,6 @@ def test_a_paper_run_trains_from_its_params_file(tmp_path, game, setup):
                      str(RAW["entropy_block"]), "--out-dir", "out")  # fmt: skip
     assert proc.returncode == 0, proc.stderr
     full = read_episodes(tmp_path / "full" / "episodes" / "maddpg.parquet")
-    assert compact.equal_tables(read_compact(tmp_path / "out" / "episodes" / "maddpg.parquet", "train_paper@x"),
-                                compact.compact_episodes(full, RAW["entropy_block"]))  # fmt: skip
+    assert read_compact(tmp_path / "out" / "episodes" / "maddpg.parquet", "train_paper@x").equals(
+        compact.compact_episodes(full, RAW["entropy_block"]))  # dtypes, values, NaN where NaN
     assert (tmp_path / "out/policies/maddpg.pt").read_bytes() == (tmp_path / "full/policies/maddpg.pt").read_bytes()

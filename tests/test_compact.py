@@ -10,7 +10,7 @@ import pyarrow.parquet as pq
 import pytest
 
 from maddpgx.analysis.paper_values import seed_values
-from maddpgx.compact import BLOCK_KEY, compact_episodes, read_compact, write_compact
+from maddpgx.compact import BLOCK_KEY, compact_episodes, equal_tables, read_compact, write_compact
 from maddpgx.errors import LogError
 from maddpgx.rl.train import run
 from maddpgx.summary import episode_table, read_episodes, write_episodes
@@ -30,7 +30,7 @@ def test_a_summary_file_transcodes_exactly_into_what_the_stage_writes(tmp_path, 
     write_compact(tag_episodes, tmp_path / "in_memory.parquet", 5)  # from the trainer's table itself
     assert (tmp_path / "from_file.parquet").read_bytes() == (tmp_path / "in_memory.parquet").read_bytes()
     back = read_compact(tmp_path / "from_file.parquet", "train_paper@x")
-    assert back.attrs["entropy_block"] == 5 and back.equals(compact_episodes(tag_episodes, 5))
+    assert back.attrs["entropy_block"] == 5 and equal_tables(back, compact_episodes(tag_episodes, 5))
 
 
 def test_outcomes_stay_per_episode_and_entropies_are_block_means(tag_episodes):

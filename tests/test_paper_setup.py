@@ -152,6 +152,6 @@ def test_a_paper_run_trains_from_its_params_file(tmp_path, game, setup):
                      str(RAW["entropy_block"]), "--out-dir", "out")  # fmt: skip
     assert proc.returncode == 0, proc.stderr
     full = read_episodes(tmp_path / "full" / "episodes" / "maddpg.parquet")
-    assert read_compact(tmp_path / "out" / "episodes" / "maddpg.parquet", "train_paper@x").equals(
-        compact.compact_episodes(full, RAW["entropy_block"]))  # dtypes, values, NaN where NaN
+    assert compact.equal_tables(read_compact(tmp_path / "out" / "episodes" / "maddpg.parquet", "train_paper@x"),
+                                compact.compact_episodes(full, RAW["entropy_block"]))  # fmt: skip
     assert (tmp_path / "out/policies/maddpg.pt").read_bytes() == (tmp_path / "full/policies/maddpg.pt").read_bytes()

@@ -19,6 +19,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
@@ -83,3 +84,9 @@ def read_compact(path: str | Path, stage: str) -> pd.DataFrame:
     episodes.attrs["entropy_block"] = int(raw)
     return episodes
 
+
+def equal_tables(a: pd.DataFrame, b: pd.DataFrame) -> bool:
+    """The same columns, dtypes and values (NaN equal to NaN): a transcoding's check."""
+    return list(a.columns) == list(b.columns) and all(
+        a[c].dtype == b[c].dtype and np.array_equal(a[c].to_numpy(), b[c].to_numpy(), equal_nan=a[c].dtype.kind == "f")
+        for c in a.columns)  # fmt: skip

@@ -210,13 +210,13 @@ def parse_paper(raw: Any, source: str = PAPER_FILE) -> PaperParams:
             raise ParamsError(f"{source}: screen_games.{game} is not one of games ({', '.join(paper.games)})")
     if paper.plan is not None:
         _check_plan(paper.plan, paper, source)
+    _check_extensions(paper, source)
     planned = paper.planned()
     for key, run in paper.paper_runs.items():
         if stage_key(run.game, run.setup, run.config) != key:
             raise ParamsError(f"{source}: paper_runs.{key} must be named {stage_key(run.game, run.setup, run.config)}")
         if key not in planned:
             raise ParamsError(f"{source}: paper_runs.{key} is not a run of the plan (games, or screen_games x screens)")
-    _check_extensions(paper, source)  # after the runs: an extension names one
     return paper
 
 

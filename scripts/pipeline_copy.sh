@@ -4,7 +4,7 @@
 # The copy holds the working tree's tracked and untracked-but-not-ignored files except the trained
 # results (data/summary, data/maddpg/summary, data/extra/summary, data/games/summary and greedy,
 # data/paper/summary: another params file's runs; params.games.yaml's trained and extensions and
-# params.paper.yaml's paper_runs are emptied, the games' greedy window 10 episodes, their training
+# params.paper.yaml's paper_runs and paper_extensions are emptied, the games' greedy window 10 episodes, their training
 # window at most the copy's episodes), PARAMS_FILE
 # as its params.yaml and params.maddpg.yaml written from it, EXTRA_FILE as its params.extra.yaml (without
 # it, no extra blocks) and their params files, no dvc.lock, and a git repository of
@@ -42,11 +42,13 @@ text = re.sub(r"greedy_episodes: \d+", "greedy_episodes: 10", text)
 text = re.sub(r"(\n  window: )(\d+)", lambda m: m[1] + str(min(int(m[2]), episodes)), text)
 open(path, "w").write(text)
 PY
-# Nor issue #62's paper runs (60,000 episodes each).
+# Nor issue #62's paper runs (60,000 episodes each) and their extensions.
 python - "$dir/params.paper.yaml" <<'PY'
 import re, sys
 text = open(sys.argv[1]).read()
-open(sys.argv[1], "w").write(re.sub(r"^paper_runs:\n(?:  .*\n)*", "paper_runs: {}\n", text, flags=re.M))
+for key in ("paper_runs", "paper_extensions"):  # the extensions extend those runs
+    text = re.sub(rf"^{key}:\n(?:  .*\n)*", f"{key}: {{}}\n", text, flags=re.M)
+open(sys.argv[1], "w").write(text)
 PY
 for folder in data/games/summary data/games/greedy data/paper/summary data/paper/eval; do
   mkdir -p "$dir/$folder" && touch "$dir/$folder/.gitkeep"

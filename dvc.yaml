@@ -1637,6 +1637,7 @@ stages:
           - trained
       - params.paper.yaml:
           - paper_runs
+          - paper_extensions
           - screens
           - screen_games
           - plan
@@ -1650,6 +1651,8 @@ stages:
       - reports/paper_readings.csv:
           cache: false
       - reports/paper_screens.csv:
+          cache: false
+      - reports/paper_gaps.csv:
           cache: false
       - reports/paper_entropy.csv:
           cache: false

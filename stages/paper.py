@@ -5,7 +5,8 @@ data/paper/eval/<key>.csv), episodes and machine record (data/paper/summary/<gam
 recipe for predator-prey's all-at-once screen (data/games/summary/simple_tag: adversary_maddpg, good_maddpg, where
 params.games.yaml's trained lists them);
 writes reports/PAPER.md, reports/paper_values.csv (every seed's measures in every window),
-reports/paper_figures.csv, reports/paper_readings.csv, reports/paper_screens.csv, reports/paper_entropy.csv
+reports/paper_figures.csv, reports/paper_readings.csv, reports/paper_screens.csv,
+reports/paper_gaps.csv (what the screens say of each gap), reports/paper_entropy.csv
 (each run's end-of-training entropy) and reports/paper/<game>.png
 (learning curves). A game none of whose runs is trained yet shows "not trained yet".
 """
@@ -77,6 +78,7 @@ def main() -> None:
     screens = pd.concat([reading.screens(table, plan, game, paper.screens_of(game), configs, measure)
                          for game, configs in paper.screen_games.items()
                          for measure in plan.screen_measures[game]], ignore_index=True)  # fmt: skip
+    gaps = reading.gap_bounds(figures, screens)
     out = Path(args.out_dir)
     curves = {}
     for game in paper.games:  # every game's figure, empty until a run of it is trained
@@ -84,12 +86,13 @@ def main() -> None:
         plots.save(page.plot_curves(episodes.get(game, {}), measures, game, plan.window), out / "paper" / f"{game}.png")
         curves[game] = f"paper/{game}.png"
     entropies = reading.end_of_training(by_run, plan.window)
-    text = page.render(figures, readings, direction, screens, secondary, machines, len(paper.paper_runs),
+    text = page.render(figures, readings, direction, screens, gaps, secondary, machines, len(paper.paper_runs),
                        len(paper.planned()), curves, entropies, sizes, plan.window)  # fmt: skip
     table.to_csv(out / "paper_values.csv", index=False)
     figures.to_csv(out / "paper_figures.csv", index=False)
     readings.to_csv(out / "paper_readings.csv", index=False)
     screens.to_csv(out / "paper_screens.csv", index=False)
+    gaps.to_csv(out / "paper_gaps.csv", index=False)
     entropies.to_csv(out / "paper_entropy.csv", index=False)
     write_text(out / "PAPER.md", text)
 

@@ -13,6 +13,7 @@ from maddpgx.analysis import paper, paper_values
 from maddpgx.analysis.power import EQUIVALENT, HOLDS, REVERSED
 from maddpgx.config import read_yaml
 from maddpgx.errors import ParamsError
+from maddpgx.pages import paper as page
 from maddpgx.paper_params import PAPER_FILE, extension_raw, paper_params_file, parse_paper
 
 from .conftest import ROOT, TINY_PIPELINE_TRAIN, run_stage
@@ -269,3 +270,37 @@ def test_a_screen_that_changes_nothing_reads_as_identical_runs():
     assert paper.effect(np.zeros(8), 0.05, 0.05)["verdict"] == paper.IDENTICAL
     assert paper.effect(np.full(8, 0.1), 0.05, 0.05)["verdict"] == "no spread"
     assert paper.effect(np.zeros(1), 0.05, 0.05)["verdict"] == "not run"
+
+
+def test_the_screens_bound_how_much_of_a_gap_they_could_close():
+    """A gap the screens cannot close is bounded by their intervals' far ends toward the paper's figure, summed
+    over the one-at-a-time screens (all-at-once apart); a screen that moves ours away bounds nothing; one large
+    enough says the screens could close it."""
+    rng = np.random.default_rng(1)
+    base = 1.0 + rng.normal(0, 0.1, 8)  # far below the paper's 16.1
+    values = pd.concat([
+        _values("simple_tag", "touches", {"adversary_maddpg": base}),
+        _values("simple_tag", "touches", {"adversary_maddpg": base + 0.5 + rng.normal(0, 0.05, 8)}, "shaped"),
+        _values("simple_tag", "touches", {"adversary_maddpg": base - 0.5 + rng.normal(0, 0.05, 8)}, "discrete"),
+        _values("simple_tag", "touches", {"adversary_maddpg": base}, window="training"),
+        _values("simple_tag", "touches", {"adversary_maddpg": base}, window="greedy"),
+    ])  # fmt: skip
+    screens = paper.screens(values, PLAN, "simple_tag", ["discrete", "shaped", "episodes_25k"], ["adversary_maddpg"],
+                            "touches")  # fmt: skip
+    gaps = paper.gap_bounds(paper.figures(values, PLAN), screens)
+    assert list(gaps.config) == ["adversary_maddpg"]  # good_maddpg is not run: no gap to read
+    g = gaps.iloc[0]
+    shaped = screens.set_index("screen").loc["shaped"]
+    assert g.gap == pytest.approx(16.1 - base.mean())
+    assert (g.read, g.planned) == (4, 5)  # episodes_25k is not run
+    assert g.moves == [("discrete", pytest.approx(-0.5, abs=0.1)), ("shaped", pytest.approx(0.5, abs=0.1))]
+    assert g.largest == "shaped" and g.largest_bound == pytest.approx(shaped.high)
+    assert g.together_bound == pytest.approx(shaped.high)  # discrete moves it away; identical windows add 0
+    assert g.share == pytest.approx(shaped.high / g.gap) and np.isnan(g.all_at_once)
+    text = "\n".join(page.gaps_markdown(gaps, "simple_tag"))
+    assert "4 of 5 screens read: provisional" in text and "**bounded: so far the screened choices close at most" in text
+    far = values.assign(value=np.where(values.setup == "shaped", values.value + 20, values.value))
+    closing = paper.gap_bounds(paper.figures(far, PLAN), paper.screens(far, PLAN, "simple_tag", ["shaped"],
+                                                                       ["adversary_maddpg"], "touches"))  # fmt: skip
+    assert closing.share.iloc[0] > 1
+    assert "**the screens could close it**" in "\n".join(page.gaps_markdown(closing, "simple_tag"))

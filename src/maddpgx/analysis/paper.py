@@ -26,6 +26,10 @@ BETTER = {
 }
 COLLAPSED_BELOW = 0.1  # nats of mean action entropy: a collapsed side, as the grids' pages say it
 RUN_COLUMNS = ["run", "side", "entropy", "runs", "collapsed"]
+ALL_AT_ONCE = "all at once (#51's recipe)"
+UNREAD = ("not run", "no spread")  # screens that say nothing of a gap yet
+GAP_COLUMNS = ["game", "measure", "config", "paper", "ours", "gap", "read", "planned", "moves", "largest",
+               "largest_bound", "together_bound", "share", "all_at_once"]  # fmt: skip
 
 
 def _of(values: pd.DataFrame, game: str, config: str, measure: str, window: str, setup: str = SETUP) -> pd.Series:
@@ -157,7 +161,7 @@ def screens(values: pd.DataFrame, plan: PaperPlan, game: str, screen_names: list
         base = setup.get((SETUP, config, PRIMARY_WINDOW))
         changes = [(s, (s, config, PRIMARY_WINDOW)) for s in screen_names]
         changes += [("training window", (SETUP, config, "training")), ("greedy play", (SETUP, config, "greedy"))]
-        changes += [("all at once (#51's recipe)", ("recipe_51", config, "training"))] * recipe
+        changes += [(ALL_AT_ONCE, ("recipe_51", config, "training"))] * recipe
         for name, key in changes:
             other = setup.get(key)
             if base is None or other is None:
@@ -169,6 +173,38 @@ def screens(values: pd.DataFrame, plan: PaperPlan, game: str, screen_names: list
             rows.append({"game": game, "config": config, "screen": name, "measure": measure, "value": ours,
                          **effect(d, plan.delta[measure], plan.alpha)})  # fmt: skip
     return pd.DataFrame(rows)
+
+
+def gap_bounds(figures: pd.DataFrame, screens: pd.DataFrame) -> pd.DataFrame:
+    """What the screens say of each gap between the paper's figure and ours (a figure outside our interval, on
+    a screened measure and configuration): the gap (the paper's figure - our mean); the screens read of those
+    planned; the ones that move the measure (``moves``: (screen, mean) pairs); each screen's *bound*, the most
+    its 95 % interval lets it move ours toward the paper's figure (0 where it lies wholly the other way);
+    the largest single bound and its screen; ``together_bound``: the one-at-a-time departures' bounds summed
+    (what they could close were their effects to add; #51's all-at-once row, which is all of them together,
+    is ``all_at_once``, its own bound, apart), and ``share``: the larger of the two over the gap's size, the
+    most of the gap the screened choices could close by this reading."""
+    rows = []
+    outside = figures[figures["where"].isin(["above", "below"])]
+    for f in outside.itertuples():
+        these = screens[(screens.game == f.game) & (screens.measure == f.measure) & (screens.config == f.config)]
+        if these.empty:
+            continue
+        gap = f.paper - f.mean
+        toward = np.sign(gap)
+        read_ = these[~these.verdict.isin(UNREAD)]
+        bound = np.maximum(0.0, np.where(toward > 0, read_.high, -read_.low))
+        bounds = pd.Series(bound, index=read_.screen.to_numpy())
+        alone = bounds.drop(ALL_AT_ONCE, errors="ignore")
+        together = float(alone.sum())
+        moves = [(r.screen, float(r.mean)) for r in read_.itertuples() if r.verdict == "moves it"]
+        rows.append({"game": f.game, "measure": f.measure, "config": f.config, "paper": f.paper, "ours": f.mean,
+                     "gap": gap, "read": len(alone), "planned": int((these.screen != ALL_AT_ONCE).sum()),
+                     "moves": moves, "largest": alone.idxmax() if len(alone) else "",
+                     "largest_bound": float(alone.max()) if len(alone) else np.nan, "together_bound": together,
+                     "share": max(together, float(bounds.get(ALL_AT_ONCE, 0.0))) / abs(gap),
+                     "all_at_once": float(bounds.get(ALL_AT_ONCE, np.nan))})  # fmt: skip
+    return pd.DataFrame(rows, columns=GAP_COLUMNS)
 
 
 def _of_all(values: pd.DataFrame, game: str, measure: str) -> dict[tuple[str, str, str], pd.Series]:

@@ -1580,6 +1580,54 @@ stages:
 
   # Issue #62's page (data/paper_plan.md): the MADDPG paper's figures beside ours, the readings, the screens
   # and the learning curves, on the paper runs committed so far.
+  paper_chance:
+    cmd: python stages/paper_chance.py
+    deps:
+      - stages/paper_chance.py
+      - src/maddpgx/__init__.py
+      - src/maddpgx/atomic.py
+      - src/maddpgx/cli.py
+      - src/maddpgx/config.py
+      - src/maddpgx/envs/__init__.py
+      - src/maddpgx/envs/adversary.py
+      - src/maddpgx/envs/base.py
+      - src/maddpgx/envs/crypto.py
+      - src/maddpgx/envs/mpe2_tag.py
+      - src/maddpgx/envs/physics.py
+      - src/maddpgx/envs/push.py
+      - src/maddpgx/envs/reference.py
+      - src/maddpgx/envs/speaker_listener.py
+      - src/maddpgx/envs/spread.py
+      - src/maddpgx/envs/tag.py
+      - src/maddpgx/envs/world_comm.py
+      - src/maddpgx/errors.py
+      - src/maddpgx/games_params.py
+      - src/maddpgx/grids.py
+      - src/maddpgx/logs.py
+      - src/maddpgx/paper_params.py
+      - src/maddpgx/rl/__init__.py
+      - src/maddpgx/rl/approximator.py
+      - src/maddpgx/rl/chance.py
+      - src/maddpgx/rl/checkpoint.py
+      - src/maddpgx/rl/greedy.py
+      - src/maddpgx/rl/history.py
+      - src/maddpgx/rl/learner.py
+      - src/maddpgx/rl/networks.py
+      - src/maddpgx/rl/replay.py
+      - src/maddpgx/rl/rollout.py
+      - src/maddpgx/rl/train.py
+      - src/maddpgx/rng.py
+      - src/maddpgx/summary.py
+      - data/paper/params/simple_tag-openai.yaml
+      - data/paper/summary/simple_tag-openai/policies
+    params:
+      - params.paper.yaml:
+          - paper_runs
+          - plan.greedy_episodes
+    outs:
+      - data/paper/chance/simple_tag.csv:
+          cache: false
+
   paper:
     cmd: python stages/paper.py
     deps:
@@ -1621,6 +1669,8 @@ stages:
       - src/maddpgx/paper_params.py
       - src/maddpgx/rl/__init__.py
       - src/maddpgx/rl/approximator.py
+      - src/maddpgx/rl/chance.py
+      - src/maddpgx/rl/greedy.py
       - src/maddpgx/rl/history.py
       - src/maddpgx/rl/learner.py
       - src/maddpgx/rl/networks.py
@@ -1631,6 +1681,7 @@ stages:
       - data/paper_plan.md
       - data/paper/eval
       - data/paper/summary
+      - data/paper/chance/simple_tag.csv
       - data/games/summary
     params:
       - params.games.yaml:
@@ -1653,6 +1704,8 @@ stages:
       - reports/paper_screens.csv:
           cache: false
       - reports/paper_gaps.csv:
+          cache: false
+      - reports/paper_chance.csv:
           cache: false
       - reports/paper_entropy.csv:
           cache: false

@@ -30,6 +30,7 @@ from maddpgx.pages import paper as page
 from maddpgx.pages import plots
 from maddpgx.pages.common import read_machine, read_stage_episodes, read_upstream_csv
 from maddpgx.paper_params import SETUP, parse_paper
+from maddpgx.rl.chance import COLUMNS as CHANCE_COLUMNS
 
 RECIPE_51 = ("adversary_maddpg", "good_maddpg")  # #51's simple_tag runs the all-at-once screen reads
 
@@ -38,7 +39,8 @@ RECIPE_51 = ("adversary_maddpg", "good_maddpg")  # #51's simple_tag runs the all
 def main() -> None:
     args = stage_args(__doc__, params=False, paper="params.paper.yaml", games="params.games.yaml",
                       eval_dir="data/paper/eval", summary_dir="data/paper/summary",
-                      games_summary="data/games/summary/simple_tag", out_dir="reports")  # fmt: skip
+                      games_summary="data/games/summary/simple_tag", chance="data/paper/chance/simple_tag.csv",
+                      out_dir="reports")  # fmt: skip
     paper = parse_paper(read_yaml(args.paper), source=args.paper)
     plan = paper.plan
     if plan is None:
@@ -79,6 +81,8 @@ def main() -> None:
                          for game, configs in paper.screen_games.items()
                          for measure in plan.screen_measures[game]], ignore_index=True)  # fmt: skip
     gaps = reading.gap_bounds(figures, screens)
+    chance = reading.chance_play(read_upstream_csv(Path(args.chance), CHANCE_COLUMNS, "paper_chance"), plan.alpha)
+    chaser = reading.beside_chaser(figures, chance)
     out = Path(args.out_dir)
     curves = {}
     for game in paper.games:  # every game's figure, empty until a run of it is trained
@@ -86,13 +90,14 @@ def main() -> None:
         plots.save(page.plot_curves(episodes.get(game, {}), measures, game, plan.window), out / "paper" / f"{game}.png")
         curves[game] = f"paper/{game}.png"
     entropies = reading.end_of_training(by_run, plan.window)
-    text = page.render(figures, readings, direction, screens, gaps, secondary, machines, len(paper.paper_runs),
-                       len(paper.planned()), curves, entropies, sizes, plan.window)  # fmt: skip
+    read = page.PaperReading(figures, secondary, readings, direction, screens, gaps, chance, chaser, entropies)
+    text = page.render(read, machines, len(paper.paper_runs), len(paper.planned()), curves, sizes, plan.window)
     table.to_csv(out / "paper_values.csv", index=False)
     figures.to_csv(out / "paper_figures.csv", index=False)
     readings.to_csv(out / "paper_readings.csv", index=False)
     screens.to_csv(out / "paper_screens.csv", index=False)
     gaps.to_csv(out / "paper_gaps.csv", index=False)
+    chance.to_csv(out / "paper_chance.csv", index=False)
     entropies.to_csv(out / "paper_entropy.csv", index=False)
     write_text(out / "PAPER.md", text)
 

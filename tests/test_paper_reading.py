@@ -9,16 +9,21 @@ import pandas as pd
 import pytest
 import yaml
 
+from maddpgx import summary
 from maddpgx.analysis import paper, paper_values
 from maddpgx.analysis.power import EQUIVALENT, HOLDS, REVERSED
-from maddpgx.config import read_yaml
+from maddpgx.config import load_params, read_yaml
+from maddpgx.envs import make_batched_env
 from maddpgx.errors import ParamsError
 from maddpgx.pages import paper as page
 from maddpgx.paper_params import PAPER_FILE, extension_raw, paper_params_file, parse_paper
+from maddpgx.rl import chance
+from maddpgx.rl.greedy import greedy_episodes
 
 from .conftest import ROOT, TINY_PIPELINE_TRAIN, run_stage
 
 RAW = read_yaml(ROOT / PAPER_FILE)
+CHANCE = "data/paper/chance/simple_tag.csv"  # stage paper_chance's committed table
 PLAN = parse_paper(RAW).plan
 
 
@@ -35,6 +40,24 @@ def _train_paper_run(cwd, game: str, config: str, block: str = "") -> None:
     ):  # fmt: skip
         proc = run_stage(stage, cwd, *args)
         assert proc.returncode == 0, proc.stderr
+
+
+def _tiny_trained_run(tmp_path, game: str, config: str, seeds: list[int] | None = None) -> str:
+    """params.paper.yaml listing only ``game``'s one run of the setup (a short plan), its params file for a
+    4-episode run, and the run trained as train_paper@ trains it; returns the run's key."""
+    key = f"{game}-openai-{config}"
+    raw = copy.deepcopy(RAW)
+    raw["paper_runs"] = {key: {"game": game, "setup": "openai", "config": config}}
+    raw["paper_extensions"] = {}  # the committed ones extend runs not listed here
+    raw["plan"].update(stochastic_episodes=3, greedy_episodes=2, window=2)
+    (tmp_path / "params.paper.yaml").write_text(yaml.safe_dump(raw))
+    params = read_yaml(ROOT / paper_params_file(game, "openai"))
+    params["train"].update({**TINY_PIPELINE_TRAIN, "episodes": 4, "checkpoint_every": 0,
+                            **({"seeds": seeds} if seeds else {})})  # fmt: skip
+    (tmp_path / "params").mkdir()
+    (tmp_path / "params" / f"{game}-openai.yaml").write_text(yaml.safe_dump(params))
+    _train_paper_run(tmp_path, game, config)
+    return key
 
 
 def _values(game: str, measure: str, by_config: dict[str, np.ndarray], setup: str = "openai",
@@ -120,16 +143,7 @@ def test_a_mistyped_plan_is_one_line_naming_the_key():
 def test_the_evaluation_stage_writes_every_seeds_measures_in_three_windows(tmp_path, game):
     """A tiny run of the setup trained with stages/train.py, then stages/paper_eval.py on it."""
     config = "maddpg"
-    raw = copy.deepcopy(RAW)
-    raw["paper_runs"] = {f"{game}-openai-{config}": {"game": game, "setup": "openai", "config": config}}
-    raw["paper_extensions"] = {}  # the committed ones extend runs not listed here
-    raw["plan"].update(stochastic_episodes=3, greedy_episodes=2, window=2)
-    (tmp_path / "params.paper.yaml").write_text(yaml.safe_dump(raw))
-    params = read_yaml(ROOT / paper_params_file(game, "openai"))
-    params["train"].update({**TINY_PIPELINE_TRAIN, "episodes": 4, "seeds": [0, 1], "checkpoint_every": 0})
-    (tmp_path / "params").mkdir()
-    (tmp_path / "params" / f"{game}-openai.yaml").write_text(yaml.safe_dump(params))
-    _train_paper_run(tmp_path, game, config)
+    _tiny_trained_run(tmp_path, game, config, seeds=[0, 1])
     args = ["--run", f"{game}-openai-{config}", "--paper", "params.paper.yaml", "--params-dir", "params",
             "--summary-dir", "summary", "--out-dir", "eval"]  # fmt: skip
     proc = run_stage("paper_eval", tmp_path, *args)
@@ -148,21 +162,14 @@ def test_the_evaluation_stage_writes_every_seeds_measures_in_three_windows(tmp_p
 
 def test_the_page_gives_each_figure_beside_ours_and_says_what_is_not_trained(tmp_path):
     """stages/paper.py on one tiny trained run (speaker-listener's maddpg) beside the plan's other runs."""
-    game, config, key = "simple_speaker_listener", "maddpg", "simple_speaker_listener-openai-maddpg"
-    raw = copy.deepcopy(RAW)
-    raw["paper_runs"] = {key: {"game": game, "setup": "openai", "config": config}}
-    raw["paper_extensions"] = {}  # the committed ones extend runs not listed here
-    raw["plan"].update(stochastic_episodes=3, greedy_episodes=2, window=2)
-    (tmp_path / "params.paper.yaml").write_text(yaml.safe_dump(raw))
-    params = read_yaml(ROOT / paper_params_file(game, "openai"))
-    params["train"].update({**TINY_PIPELINE_TRAIN, "episodes": 4, "checkpoint_every": 0})
-    (tmp_path / "params").mkdir()
-    (tmp_path / "params" / f"{game}-openai.yaml").write_text(yaml.safe_dump(params))
-    _train_paper_run(tmp_path, game, config)
+    game, config = "simple_speaker_listener", "maddpg"
+    key = _tiny_trained_run(tmp_path, game, config)
     assert run_stage("paper_eval", tmp_path, "--run", key, "--paper", "params.paper.yaml", "--params-dir", "params",
                      "--summary-dir", "summary", "--out-dir", "eval").returncode == 0  # fmt: skip
+    assert run_stage("paper_chance", tmp_path, "--paper", "params.paper.yaml", "--params-dir", "params",
+                     "--summary-dir", "summary", "--out", "chance.csv").returncode == 0  # no predator-prey run: no rows
     args = ["--paper", "params.paper.yaml", "--games", str(ROOT / "params.games.yaml"), "--eval-dir", "eval",
-            "--summary-dir", "summary",
+            "--summary-dir", "summary", "--chance", "chance.csv",
             "--games-summary", str(ROOT / "data/games/summary/simple_tag"), "--out-dir", "reports"]  # fmt: skip
     proc = run_stage("paper", tmp_path, *args)
     assert proc.returncode == 0, proc.stderr
@@ -172,6 +179,7 @@ def test_the_page_gives_each_figure_beside_ours_and_says_what_is_not_trained(tmp
     assert "| target reached (share) | `maddpg` | 0.84 | " in listener and "(2) |" in listener  # ours, 2 runs
     assert "| target reached (share) | `ddpg` | 0.32 | not trained yet | – |" in listener
     assert "all at once (#51's recipe)" in text  # predator-prey's screen reads #51's committed runs
+    assert "### Against opponents that do not learn" not in text
     assert sorted(p.name for p in (tmp_path / "reports" / "paper").glob("*.png")) == sorted(
         f"{g}.png" for g in RAW["games"])
     runs = text.split("## The runs")[1].split("## ")[0]
@@ -235,8 +243,9 @@ def test_an_extension_adds_its_seeds_to_its_runs_values_and_curves(tmp_path):
                          "params", "--summary-dir", "summary", "--out-dir", "eval").returncode == 0  # fmt: skip
     assert set(pd.read_csv(tmp_path / "eval" / f"{key}-seeds2-3.csv").seed) == {2, 3}
     proc = run_stage("paper", tmp_path, "--paper", "params.paper.yaml", "--games", str(ROOT / "params.games.yaml"),
-                     "--eval-dir", "eval", "--summary-dir", "summary", "--games-summary",
-                     str(ROOT / "data/games/summary/simple_tag"), "--out-dir", "reports")  # fmt: skip
+                     "--eval-dir", "eval", "--summary-dir", "summary", "--chance", str(ROOT / CHANCE),
+                     "--games-summary", str(ROOT / "data/games/summary/simple_tag"),
+                     "--out-dir", "reports")  # fmt: skip
     assert proc.returncode == 0, proc.stderr
     figures = pd.read_csv(tmp_path / "reports" / "paper_figures.csv")
     assert figures.loc[figures.config.eq(config) & figures.game.eq(game), "n"].eq(4).all()
@@ -304,3 +313,59 @@ def test_the_screens_bound_how_much_of_a_gap_they_could_close():
                                                                        ["adversary_maddpg"], "touches"))  # fmt: skip
     assert closing.share.iloc[0] > 1
     assert "**the screens could close it**" in "\n".join(page.gaps_markdown(closing, "simple_tag"))
+
+
+def test_chance_opponents_play_as_described():
+    rng = np.random.default_rng(0)
+    soft = chance.chance_actions(rng, (64, 3, 5))
+    assert np.allclose(soft.sum(-1), 1) and (soft > 0).all() and soft.argmax(-1).std() > 0  # random, not one action
+    still = chance.still_actions((4, 1, 5))
+    assert (still[..., 0] == 1).all() and (still[..., 1:] == 0).all()  # u = (a1 - a2, a3 - a4) = 0
+    env = make_batched_env(load_params(ROOT / paper_params_file("simple_tag", "openai")).env, 16)
+    env.reset(list(range(16)))
+    a = chance.chaser_actions(env)
+    u = np.stack([a[..., 1] - a[..., 2], a[..., 3] - a[..., 4]], axis=-1)  # at rest: pure pursuit
+    to_prey = env.pos[:, env.prey_idx[0], None] - env.pos[:, env.pred_idx]
+    cos = (u * to_prey).sum(-1) / np.linalg.norm(u, axis=-1) / np.linalg.norm(to_prey, axis=-1)
+    assert np.allclose(cos, 1) and np.linalg.norm(u, axis=-1).max() <= 1 + 1e-12
+
+
+def test_chance_play_refuses_what_it_cannot_play():
+    params = load_params(ROOT / paper_params_file("simple_tag", "openai"))
+    with pytest.raises(ParamsError, match="the prey cannot be 'chaser'"):
+        chance.touches(params, "maddpg", {}, 1, "trained", "chaser", np.random.default_rng(0))
+    with pytest.raises(ParamsError, match="the predators cannot be 'idle'"):
+        chance.touches(params, "maddpg", {}, 1, "idle", "trained", np.random.default_rng(0))
+    spread = load_params(ROOT / paper_params_file("simple_spread", "openai"))
+    with pytest.raises(ParamsError, match="not simple_spread"):
+        chance.touches(spread, "maddpg", {}, 1, "trained", "still", np.random.default_rng(0))
+
+
+def test_the_chance_stage_plays_each_pairing_and_the_page_sets_the_paper_beside_the_chaser(tmp_path):
+    """A tiny predator-prey run of the setup: stage paper_chance writes each pairing's seeds, its trained v trained
+    play is the plan's stochastic evaluation exactly, and the page shows the table and the chaser's line."""
+    game, config = "simple_tag", "adversary_maddpg"
+    key = _tiny_trained_run(tmp_path, game, config, seeds=[0, 1])
+    proc = run_stage("paper_chance", tmp_path, "--paper", "params.paper.yaml", "--params-dir", "params",
+                     "--summary-dir", "summary", "--out", "chance.csv")  # fmt: skip
+    assert proc.returncode == 0, proc.stderr
+    rows = pd.read_csv(tmp_path / "chance.csv")
+    own = rows[rows.run == key]
+    assert len(own) == 4 * 2 and set(own.seed) == {0, 1} and len(rows[rows.run == chance.ENVIRONMENT]) == 2 * 2
+    assert (rows.touches >= 0).all()
+    params = load_params(tmp_path / "params" / f"{game}-openai.yaml")
+    models = summary.load_models(tmp_path / "summary" / f"{game}-openai" / "policies" / f"{config}.pt")
+    evaluation = greedy_episodes(params, config, models, 3, explore=True).groupby("seed").touches.mean()
+    played = chance.touches(params, config, models, 3, "trained", "trained", np.random.default_rng(0))
+    assert np.array_equal(played, evaluation.to_numpy())
+    assert run_stage("paper_eval", tmp_path, "--run", key, "--paper", "params.paper.yaml", "--params-dir", "params",
+                     "--summary-dir", "summary", "--out-dir", "eval").returncode == 0  # fmt: skip
+    proc = run_stage("paper", tmp_path, "--paper", "params.paper.yaml", "--games", str(ROOT / "params.games.yaml"),
+                     "--eval-dir", "eval", "--summary-dir", "summary", "--chance", "chance.csv", "--games-summary",
+                     str(ROOT / "data/games/summary/simple_tag"), "--out-dir", "reports")  # fmt: skip
+    assert proc.returncode == 0, proc.stderr
+    tag = (tmp_path / "reports" / "PAPER.md").read_text().split("## Predator-prey")[1].split("\n## ")[0]
+    assert f"| `{key}` | the run's | standing still | " in tag and "| (no run: the environment) | " in tag
+    chaser = tag.split("- `adversary_maddpg`: the paper's 16.1 touches lie ")[1].split("\n")[0]
+    assert " what the scripted chaser reaches against a prey that never moves (" in chaser  # 2 seeds: within
+    assert "our trained predators reach " in chaser and "its run is not trained yet" in tag  # good_maddpg's

@@ -50,9 +50,7 @@ def figures(values: pd.DataFrame, plan: PaperPlan, window: str = PRIMARY_WINDOW)
             rows.append({**row, "mean": np.nan, "low": np.nan, "high": np.nan, "where": "not run",
                          "gap_in_delta": np.nan})  # fmt: skip
             continue
-        mean, sem = float(ours.mean()), float(stats.sem(ours))
-        half = float(stats.t.ppf(1 - plan.alpha / 2, len(ours) - 1)) * sem
-        low, high = mean - half, mean + half
+        mean, low, high = _interval(ours, plan.alpha)
         where = "inside" if low <= f.value <= high else ("above" if f.value > high else "below")
         gap = 0.0 if where == "inside" else min(abs(f.value - low), abs(f.value - high)) / plan.delta[f.measure]
         rows.append({**row, "mean": mean, "low": low, "high": high, "where": where, "gap_in_delta": gap})
@@ -205,6 +203,50 @@ def gap_bounds(figures: pd.DataFrame, screens: pd.DataFrame) -> pd.DataFrame:
                      "share": max(together, float(bounds.get(ALL_AT_ONCE, 0.0))) / abs(gap),
                      "all_at_once": float(bounds.get(ALL_AT_ONCE, np.nan))})  # fmt: skip
     return pd.DataFrame(rows, columns=GAP_COLUMNS)
+
+
+def _interval(x: np.ndarray, alpha: float) -> tuple[float, float, float]:
+    """The mean and its two-sided 1 - alpha t interval (nan bounds under 2 values)."""
+    mean = float(np.mean(x))
+    if len(x) < 2:
+        return mean, np.nan, np.nan
+    half = float(stats.t.ppf(1 - alpha / 2, len(x) - 1)) * float(stats.sem(x))
+    return mean, mean - half, mean + half
+
+
+CHANCE_COLUMNS = ["run", "config", "predators", "prey", "n", "mean", "low", "high"]
+
+
+def chance_play(chance: pd.DataFrame, alpha: float) -> pd.DataFrame:
+    """Stage paper_chance's rows (a seed's touches an episode per run and pairing) read per run and pairing: the
+    seeds, the mean over them and its 95 % t interval; the rows no run's policies play in (the environment's
+    references) last."""
+    chance = chance.assign(_own=chance.predators.eq("trained") | chance.prey.eq("trained"))
+    chance = chance.sort_values("_own", ascending=False, kind="stable")
+    rows = [{"run": run, "config": config, "predators": predators, "prey": prey, "n": len(g),
+             **dict(zip(("mean", "low", "high"), _interval(g.touches.to_numpy(), alpha), strict=True))}
+            for (run, config, predators, prey), g in chance.groupby(["run", "config", "predators", "prey"],
+                                                                   sort=False)]  # fmt: skip
+    return pd.DataFrame(rows, columns=CHANCE_COLUMNS)
+
+
+def beside_chaser(figures: pd.DataFrame, chance: pd.DataFrame) -> pd.DataFrame:
+    """Each of predator-prey's figures against what the scripted chaser reaches on a prey that never moves
+    (:func:`chance_play`'s chaser v still row): where the paper's number lies from that interval (``above``,
+    ``inside``, ``below``), and our predators' touches on the still prey beside it."""
+    ref = chance[(chance.predators == "chaser") & (chance.prey == "still")]
+    tag = figures[(figures.game == "simple_tag") & (figures.measure == "touches")]
+    if ref.empty or tag.empty:
+        return pd.DataFrame(columns=["config", "paper", "chaser", "chaser_low", "chaser_high", "where", "ours_still"])
+    chaser = ref.iloc[0]
+    rows = []
+    for f in tag.itertuples():
+        ours = chance[(chance.config == f.config) & (chance.predators == "trained") & (chance.prey == "still")]
+        where = ("above" if f.paper > chaser.high else "below" if f.paper < chaser.low else "inside")
+        rows.append({"config": f.config, "paper": f.paper, "chaser": chaser["mean"], "chaser_low": chaser.low,
+                     "chaser_high": chaser.high, "where": where,
+                     "ours_still": float(ours["mean"].iloc[0]) if len(ours) else np.nan})  # fmt: skip
+    return pd.DataFrame(rows)
 
 
 def _of_all(values: pd.DataFrame, game: str, measure: str) -> dict[tuple[str, str, str], pd.Series]:

@@ -1619,7 +1619,7 @@ stages:
       - src/maddpgx/rng.py
       - src/maddpgx/summary.py
       - data/paper/params/simple_tag-openai.yaml
-      - data/paper/summary/simple_tag-openai/policies
+      - data/paper/summary
     params:
       - params.paper.yaml:
           - paper_runs

@@ -127,8 +127,10 @@ def chance_markdown(chance: pd.DataFrame, chaser: pd.DataFrame) -> list[str]:
     if chance.empty:
         return []
     lines = ["### Against opponents that do not learn (stage paper_chance: a diagnostic beside the plan)", "",
-             "Each run's own side against chance (uniform soft samples), a prey standing still or a scripted "
-             "chaser (maddpgx.rl.chance: a fixed pursuit law, a reference, not an optimum), sampled as in the "
+             "Not one of the plan's readings (added after predator-prey's first runs, to tell a learner that "
+             "cannot chase from an environment that does not allow the paper's count): each run's own side "
+             "against chance (uniform soft samples), a prey standing still or a scripted chaser "
+             "(maddpgx.rl.chance: a fixed pursuit law, a reference, not an optimum), sampled as in the "
              "evaluation; the last rows play no run's policies.", "",
              "| run | predators | prey | touches per episode [95 % interval] (runs) |",
              "|---|---|---|---|"]  # fmt: skip

@@ -172,13 +172,19 @@ def plot_curves(episodes: Mapping[str, pd.DataFrame], measures: list[str], game:
     return fig
 
 
-def headline(figures: pd.DataFrame, direction: Mapping[str, str], game: str) -> str:
-    """One line for the README: the paper's figures beside ours, and the direction verdict."""
+def headline(figures: pd.DataFrame, direction: Mapping[str, str], game: str, gaps: pd.DataFrame) -> str:
+    """One line for the README: the paper's figures beside ours, the direction verdict, and the most of a gap
+    the screens read so far could close (maddpgx.analysis.paper.gap_bounds)."""
     parts = []
     for r in figures[figures.game == game].itertuples():
         ours = "not trained yet" if r.where == "not run" else f"{r.mean:.{_digits(r.measure)}f}"
         parts.append(f"{r.measure} `{r.config}` {r.paper:g} vs {ours}")
-    return f"{GAMES[game]}: {'; '.join(parts)}; direction: {direction.get(game, 'not run')}"
+    line = f"{GAMES[game]}: {'; '.join(parts)}; direction: {direction.get(game, 'not run')}"
+    read = gaps[(gaps.game == game) & (gaps.read > 0)]
+    if not read.empty:
+        provisional = "" if (read.read == read.planned).all() else ", so far"
+        line += f"; the screens close at most {read.share.max() * 100:.0f} % of a gap{provisional}"
+    return line
 
 
 @dataclass
@@ -244,7 +250,7 @@ def render(r: PaperReading, machines: Mapping[str, str], trained: int, planned: 
             cell = "; ".join(f"{e.side} {e.entropy:.2f} ({e.collapsed} of {e.runs})" for e in sides.itertuples())
             out += [f"| `{key}` | {cpu} | {sizes[key] / 1e6:.2f} | {cell or '–'} |"]
         out += [""]
-    out += ["## For the README", "", *[f"- {headline(figures, direction, game)}" for game in GAMES], ""]
+    out += ["## For the README", "", *[f"- {headline(figures, direction, game, r.gaps)}" for game in GAMES], ""]
     return "\n".join(out)
 
 

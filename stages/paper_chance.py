@@ -4,7 +4,8 @@ diagnostic beside data/paper_plan.md; maddpgx.rl.chance).
 Each predator-prey run of the plan's setup in params.paper.yaml's paper_runs plays each of maddpgx.rl.chance's
 PAIRINGS with a side of its own (its predators against a prey that stands still or plays at chance; a scripted
 chaser and chance predators against its prey) for plan.greedy_episodes episodes a seed, from resets no training
-episode used; the environment's references (the chaser against a still prey, chance against chance) play once.
+episode used; the environment's references (the chaser against a still prey, chance against chance, and the chaser
+against a still prey at the accelerations simple_tag.py leaves commented out) play once.
 Writes data/paper/chance/simple_tag.csv (maddpgx.rl.chance.COLUMNS: a seed's mean touches an episode a row).
 """
 
@@ -39,14 +40,14 @@ def main() -> None:
         run, where, params_file, _ = paper.locate(key, args.params_dir)
         params = load_params(params_file)
         models = summary.load_models(f"{args.summary_dir}/{where}/policies/{run.config}.pt")
-        for n, (predators, prey) in enumerate(PAIRINGS):
+        for n, (predators, prey, world) in enumerate(PAIRINGS):
             own = "trained" in (predators, prey)
             if not own and i:  # the environment's references: once, whichever run's learner steps the worlds
                 continue
             rng = np.random.default_rng(n)  # a pairing's noise, the same whichever run plays it
-            per_seed = touches(params, run.config, models, paper.plan.greedy_episodes, predators, prey, rng)
+            per_seed = touches(params, run.config, models, paper.plan.greedy_episodes, predators, prey, rng, world)
             rows += [{"run": key if own else ENVIRONMENT, "config": run.config if own else ENVIRONMENT,
-                      "predators": predators, "prey": prey, "seed": int(seed), "touches": float(t)}
+                      "predators": predators, "prey": prey, "world": world, "seed": int(seed), "touches": float(t)}
                      for seed, t in zip(models["seeds"], per_seed, strict=True)]  # fmt: skip
     write_text(args.out, pd.DataFrame(rows, columns=COLUMNS).to_csv(index=False))
 

@@ -336,6 +336,8 @@ def test_chance_play_refuses_what_it_cannot_play():
         chance.touches(params, "maddpg", {}, 1, "trained", "chaser", np.random.default_rng(0))
     with pytest.raises(ParamsError, match="the predators cannot be 'idle'"):
         chance.touches(params, "maddpg", {}, 1, "idle", "trained", np.random.default_rng(0))
+    with pytest.raises(ParamsError, match="no world 'accel 5/5'"):
+        chance.touches(params, "maddpg", {}, 1, "chaser", "still", np.random.default_rng(0), "accel 5/5")
     spread = load_params(ROOT / paper_params_file("simple_spread", "openai"))
     with pytest.raises(ParamsError, match="not simple_spread"):
         chance.touches(spread, "maddpg", {}, 1, "trained", "still", np.random.default_rng(0))
@@ -351,7 +353,9 @@ def test_the_chance_stage_plays_each_pairing_and_the_page_sets_the_paper_beside_
     assert proc.returncode == 0, proc.stderr
     rows = pd.read_csv(tmp_path / "chance.csv")
     own = rows[rows.run == key]
-    assert len(own) == 4 * 2 and set(own.seed) == {0, 1} and len(rows[rows.run == chance.ENVIRONMENT]) == 2 * 2
+    environment = rows[rows.run == chance.ENVIRONMENT]
+    assert len(own) == 4 * 2 and set(own.seed) == {0, 1} and len(environment) == 3 * 2
+    assert set(own.world) == {chance.RELEASED} and set(environment.world) == set(chance.WORLDS)
     assert (rows.touches >= 0).all()
     params = load_params(tmp_path / "params" / f"{game}-openai.yaml")
     models = summary.load_models(tmp_path / "summary" / f"{game}-openai" / "policies" / f"{config}.pt")
@@ -366,6 +370,7 @@ def test_the_chance_stage_plays_each_pairing_and_the_page_sets_the_paper_beside_
     assert proc.returncode == 0, proc.stderr
     tag = (tmp_path / "reports" / "PAPER.md").read_text().split("## Predator-prey")[1].split("\n## ")[0]
     assert f"| `{key}` | the run's | standing still | " in tag and "| (no run: the environment) | " in tag
-    chaser = tag.split("- `adversary_maddpg`: the paper's 16.1 touches lie ")[1].split("\n")[0]
-    assert " what the scripted chaser reaches against a prey that never moves (" in chaser  # 2 seeds: within
+    chaser = tag.split("- `adversary_maddpg`: the paper's 16.1 touches lie, ")[1].split("\n")[0]
+    assert chaser.startswith("against what the scripted chaser reaches on a prey that never moves, ")
     assert "our trained predators reach " in chaser and "its run is not trained yet" in tag  # good_maddpg's
+    assert "at the released (3 / 4) accelerations; " in chaser and "at the commented out (20 / 25) accel" in chaser

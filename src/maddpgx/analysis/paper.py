@@ -214,7 +214,8 @@ def _interval(x: np.ndarray, alpha: float) -> tuple[float, float, float]:
     return mean, mean - half, mean + half
 
 
-CHANCE_COLUMNS = ["run", "config", "predators", "prey", "n", "mean", "low", "high"]
+CHANCE_COLUMNS = ["run", "config", "predators", "prey", "world", "n", "mean", "low", "high"]
+RELEASED = "released"  # the world the runs train in (maddpgx.rl.chance.WORLDS)
 
 
 def chance_play(chance: pd.DataFrame, alpha: float) -> pd.DataFrame:
@@ -223,30 +224,32 @@ def chance_play(chance: pd.DataFrame, alpha: float) -> pd.DataFrame:
     references) last."""
     chance = chance.assign(_own=chance.predators.eq("trained") | chance.prey.eq("trained"))
     chance = chance.sort_values("_own", ascending=False, kind="stable")
-    rows = [{"run": run, "config": config, "predators": predators, "prey": prey, "n": len(g),
+    keys = ["run", "config", "predators", "prey", "world"]
+    rows = [{**dict(zip(keys, key, strict=True)), "n": len(g),
              **dict(zip(("mean", "low", "high"), _interval(g.touches.to_numpy(), alpha), strict=True))}
-            for (run, config, predators, prey), g in chance.groupby(["run", "config", "predators", "prey"],
-                                                                   sort=False)]  # fmt: skip
+            for key, g in chance.groupby(keys, sort=False)]  # fmt: skip
     return pd.DataFrame(rows, columns=CHANCE_COLUMNS)
+
+
+CHASER_COLUMNS = ["config", "paper", "world", "chaser", "chaser_low", "chaser_high", "where", "ours_still"]
 
 
 def beside_chaser(figures: pd.DataFrame, chance: pd.DataFrame) -> pd.DataFrame:
     """Each of predator-prey's figures against what the scripted chaser reaches on a prey that never moves
-    (:func:`chance_play`'s chaser v still row): where the paper's number lies from that interval (``above``,
-    ``inside``, ``below``), and our predators' touches on the still prey beside it."""
-    ref = chance[(chance.predators == "chaser") & (chance.prey == "still")]
+    (:func:`chance_play`'s chaser v still rows), in each world it played: where the paper's number lies from that
+    interval (``above``, ``inside``, ``below``), and our predators' touches on the still prey (released world)."""
+    refs = chance[(chance.predators == "chaser") & (chance.prey == "still")]
     tag = figures[(figures.game == "simple_tag") & (figures.measure == "touches")]
-    if ref.empty or tag.empty:
-        return pd.DataFrame(columns=["config", "paper", "chaser", "chaser_low", "chaser_high", "where", "ours_still"])
-    chaser = ref.iloc[0]
     rows = []
     for f in tag.itertuples():
-        ours = chance[(chance.config == f.config) & (chance.predators == "trained") & (chance.prey == "still")]
-        where = ("above" if f.paper > chaser.high else "below" if f.paper < chaser.low else "inside")
-        rows.append({"config": f.config, "paper": f.paper, "chaser": chaser["mean"], "chaser_low": chaser.low,
-                     "chaser_high": chaser.high, "where": where,
-                     "ours_still": float(ours["mean"].iloc[0]) if len(ours) else np.nan})  # fmt: skip
-    return pd.DataFrame(rows)
+        ours = chance[(chance.config == f.config) & (chance.predators == "trained") & (chance.prey == "still")
+                      & (chance.world == RELEASED)]  # fmt: skip
+        for ref in refs.itertuples():
+            where = "above" if f.paper > ref.high else "below" if f.paper < ref.low else "inside"
+            rows.append({"config": f.config, "paper": f.paper, "world": ref.world, "chaser": ref.mean,
+                         "chaser_low": ref.low, "chaser_high": ref.high, "where": where,
+                         "ours_still": float(ours["mean"].iloc[0]) if len(ours) else np.nan})  # fmt: skip
+    return pd.DataFrame(rows, columns=CHASER_COLUMNS)
 
 
 def _of_all(values: pd.DataFrame, game: str, measure: str) -> dict[tuple[str, str, str], pd.Series]:

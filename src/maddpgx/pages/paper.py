@@ -121,9 +121,12 @@ def gaps_markdown(gaps: pd.DataFrame, game: str) -> list[str]:
 WHO = {"trained": "the run's", "chance": "chance", "still": "standing still", "chaser": "the scripted chaser"}
 
 
+WORLDS = {"released": "released (3 / 4)", "accel 20/25": "commented out (20 / 25)"}
+
+
 def chance_markdown(chance: pd.DataFrame, chaser: pd.DataFrame) -> list[str]:
-    """maddpgx.analysis.paper.chance_play's table and beside_chaser's line a figure: predator-prey's trained
-    sides against opponents that do not learn."""
+    """maddpgx.analysis.paper.chance_play's table and beside_chaser's line a figure and world: predator-prey's
+    trained sides against opponents that do not learn."""
     if chance.empty:
         return []
     lines = ["### Against opponents that do not learn (stage paper_chance: a diagnostic beside the plan)", "",
@@ -131,21 +134,24 @@ def chance_markdown(chance: pd.DataFrame, chaser: pd.DataFrame) -> list[str]:
              "cannot chase from an environment that does not allow the paper's count): each run's own side "
              "against chance (uniform soft samples), a prey standing still or a scripted chaser "
              "(maddpgx.rl.chance: a fixed pursuit law, a reference, not an optimum), sampled as in the "
-             "evaluation; the last rows play no run's policies.", "",
-             "| run | predators | prey | touches per episode [95 % interval] (runs) |",
-             "|---|---|---|---|"]  # fmt: skip
+             "evaluation; the last rows play no run's policies, the very last at the accelerations (predators / "
+             "prey) that openai's simple_tag.py leaves commented out beside the released ones.", "",
+             "| run | predators | prey | accelerations | touches per episode [95 % interval] (runs) |",
+             "|---|---|---|---|---|"]  # fmt: skip
     for r in chance.itertuples():
         run = r.run if r.run.startswith("(") else f"`{r.run}`"
         touches = f"{r.mean:.2f} [{r.low:.2f}, {r.high:.2f}]"
-        lines.append(f"| {run} | {WHO[r.predators]} | {WHO[r.prey]} | {touches} ({r.n}) |")
+        lines.append(f"| {run} | {WHO[r.predators]} | {WHO[r.prey]} | {WORLDS[r.world]} | {touches} ({r.n}) |")
     lines.append("")
-    for r in chaser.itertuples():
-        where = {"above": "above", "below": "below", "inside": "within"}[r.where]
-        ours = ("its run is not trained yet" if pd.isna(r.ours_still) else
-                f"our trained predators reach {r.ours_still:.2f} against that prey")  # fmt: skip
-        lines += [f"- `{r.config}`: the paper's {r.paper:g} touches lie {where} what the scripted chaser reaches "
-                  f"against a prey that never moves ({r.chaser:.2f} [{r.chaser_low:.2f}, {r.chaser_high:.2f}]); "
-                  f"{ours}."]  # fmt: skip
+    where = {"above": "above", "below": "below", "inside": "within"}
+    for config, rows in chaser.groupby("config", sort=False):
+        cells = "; ".join(f"{where[r.where]} the {r.chaser:.2f} [{r.chaser_low:.2f}, {r.chaser_high:.2f}] it "
+                          f"reaches at the {WORLDS[r.world]} accelerations" for r in rows.itertuples())  # fmt: skip
+        first = rows.iloc[0]
+        ours = ("its run is not trained yet" if pd.isna(first.ours_still) else
+                f"our trained predators reach {first.ours_still:.2f} against that prey (released)")  # fmt: skip
+        lines.append(f"- `{config}`: the paper's {first.paper:g} touches lie, against what the scripted chaser "
+                     f"reaches on a prey that never moves, {cells}; {ours}.")  # fmt: skip
     return [*lines, ""]
 
 

@@ -27,12 +27,18 @@ OPPONENTS = ("trained", "chance", "still", "chaser")
 # The chaser's law, force ∝ GAIN (prey - me) - DAMPING * my velocity, clipped to the unit disc: the best of
 # gains {1, 3, 10, 30} x dampings {0, 0.3, 1, 3} against a still prey on resets 0-399 (9.8 touches an episode).
 GAIN, DAMPING = 30.0, 3.0
-# The diagnostic's pairings (predators, prey): the run's sides against each opponent that tells something
-# the plan's evaluation (trained v trained) does not, and the environment's own two references.
-PAIRINGS = [("trained", "still"), ("trained", "chance"), ("chaser", "trained"), ("chance", "trained"),
-            ("chaser", "still"), ("chance", "chance")]  # fmt: skip
+# The worlds the pairings play in: the released simple_tag's accelerations (predators 3, prey 4: the runs'),
+# and the ones its scenario file leaves commented out beside them (openai/multiagent-particle-envs,
+# simple_tag.py: `#agent.accel = 20.0 if agent.adversary else 25.0`), which no run trains with.
+RELEASED = "released"
+WORLDS: dict[str, tuple[float, float] | None] = {RELEASED: None, "accel 20/25": (20.0, 25.0)}
+# The diagnostic's pairings (predators, prey, world): the run's sides against each opponent that tells
+# something the plan's evaluation (trained v trained) does not, and the environment's own references.
+PAIRINGS = [("trained", "still", RELEASED), ("trained", "chance", RELEASED), ("chaser", "trained", RELEASED),
+            ("chance", "trained", RELEASED), ("chaser", "still", RELEASED), ("chance", "chance", RELEASED),
+            ("chaser", "still", "accel 20/25")]  # fmt: skip
 
-COLUMNS = ["run", "config", "predators", "prey", "seed", "touches"]  # stage paper_chance's rows: a seed's mean
+COLUMNS = ["run", "config", "predators", "prey", "world", "seed", "touches"]  # stage paper_chance's rows: a seed's mean
 ENVIRONMENT = "(no run: the environment)"  # the run and configuration of the rows that play no run's policies
 
 
@@ -64,10 +70,11 @@ def chaser_actions(env: VectorTagEnv) -> np.ndarray:
 
 @torch.no_grad()
 def touches(params: Params, config: str, models: dict[str, object], episodes: int, predators: str, prey: str,
-            rng: np.random.Generator) -> np.ndarray:  # fmt: skip
+            rng: np.random.Generator, world: str = RELEASED) -> np.ndarray:  # fmt: skip
     """Each seed's mean touches an episode over ``episodes`` episodes from resets no training episode used, the
     predators and the prey each one of ``OPPONENTS`` (``trained``: the run's policies in ``models``, sampling
-    from ``EVALUATION_DRAWS`` on as the plan's evaluation does; the others' noise from ``rng``)."""
+    from ``EVALUATION_DRAWS`` on as the plan's evaluation does; the others' noise from ``rng``), in one of
+    ``WORLDS``."""
     if params.env.scenario != "simple_tag" or params.env.action_input != "force":
         env = params.env
         raise ParamsError("chance play is predator-prey's on the original force pathway (simple_tag, "
@@ -76,9 +83,14 @@ def touches(params: Params, config: str, models: dict[str, object], episodes: in
         if who not in OPPONENTS or (side == "prey" and who == "chaser"):
             raise ParamsError(f"chance play: the {side} cannot be {who!r}; one of {', '.join(OPPONENTS[:3])}"
                               f"{', chaser' if side == 'predators' else ''}")  # fmt: skip
+    if world not in WORLDS:
+        raise ParamsError(f"chance play: no world {world!r}; one of {', '.join(WORLDS)}")
     seeds: Sequence[int] = list(models["seeds"])  # type: ignore[call-overload]
     env = make_batched_env(params.env, len(seeds))
     assert isinstance(env, VectorTagEnv), "simple_tag's force pathway is the vector backend's"
+    accelerations = WORLDS[world]
+    if accelerations is not None:  # the twin's per-agent array, as the scenario's other line would set it
+        env.accel = np.where(env.is_prey, accelerations[1], accelerations[0])
     learner = load_learner(params, config, models, env)
     learner.explore_rng.counter = EVALUATION_DRAWS
     total = np.zeros(len(seeds))

@@ -46,13 +46,18 @@ def _digits(measure: str) -> int:
     return 2 if measure == "touches" else 3
 
 
+def level(mean: float, low: float, high: float, digits: int) -> str:
+    """A measured level with its interval, unsigned (a difference is ``interval``'s, signed)."""
+    return f"{mean:.{digits}f} [{low:.{digits}f}, {high:.{digits}f}]".replace("-", "−")
+
+
 def figures_markdown(figures: pd.DataFrame, game: str) -> list[str]:
     rows = figures[figures.game == game]
     lines = ["| measure | configuration | the paper | ours: mean [95 % interval] (runs) | the paper's figure |",
              "|---|---|---|---|---|"]  # fmt: skip
     for r in rows.itertuples():
         digits = _digits(r.measure)
-        ours = "not trained yet" if r.where == "not run" else f"{interval(r.mean, r.low, r.high, digits)} ({r.n})"
+        ours = "not trained yet" if r.where == "not run" else f"{level(r.mean, r.low, r.high, digits)} ({r.n})"
         outside = f"{r.where} it ({r.gap_in_delta:.1f} δ)"
         where = {"inside": "inside our interval", "not run": "–"}.get(r.where, outside)
         lines.append(f"| {LABELS[r.measure]} | `{r.config}` | {r.paper:g} | {ours} | {where} |")
@@ -140,7 +145,7 @@ def chance_markdown(chance: pd.DataFrame, chaser: pd.DataFrame) -> list[str]:
              "|---|---|---|---|---|"]  # fmt: skip
     for r in chance.itertuples():
         run = r.run if r.run.startswith("(") else f"`{r.run}`"
-        touches = f"{r.mean:.2f} [{r.low:.2f}, {r.high:.2f}]"
+        touches = level(r.mean, r.low, r.high, 2)
         lines.append(f"| {run} | {WHO[r.predators]} | {WHO[r.prey]} | {WORLDS[r.world]} | {touches} ({r.n}) |")
     lines.append("")
     where = {"above": "above", "below": "below", "inside": "within"}

@@ -31,7 +31,7 @@ from maddpgx.paper_params import PAPER_FILE, load_paper, paper_raw
 from maddpgx.rl.train import configure_process
 
 GROUPS = {"train": "port", "train_maddpg": "maddpg", "train_extra": "extra", "train_games": "games",
-          "train_games_extension": "games", "train_paper": "paper"}  # fmt: skip
+          "train_games_extension": "games", "train_paper": "paper", "train_paper_extension": "paper"}  # fmt: skip
 
 
 def dvc_train_stages() -> dict[str, tuple[str, str]]:

@@ -65,3 +65,13 @@ def test_make_repro_uses_the_cores_memory_allows():
     one = subprocess.run(["make", "-n", "repro", f"VENV={venv}", "JOBS=1"], cwd=ROOT, capture_output=True, text=True)
     assert "scripts/train_jobs.sh 1" in one.stdout.splitlines()
     assert 'xargs -P "$jobs"' in (ROOT / "scripts/train_jobs.sh").read_text()
+
+
+def test_the_wall_time_benchmark_knows_every_train_stage():
+    """benchmarks/grid_wall_time.py groups each train stage by its name's prefix; a new kind of train stage
+    it does not know stopped it with a KeyError (train_paper_extension@, #62's pilot)."""
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    from grid_wall_time import GROUPS
+
+    train_stages = {name for name in STAGES if name.startswith("train")}
+    assert train_stages <= set(GROUPS), f"not in GROUPS: {sorted(train_stages - set(GROUPS))}"

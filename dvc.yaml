@@ -1709,6 +1709,8 @@ stages:
           cache: false
       - reports/paper_entropy.csv:
           cache: false
+      - reports/paper_public.csv:
+          cache: false
       - reports/paper:
           cache: false
 

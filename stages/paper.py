@@ -7,7 +7,8 @@ params.games.yaml's trained lists them);
 writes reports/PAPER.md, reports/paper_values.csv (every seed's measures in every window),
 reports/paper_figures.csv, reports/paper_readings.csv, reports/paper_screens.csv,
 reports/paper_gaps.csv (what the screens say of each gap), reports/paper_entropy.csv
-(each run's end-of-training entropy) and reports/paper/<game>.png
+(each run's end-of-training entropy), reports/paper_public.csv (our runs beside what openai/maddpg's own code
+gave its users, as they report it) and reports/paper/<game>.png
 (learning curves). A game none of whose runs is trained yet shows "not trained yet".
 """
 
@@ -90,7 +91,9 @@ def main() -> None:
         plots.save(page.plot_curves(episodes.get(game, {}), measures, game, plan.window), out / "paper" / f"{game}.png")
         curves[game] = f"paper/{game}.png"
     entropies = reading.end_of_training(by_run, plan.window)
-    read = page.PaperReading(figures, secondary, readings, direction, screens, gaps, chance, chaser, entropies)
+    reports = reading.against_reports(episodes, plan.alpha)
+    read = page.PaperReading(figures, secondary, readings, direction, screens, gaps, chance, chaser, entropies,
+                             reports)
     text = page.render(read, machines, len(paper.paper_runs), len(paper.planned()), curves, sizes, plan.window)
     table.to_csv(out / "paper_values.csv", index=False)
     figures.to_csv(out / "paper_figures.csv", index=False)
@@ -99,6 +102,7 @@ def main() -> None:
     gaps.to_csv(out / "paper_gaps.csv", index=False)
     chance.to_csv(out / "paper_chance.csv", index=False)
     entropies.to_csv(out / "paper_entropy.csv", index=False)
+    reports.to_csv(out / "paper_public.csv", index=False)
     write_text(out / "PAPER.md", text)
 
 

@@ -188,6 +188,10 @@ def test_the_page_gives_each_figure_beside_ours_and_says_what_is_not_trained(tmp
     assert entropy.run.tolist() == [key] and entropy.side.tolist() == ["good"] and entropy.entropy.between(0, 2).all()
     figures = pd.read_csv(tmp_path / "reports" / "paper_figures.csv")
     assert set(figures.loc[figures.config.eq(config) & figures.game.eq(game), "where"]) <= {"inside", "above", "below"}
+    public = pd.read_csv(tmp_path / "reports" / "paper_public.csv")  # openai/maddpg#23's report, beside our 2 seeds
+    assert public.game.tolist() == [game] and public.runs.tolist() == [2] and public.reported.tolist() == [-60.0]
+    section = text.split("## Cooperative communication")[1].split("\n## ")[0]
+    assert "### Against openai/maddpg's own code" in section and "openai/maddpg#23" in section
     (tmp_path / "eval" / f"{key}.csv").unlink()
     proc = run_stage("paper", tmp_path, *args)
     assert proc.returncode == 2 and f"paper_eval@{key}" in proc.stderr and len(proc.stderr.splitlines()) == 1
@@ -374,3 +378,21 @@ def test_the_chance_stage_plays_each_pairing_and_the_page_sets_the_paper_beside_
     assert chaser.startswith("against what the scripted chaser reaches on a prey that never moves, ")
     assert "our trained predators reach " in chaser and "its run is not trained yet" in tag  # good_maddpg's
     assert "at the released (3 / 4) accelerations; " in chaser and "at the commented out (20 / 25) accel" in chaser
+
+
+def test_the_printed_reward_is_openais_every_agent_sum_over_its_last_1000_episodes():
+    """openai/maddpg's train.py prints the mean over the last save_rate episodes of the reward summed over every
+    agent: both teams' columns summed, each seed on its own last episodes; a report beside our seeds."""
+    episodes = pd.DataFrame({"seed": np.repeat([0, 1], 1500), "episode": np.tile(range(1500), 2),
+                             "good": np.tile(np.r_[np.full(500, -100.0), np.full(1000, -30.0)], 2),
+                             "adversary_sum": np.r_[np.full(1500, -10.0), np.full(1500, -40.0)]})  # fmt: skip
+    assert paper.printed_reward(episodes).tolist() == [-40.0, -70.0]
+    assert paper.printed_reward(episodes, last=1500).tolist() == pytest.approx([-160 / 3 - 10, -160 / 3 - 40])
+    with pytest.raises(ValueError, match="none of the team rewards"):
+        paper.printed_reward(episodes[["seed", "episode"]])
+    report = paper.PublicReport("g", "maddpg", -60.0, "a thread", -20.0, "the paper as the thread reads it")
+    table = paper.against_reports({"g": {"maddpg": episodes}}, 0.05, (report,))
+    row = table.iloc[0]
+    assert (row.runs, row["mean"], row.lowest, row.highest, row.at_or_below) == (2, -55.0, -70.0, -40.0, 1)
+    assert row.low < -55.0 < row.high
+    assert paper.against_reports({}, 0.05, (report,)).empty  # its run not trained yet: left out

@@ -4,6 +4,9 @@ end-of-training entropy. Pure functions of tables."""
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+from dataclasses import dataclass
+
 import numpy as np
 import pandas as pd
 from scipy import stats
@@ -270,3 +273,59 @@ def end_of_training(episodes: dict[str, pd.DataFrame], window: int) -> pd.DataFr
                   "runs": len(per_seed), "collapsed": int((per_seed[c] < COLLAPSED_BELOW).sum())}
                  for c in columns]  # fmt: skip
     return pd.DataFrame(rows, columns=RUN_COLUMNS)
+
+
+@dataclass(frozen=True)
+class PublicReport:
+    """A figure openai/maddpg's own code gave one of its users, as the user reported it in a public thread (one
+    report: no spread, no seeds), and the paper's figure on the same measure as that thread reads it."""
+
+    game: str
+    config: str
+    reported: float
+    source: str
+    paper: float
+    paper_source: str
+
+
+# openai/maddpg's experiments/train.py prints, every save_rate (1,000) episodes, the mean over those episodes of
+# the episode's reward summed over every agent (in a collaborative world each agent's reward is already the
+# shared sum). The threads' figures are in those units.
+SAVE_RATE = 1000
+PUBLIC_REPORTS = (
+    PublicReport("simple_speaker_listener", "maddpg", -60.0,
+                 'openai/maddpg#23, 2019-06-07: "I am getting -60 rewards", the code run unaltered', -20.0,
+                 'the paper\'s Fig. 4 as #23 reads it (2018-10-26: "the -20 avg-reward like the paper proposed")'),
+)  # fmt: skip
+REWARD_SUMS = ("good", "adversary_sum", "prey", "predator_sum")  # an episodes file's team rewards, summed over agents
+REPORT_COLUMNS = ["game", "config", "reported", "source", "paper", "paper_source", "runs", "mean", "low", "high",
+                  "lowest", "highest", "at_or_below"]  # fmt: skip
+
+
+def printed_reward(episodes: pd.DataFrame, last: int = SAVE_RATE) -> pd.Series:
+    """Per seed, what openai/maddpg's train.py prints at the end of training: the mean over the last ``last``
+    training episodes of the episode's reward summed over every agent (its teams' columns summed)."""
+    columns = [c for c in REWARD_SUMS if c in episodes]
+    if not columns:
+        raise ValueError(f"an episodes file with none of the team rewards {', '.join(REWARD_SUMS)}")
+    tail = episodes[episodes.episode > episodes.episode.max() - last]
+    return tail[columns].astype("float64").sum(axis=1).groupby(tail.seed).mean()
+
+
+def against_reports(episodes: Mapping[str, Mapping[str, pd.DataFrame]], alpha: float,
+                    reports: tuple[PublicReport, ...] = PUBLIC_REPORTS) -> pd.DataFrame:  # fmt: skip
+    """Each public report beside our runs of its game and configuration on the setup (``episodes``: game ->
+    configuration -> training episodes, every seed): printed_reward's mean over seeds with its 1 - alpha t
+    interval, our lowest and highest seed, and how many of our seeds lie at or below the reported figure. A
+    report whose run is not trained yet is left out."""
+    rows = []
+    for report in reports:
+        ep = episodes.get(report.game, {}).get(report.config)
+        if ep is None or ep.empty:
+            continue
+        per_seed = printed_reward(ep).to_numpy()
+        mean, low, high = _interval(per_seed, alpha)
+        rows.append({**report.__dict__, "runs": len(per_seed), "mean": mean, "low": low, "high": high,
+                     "lowest": float(per_seed.min()), "highest": float(per_seed.max()),
+                     "at_or_below": int((per_seed <= report.reported).sum())})  # fmt: skip
+    return pd.DataFrame(rows, columns=REPORT_COLUMNS)

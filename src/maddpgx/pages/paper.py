@@ -160,6 +160,27 @@ def chance_markdown(chance: pd.DataFrame, chaser: pd.DataFrame) -> list[str]:
     return [*lines, ""]
 
 
+def reports_markdown(reports: pd.DataFrame, game: str) -> list[str]:
+    """maddpgx.analysis.paper.against_reports' rows of a game: our runs beside what openai/maddpg's own code gave
+    its users, in the units its train.py prints."""
+    rows = reports[reports.game == game]
+    if rows.empty:
+        return []
+    lines = ["### Against openai/maddpg's own code, as its users report it (not one of the plan's readings)", "",
+             "openai/maddpg's experiments/train.py prints the mean over the last 1,000 training episodes of the "
+             "episode's reward summed over every agent; ours below is the same quantity from our training "
+             "episodes, every seed (a user's report is one run: no spread).", ""]  # fmt: skip
+    def number(x: float) -> str:
+        return f"{x:.1f}".replace("-", "−")
+
+    for r in rows.itertuples():
+        ours = level(r.mean, r.low, r.high, 1)
+        lines.append(f"- `{r.config}`: ours {ours} over {r.runs} seeds (lowest {number(r.lowest)}, highest "
+                     f"{number(r.highest)}; {r.at_or_below} of {r.runs} at or below the report); {r.source}: "
+                     f"{number(r.reported)}; {r.paper_source}: {number(r.paper)}.")  # fmt: skip
+    return [*lines, ""]
+
+
 def plot_curves(episodes: Mapping[str, pd.DataFrame], measures: list[str], game: str, window: int) -> Figure:
     """Each measure's learning curve per configuration: the rolling mean over ``window`` training episodes,
     the mean over runs with a 95 % band, so that convergence by the last episode can be seen."""
@@ -214,6 +235,7 @@ class PaperReading:
     chance: pd.DataFrame
     chaser: pd.DataFrame
     entropies: pd.DataFrame
+    reports: pd.DataFrame
 
 
 def render(r: PaperReading, machines: Mapping[str, str], trained: int, planned: int, curves: Mapping[str, str],
@@ -247,6 +269,7 @@ def render(r: PaperReading, machines: Mapping[str, str], trained: int, planned: 
                         "move ours toward the paper's figure):", "", *gap_lines, ""]  # fmt: skip
         if game == "simple_tag":
             out += chance_markdown(r.chance, r.chaser)
+        out += reports_markdown(r.reports, game)
         if game in curves:
             out += [f"![{GAMES[game]}: learning curves]({curves[game]})", ""]
     if machines:

@@ -81,6 +81,7 @@ def main() -> None:
     screens = pd.concat([reading.screens(table, plan, game, paper.screens_of(game), configs, measure)
                          for game, configs in paper.screen_games.items()
                          for measure in plan.screen_measures[game]], ignore_index=True)  # fmt: skip
+    screens = reading.mark_cpus(screens, machines)
     gaps = reading.gap_bounds(figures, screens)
     chance = reading.chance_play(read_upstream_csv(Path(args.chance), CHANCE_COLUMNS, "paper_chance"), plan.alpha)
     chaser = reading.beside_chaser(figures, chance)

@@ -396,3 +396,19 @@ def test_the_printed_reward_is_openais_every_agent_sum_over_its_last_1000_episod
     assert (row.runs, row["mean"], row.lowest, row.highest, row.at_or_below) == (2, -55.0, -70.0, -40.0, 1)
     assert row.low < -55.0 < row.high
     assert paper.against_reports({}, 0.05, (report,)).empty  # its run not trained yet: left out
+
+
+def test_a_screen_trained_on_another_cpu_than_its_baseline_is_marked():
+    """A screen's run from an AVX2 box paired with the setup's AVX-512 run: marked, and the page says its pairs
+    share seeds, not trajectories; same-CPU screens and the window screens (the setup's own runs) are not."""
+    rows = [{"game": "simple_tag", "config": "good_maddpg", "screen": s, "measure": "touches", "value": 1.0,
+             **paper.effect(np.linspace(-0.1, 0.1, 8), 0.25, 0.05)}
+            for s in ("episodes_25k", "shaped", "greedy play")]  # fmt: skip
+    machines = {"simple_tag-openai-good_maddpg": "AMD EPYC, AVX512",
+                "simple_tag-shaped-good_maddpg": "AMD EPYC, AVX512",
+                "simple_tag-episodes_25k-good_maddpg": "AMD EPYC, AVX2"}
+    marked = paper.mark_cpus(pd.DataFrame(rows), machines)
+    assert marked.cpus.tolist() == ["AMD EPYC, AVX2 against AMD EPYC, AVX512", "", ""]
+    text = "\n".join(page.screens_markdown(marked, "simple_tag"))
+    assert "| episodes_25k † |" in text and "| shaped |" in text and "shares its seeds, not its trajectories" in text
+    assert "†" not in "\n".join(page.screens_markdown(paper.mark_cpus(pd.DataFrame(rows), {}), "simple_tag"))

@@ -176,6 +176,18 @@ def screens(values: pd.DataFrame, plan: PaperPlan, game: str, screen_names: list
     return pd.DataFrame(rows)
 
 
+def mark_cpus(screens: pd.DataFrame, machines: Mapping[str, str]) -> pd.DataFrame:
+    """:func:`screens`' rows with ``cpus``: where a screen's run (stage key ``<game>-<screen>-<config>``) was
+    trained on another CPU than the setup's run it is paired with, both (``"<screen's> against <setup's>"``),
+    else ``""``. Runs part across vector widths within a few hundred episodes (docs/determinism.md): such a pair
+    shares its seeds, not its trajectories. The window screens read the setup's own runs."""
+    def cpus(r: pd.Series) -> str:
+        screen, base = machines.get(f"{r.game}-{r.screen}-{r.config}"), machines.get(f"{r.game}-{SETUP}-{r.config}")
+        return f"{screen} against {base}" if screen and base and screen != base else ""
+
+    return screens.assign(cpus=screens.apply(cpus, axis=1) if len(screens) else pd.Series(dtype=str))
+
+
 def gap_bounds(figures: pd.DataFrame, screens: pd.DataFrame) -> pd.DataFrame:
     """What the screens say of each gap between the paper's figure and ours (a figure outside our interval, on
     a screened measure and configuration): the gap (the paper's figure - our mean); the screens read of those

@@ -92,7 +92,13 @@ def screens_markdown(screens: pd.DataFrame, game: str) -> list[str]:
         digits = _digits(r.measure)
         ours = "–" if pd.isna(r.value) else f"{r.value:.{digits}f}"
         diff = "–" if pd.isna(r.mean) else interval(r.mean, r.low, r.high, digits)
-        lines.append(f"| {LABELS[r.measure]} | `{r.config}` | {r.screen} | {ours} | {diff} | {r.verdict} |")
+        mark = " †" if getattr(r, "cpus", "") else ""
+        lines.append(f"| {LABELS[r.measure]} | `{r.config}` | {r.screen}{mark} | {ours} | {diff} | {r.verdict} |")
+    crossed = sorted(set(rows.cpus[rows.cpus != ""])) if "cpus" in rows else []
+    if crossed:
+        lines += ["", f"† trained on another CPU than the setup's run it is paired with ({'; '.join(crossed)}): the "
+                  "pair shares its seeds, not its trajectories (runs part across vector widths within a few hundred "
+                  "episodes), so its spread is that of two independent samples."]  # fmt: skip
     return lines
 
 

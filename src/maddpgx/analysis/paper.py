@@ -5,7 +5,7 @@ end-of-training entropy. Pure functions of tables."""
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 
 import numpy as np
 import pandas as pd
@@ -14,6 +14,7 @@ from scipy import stats
 from maddpgx.analysis.games import extension_needed
 from maddpgx.analysis.power import HOLDS, REVERSED, read
 from maddpgx.paper_params import SETUP, PaperComparison, PaperPlan
+from maddpgx.rl.chance import RELEASED
 
 PRIMARY_WINDOW = "stochastic"
 IDENTICAL = "none: identical runs"
@@ -230,7 +231,6 @@ def _interval(x: np.ndarray, alpha: float) -> tuple[float, float, float]:
 
 
 CHANCE_COLUMNS = ["run", "config", "predators", "prey", "world", "n", "mean", "low", "high"]
-RELEASED = "released"  # the world the runs train in (maddpgx.rl.chance.WORLDS)
 
 
 def chance_play(chance: pd.DataFrame, alpha: float) -> pd.DataFrame:
@@ -337,7 +337,7 @@ def against_reports(episodes: Mapping[str, Mapping[str, pd.DataFrame]], alpha: f
             continue
         per_seed = printed_reward(ep).to_numpy()
         mean, low, high = _interval(per_seed, alpha)
-        rows.append({**report.__dict__, "runs": len(per_seed), "mean": mean, "low": low, "high": high,
+        rows.append({**asdict(report), "runs": len(per_seed), "mean": mean, "low": low, "high": high,
                      "lowest": float(per_seed.min()), "highest": float(per_seed.max()),
                      "at_or_below": int((per_seed <= report.reported).sum())})  # fmt: skip
     return pd.DataFrame(rows, columns=REPORT_COLUMNS)

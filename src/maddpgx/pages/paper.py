@@ -11,7 +11,7 @@ import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
 
-from maddpgx.analysis.paper import COLLAPSED_BELOW
+from maddpgx.analysis.paper import COLLAPSED_BELOW, SAVE_RATE
 from maddpgx.pages.common import interval, signed
 from maddpgx.pages.games import curve_band
 
@@ -46,9 +46,14 @@ def _digits(measure: str) -> int:
     return 2 if measure == "touches" else 3
 
 
+def number(x: float, digits: int) -> str:
+    """A measured value, unsigned but for its minus sign (a difference is ``signed``'s)."""
+    return f"{x:.{digits}f}".replace("-", "−")
+
+
 def level(mean: float, low: float, high: float, digits: int) -> str:
     """A measured level with its interval, unsigned (a difference is ``interval``'s, signed)."""
-    return f"{mean:.{digits}f} [{low:.{digits}f}, {high:.{digits}f}]".replace("-", "−")
+    return f"{number(mean, digits)} [{number(low, digits)}, {number(high, digits)}]"
 
 
 def figures_markdown(figures: pd.DataFrame, game: str) -> list[str]:
@@ -83,6 +88,7 @@ def readings_markdown(readings: pd.DataFrame, game: str) -> list[str]:
 
 
 def screens_markdown(screens: pd.DataFrame, game: str) -> list[str]:
+    """maddpgx.analysis.paper.mark_cpus's rows of ``game``: a screen paired across CPUs is marked †."""
     rows = screens[screens.game == game]
     if rows.empty:
         return []
@@ -92,9 +98,9 @@ def screens_markdown(screens: pd.DataFrame, game: str) -> list[str]:
         digits = _digits(r.measure)
         ours = "–" if pd.isna(r.value) else f"{r.value:.{digits}f}"
         diff = "–" if pd.isna(r.mean) else interval(r.mean, r.low, r.high, digits)
-        mark = " †" if getattr(r, "cpus", "") else ""
+        mark = " †" if r.cpus else ""
         lines.append(f"| {LABELS[r.measure]} | `{r.config}` | {r.screen}{mark} | {ours} | {diff} | {r.verdict} |")
-    crossed = sorted(set(rows.cpus[rows.cpus != ""])) if "cpus" in rows else []
+    crossed = sorted(set(rows.cpus[rows.cpus != ""]))
     if crossed:
         lines += ["", f"† trained on another CPU than the setup's run it is paired with ({'; '.join(crossed)}): the "
                   "pair shares its seeds, not its trajectories (runs part across vector widths within a few hundred "
@@ -173,17 +179,14 @@ def reports_markdown(reports: pd.DataFrame, game: str) -> list[str]:
     if rows.empty:
         return []
     lines = ["### Against openai/maddpg's own code, as its users report it (not one of the plan's readings)", "",
-             "openai/maddpg's experiments/train.py prints the mean over the last 1,000 training episodes of the "
-             "episode's reward summed over every agent; ours below is the same quantity from our training "
+             f"openai/maddpg's experiments/train.py prints the mean over the last {SAVE_RATE:,} training episodes "
+             "of the episode's reward summed over every agent; ours below is the same quantity from our training "
              "episodes, every seed (a user's report is one run: no spread).", ""]  # fmt: skip
-    def number(x: float) -> str:
-        return f"{x:.1f}".replace("-", "−")
-
     for r in rows.itertuples():
         ours = level(r.mean, r.low, r.high, 1)
-        lines.append(f"- `{r.config}`: ours {ours} over {r.runs} seeds (lowest {number(r.lowest)}, highest "
-                     f"{number(r.highest)}; {r.at_or_below} of {r.runs} at or below the report); {r.source}: "
-                     f"{number(r.reported)}; {r.paper_source}: {number(r.paper)}.")  # fmt: skip
+        lines.append(f"- `{r.config}`: ours {ours} over {r.runs} seeds (lowest {number(r.lowest, 1)}, highest "
+                     f"{number(r.highest, 1)}; {r.at_or_below} of {r.runs} at or below the report); {r.source}: "
+                     f"{number(r.reported, 1)}; {r.paper_source}: {number(r.paper, 1)}.")  # fmt: skip
     return [*lines, ""]
 
 
@@ -230,7 +233,8 @@ class PaperReading:
     """What maddpgx.analysis.paper read, for the page: ``figures`` (the evaluation window's; ``secondary``, the
     same read on greedy play and the training window), the comparisons' ``readings`` and each game's
     ``direction``, the ``screens`` and their ``gaps`` (gap_bounds), predator-prey's ``chance`` play and the
-    figures ``beside_chaser``, and each run's end-of-training ``entropies``."""
+    figures ``beside_chaser``, each run's end-of-training ``entropies``, and our runs ``against_reports`` of
+    openai/maddpg's own code."""
 
     figures: pd.DataFrame
     secondary: Mapping[str, pd.DataFrame]

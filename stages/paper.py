@@ -59,7 +59,8 @@ def main() -> None:
         by_run[key] = read_compact(files[0], stage)
         if run.setup == SETUP:
             curves_of = episodes.setdefault(run.game, {})
-            curves_of[run.config] = pd.concat([curves_of.get(run.config), by_run[key]], ignore_index=True)
+            curve = reading.curve_columns(by_run[key], run.game)
+            curves_of[run.config] = pd.concat([curves_of.get(run.config), curve], ignore_index=True)
         m = read_machine(folder / "machine" / f"{run.config}.json", stage)
         machines[key] = f"{m['cpu']}, {m['vector_capability']}"
         sizes[key] = sum(f.stat().st_size for f in files if f.is_file()) / by_run[key].seed.nunique()

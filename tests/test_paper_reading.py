@@ -16,7 +16,7 @@ from maddpgx.config import load_params, read_yaml
 from maddpgx.envs import make_batched_env
 from maddpgx.errors import ParamsError
 from maddpgx.pages import paper as page
-from maddpgx.paper_params import PAPER_FILE, extension_raw, paper_params_file, parse_paper
+from maddpgx.paper_params import PAPER_FILE, PAPER_MEASURES, extension_raw, paper_params_file, parse_paper
 from maddpgx.rl import chance
 from maddpgx.rl.greedy import greedy_episodes
 
@@ -123,6 +123,10 @@ def test_a_games_direction_verdict():
     assert paper.direction(readings(HOLDS, REVERSED)) == {"g": "disagrees"}
     assert paper.direction(readings("undecided", EQUIVALENT)) == {"g": "does not show it"}
     assert paper.direction(readings(HOLDS, "not run")) == {"g": "not run"}
+    waiting = readings("undecided", HOLDS).assign(pilot=["extend", ""])  # its seeds 8-15 not trained yet
+    assert paper.direction(waiting) == {"g": "agrees in part, provisional"}
+    assert paper.direction(waiting.assign(pilot="extended")) == {"g": "agrees in part"}
+    assert paper.direction(waiting.assign(verdict="not run")) == {"g": "not run"}
 
 
 def test_a_mistyped_plan_is_one_line_naming_the_key():
@@ -412,3 +416,17 @@ def test_a_screen_trained_on_another_cpu_than_its_baseline_is_marked():
     text = "\n".join(page.screens_markdown(marked, "simple_tag"))
     assert "| episodes_25k † |" in text and "| shaped |" in text and "shares its seeds, not its trajectories" in text
     assert "†" not in "\n".join(page.screens_markdown(paper.mark_cpus(pd.DataFrame(rows), {}), "simple_tag"))
+
+
+def test_every_plan_measure_has_a_learning_curve():
+    """Each figure's measure is plotted: covert communication's Bob − Eve is no column of an episodes file
+    (paper.curve_columns adds it), and without it the game's curves came out as one empty axis."""
+    assert set(page.CURVES) == set(PAPER_MEASURES)
+    rng = np.random.default_rng(0)
+    ep = pd.DataFrame({"seed": np.repeat([0, 1], 50), "episode": np.tile(np.arange(50), 2),
+                       "good_success": rng.random(100) < 0.8, "adversary_success": rng.random(100) < 0.5})  # fmt: skip
+    curve = paper.curve_columns(ep, "simple_crypto")
+    assert np.array_equal(curve.bob_over_eve, ep.good_success.astype(float) - ep.adversary_success.astype(float))
+    assert "bob_over_eve" not in paper.curve_columns(ep, "simple_adversary")
+    fig = page.plot_curves({"maddpg": curve}, ["bob_over_eve"], "simple_crypto", 10)
+    assert [len(ax.lines) for ax in fig.axes] == [1] and fig.axes[0].lines[0].get_label() == "maddpg (2)"

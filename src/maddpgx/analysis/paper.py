@@ -36,6 +36,16 @@ GAP_COLUMNS = ["game", "measure", "config", "paper", "ours", "gap", "read", "pla
                "largest_bound", "together_bound", "share", "all_at_once"]  # fmt: skip
 
 
+def curve_columns(episodes: pd.DataFrame, game: str) -> pd.DataFrame:
+    """A run's episodes with each plan measure of ``game`` that the episodes file has no column for added as
+    one, per episode, for its learning curve: covert communication's ``bob_over_eve`` (Bob's success − Eve's,
+    as maddpgx.analysis.paper_values reads it per seed)."""
+    if game != "simple_crypto":
+        return episodes
+    bob, eve = episodes.good_success.astype(float), episodes.adversary_success.astype(float)
+    return episodes.assign(bob_over_eve=bob - eve)
+
+
 def _of(values: pd.DataFrame, game: str, config: str, measure: str, window: str, setup: str = SETUP) -> pd.Series:
     rows = values[(values.game == game) & (values.setup == setup) & (values.config == config)
                   & (values.measure == measure) & (values.window == window)]  # fmt: skip
@@ -117,20 +127,24 @@ def comparisons(values: pd.DataFrame, plan: PaperPlan, window: str = PRIMARY_WIN
 def direction(readings: pd.DataFrame) -> dict[str, str]:
     """Per game, the plan's direction verdict on its ``direction`` comparisons: ``agrees`` (all hold),
     ``agrees in part`` (one holds, none reversed), ``disagrees`` (one reversed), ``does not show it``, or
-    ``not run`` (one is not read yet)."""
+    ``not run`` (one is not read yet); ``, provisional`` after it where the internal pilot asks one of
+    them for more pairs than are trained (``pilot``: ``extend``)."""
     verdicts = {}
     for game, rows in readings[readings.direction].groupby("game", sort=False):
         v = list(rows.verdict)
         if "not run" in v:
             verdicts[game] = "not run"
-        elif REVERSED in v:
-            verdicts[game] = "disagrees"
+            continue
+        if REVERSED in v:
+            verdict = "disagrees"
         elif all(x == HOLDS for x in v):
-            verdicts[game] = "agrees"
+            verdict = "agrees"
         elif HOLDS in v:
-            verdicts[game] = "agrees in part"
+            verdict = "agrees in part"
         else:  # no effect larger than δ, or undecided
-            verdicts[game] = "does not show it"
+            verdict = "does not show it"
+        waiting = "pilot" in rows and (rows.pilot == "extend").any()
+        verdicts[game] = verdict + (", provisional" if waiting else "")
     return verdicts
 
 

@@ -39,6 +39,7 @@ CURVES = {
     "touches": ("touches", 1.0),
     "good_success": ("good_success", 1.0),
     "adversary_success": ("adversary_success", 1.0),
+    "bob_over_eve": ("bob_over_eve", 1.0),  # maddpgx.analysis.paper.curve_columns
 }
 
 

@@ -42,6 +42,7 @@ screen_games:
   # screens are every one but shaped (simple_tag's key alone).
   simple_speaker_listener: [maddpg, ddpg]
   simple_spread: [maddpg, ddpg]  # revision 2: cooperative navigation's figures lie outside our intervals too
+  simple_crypto: [maddpg]  # revision 4: covert communication's MADDPG figure lies outside our interval
 # What git keeps of a run (maddpgx.compact; issue #62: at most 0.5 MB a run): every episode's outcomes,
 # rewards and distances in float16, each team's action entropy as its mean over blocks of this many episodes.
 entropy_block: 100
@@ -104,6 +105,7 @@ plan:
     simple_tag: [touches]
     simple_speaker_listener: [target_reached, distance]  # revision 1
     simple_spread: [distance, collisions]  # revision 2
+    simple_crypto: [bob_over_eve]  # revision 4
   comparisons:
     - {game: simple_speaker_listener, treated: maddpg, baseline: ddpg, side: good, measure: target_reached, direction: true}
     - {game: simple_speaker_listener, treated: maddpg, baseline: ddpg, side: good, measure: distance, primary: false}

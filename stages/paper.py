@@ -2,8 +2,8 @@
 
 Reads params.paper.yaml (the runs committed, the plan), each run's evaluation (stage paper_eval:
 data/paper/eval/<key>.csv), episodes and machine record (data/paper/summary/<game>-<setup>/) and #51's
-recipe for predator-prey's all-at-once screen (data/games/summary/simple_tag: adversary_maddpg, good_maddpg, where
-params.games.yaml's trained lists them);
+recipe for the all-at-once screens (data/games/summary/<game>: RECIPE_51's configurations of each screened game,
+where params.games.yaml's trained lists them);
 writes reports/PAPER.md, reports/paper_values.csv (every seed's measures in every window),
 reports/paper_figures.csv, reports/paper_readings.csv, reports/paper_screens.csv,
 reports/paper_gaps.csv (what the screens say of each gap), reports/paper_entropy.csv
@@ -33,14 +33,16 @@ from maddpgx.pages.common import read_machine, read_stage_episodes, read_upstrea
 from maddpgx.paper_params import SETUP, parse_paper
 from maddpgx.rl.chance import COLUMNS as CHANCE_COLUMNS
 
-RECIPE_51 = ("adversary_maddpg", "good_maddpg")  # #51's simple_tag runs the all-at-once screen reads
+# #51's runs the all-at-once screens read: predator-prey's two cross pairings, covert communication's MADDPG
+# (data/paper_plan.md, revision 4)
+RECIPE_51 = {"simple_tag": ("adversary_maddpg", "good_maddpg"), "simple_crypto": ("maddpg",)}
 
 
 @guarded
 def main() -> None:
     args = stage_args(__doc__, params=False, paper="params.paper.yaml", games="params.games.yaml",
                       eval_dir="data/paper/eval", summary_dir="data/paper/summary",
-                      games_summary="data/games/summary/simple_tag", chance="data/paper/chance/simple_tag.csv",
+                      games_summary="data/games/summary", chance="data/paper/chance/simple_tag.csv",
                       out_dir="reports")  # fmt: skip
     paper = parse_paper(read_yaml(args.paper), source=args.paper)
     plan = paper.plan
@@ -66,13 +68,14 @@ def main() -> None:
         sizes[key] = sum(f.stat().st_size for f in files if f.is_file()) / by_run[key].seed.nunique()
     # #51's recipe, its last training episodes, where the games grid trained them (a pipeline copy has none).
     games_trained = parse_games(read_yaml(args.games), source=args.games).trained
-    screened = "simple_tag" in paper.screen_games
-    for config in [c for c in RECIPE_51 if screened and f"simple_tag-{c}" in games_trained]:
-        ep = read_stage_episodes(Path(args.games_summary) / "episodes" / f"{config}.parquet",
-                                 f"train_games@simple_tag-{config}")  # fmt: skip
+    recipe = [(game, config) for game in paper.screen_games for config in RECIPE_51.get(game, ())
+              if f"{game}-{config}" in games_trained]  # fmt: skip
+    for game, config in recipe:
+        ep = read_stage_episodes(Path(args.games_summary) / game / "episodes" / f"{config}.parquet",
+                                 f"train_games@{game}-{config}")  # fmt: skip
         last = ep[ep.episode > ep.episode.max() - plan.window]
-        # max_cycles only scales spread's collisions; simple_tag's touches are per episode whatever it is
-        values.append(long_values(seed_values(last, "simple_tag", 25), "simple_tag", "recipe_51", config, "training"))
+        # max_cycles only scales spread's collisions, which #51 did not train
+        values.append(long_values(seed_values(last, game, 25), game, "recipe_51", config, "training"))
     table = pd.concat(values, ignore_index=True) if values else pd.DataFrame(columns=VALUE_COLUMNS)
     figures = reading.figures(table, plan)
     secondary = {"greedy play": reading.figures(table, plan, "greedy"),

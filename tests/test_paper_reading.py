@@ -174,15 +174,18 @@ def test_the_page_gives_each_figure_beside_ours_and_says_what_is_not_trained(tmp
                      "--summary-dir", "summary", "--out", "chance.csv").returncode == 0  # no predator-prey run: no rows
     args = ["--paper", "params.paper.yaml", "--games", str(ROOT / "params.games.yaml"), "--eval-dir", "eval",
             "--summary-dir", "summary", "--chance", "chance.csv",
-            "--games-summary", str(ROOT / "data/games/summary/simple_tag"), "--out-dir", "reports"]  # fmt: skip
+            "--games-summary", str(ROOT / "data/games/summary"), "--out-dir", "reports"]  # fmt: skip
     proc = run_stage("paper", tmp_path, *args)
     assert proc.returncode == 0, proc.stderr
     text = (tmp_path / "reports" / "PAPER.md").read_text()
-    assert "1 of the plan's 36 runs" in text
+    planned = len(parse_paper(read_yaml(tmp_path / "params.paper.yaml")).planned())
+    assert f"1 of the plan's {planned} runs" in text
     listener = text.split("## Cooperative communication")[1].split("## ")[0]
     assert "| target reached (share) | `maddpg` | 0.84 | " in listener and "(2) |" in listener  # ours, 2 runs
     assert "| target reached (share) | `ddpg` | 0.32 | not trained yet | – |" in listener
     assert "all at once (#51's recipe)" in text  # predator-prey's screen reads #51's committed runs
+    crypto = text.split("## Covert communication")[1].split("## ")[1]  # revision 4's screens, #51's maddpg too
+    assert "| Bob's success − Eve's (share) | `maddpg` | all at once (#51's recipe) | 0.1" in crypto  # no pair: not run
     assert "### Against opponents that do not learn" not in text
     assert sorted(p.name for p in (tmp_path / "reports" / "paper").glob("*.png")) == sorted(
         f"{g}.png" for g in RAW["games"])
@@ -252,7 +255,7 @@ def test_an_extension_adds_its_seeds_to_its_runs_values_and_curves(tmp_path):
     assert set(pd.read_csv(tmp_path / "eval" / f"{key}-seeds2-3.csv").seed) == {2, 3}
     proc = run_stage("paper", tmp_path, "--paper", "params.paper.yaml", "--games", str(ROOT / "params.games.yaml"),
                      "--eval-dir", "eval", "--summary-dir", "summary", "--chance", str(ROOT / CHANCE),
-                     "--games-summary", str(ROOT / "data/games/summary/simple_tag"),
+                     "--games-summary", str(ROOT / "data/games/summary"),
                      "--out-dir", "reports")  # fmt: skip
     assert proc.returncode == 0, proc.stderr
     figures = pd.read_csv(tmp_path / "reports" / "paper_figures.csv")
@@ -374,7 +377,7 @@ def test_the_chance_stage_plays_each_pairing_and_the_page_sets_the_paper_beside_
                      "--summary-dir", "summary", "--out-dir", "eval").returncode == 0  # fmt: skip
     proc = run_stage("paper", tmp_path, "--paper", "params.paper.yaml", "--games", str(ROOT / "params.games.yaml"),
                      "--eval-dir", "eval", "--summary-dir", "summary", "--chance", "chance.csv", "--games-summary",
-                     str(ROOT / "data/games/summary/simple_tag"), "--out-dir", "reports")  # fmt: skip
+                     str(ROOT / "data/games/summary"), "--out-dir", "reports")  # fmt: skip
     assert proc.returncode == 0, proc.stderr
     tag = (tmp_path / "reports" / "PAPER.md").read_text().split("## Predator-prey")[1].split("\n## ")[0]
     assert f"| `{key}` | the run's | standing still | " in tag and "| (no run: the environment) | " in tag
@@ -430,3 +433,5 @@ def test_every_plan_measure_has_a_learning_curve():
     assert "bob_over_eve" not in paper.curve_columns(ep, "simple_adversary")
     fig = page.plot_curves({"maddpg": curve}, ["bob_over_eve"], "simple_crypto", 10)
     assert [len(ax.lines) for ax in fig.axes] == [1] and fig.axes[0].lines[0].get_label() == "maddpg (2)"
+    with pytest.raises(KeyError, match="no_such_measure"):  # a measure without a curve fails, not an empty axis
+        page.plot_curves({"maddpg": curve}, ["no_such_measure"], "simple_crypto", 10)

@@ -12,7 +12,7 @@ from maddpgx import compact
 from maddpgx.compact import read_compact
 from maddpgx.config import parse_params, read_yaml
 from maddpgx.errors import ParamsError
-from maddpgx.paper_params import PAPER_DIR, PAPER_FILE, load_paper, paper_params_file, parse_paper
+from maddpgx.paper_params import PAPER_DIR, PAPER_FILE, SETUP, load_paper, paper_params_file, parse_paper
 from maddpgx.summary import read_episodes
 
 from .conftest import ROOT, TINY_PIPELINE_TRAIN, run_stage
@@ -70,24 +70,43 @@ def test_each_screen_departs_from_the_setup_in_one_thing_only():
     }
 
 
+# The screens a game other than simple_tag gets under the plan's rule: each departure's one key, and its value
+THE_OTHER_GAMES_SCREENS = {"discrete": ("env", "action_input", "mpe2"), "episodes_25k": ("train", "episodes", 25_000),
+                           "after_all": ("train", "target_update", "after_all")}  # fmt: skip
+
+
+def _assert_screened(game: str, configs: list[str]) -> None:
+    """``game``'s screens are THE_OTHER_GAMES_SCREENS (``shaped`` sets only simple_tag's reward key), each a
+    params file of ``configs`` alone, as the setup's, with its one departure."""
+    paper, _ = load_paper(ROOT / PAPER_FILE)
+    assert paper.screen_games[game] == configs and paper.screens_of(game) == list(THE_OTHER_GAMES_SCREENS)
+    assert not (ROOT / paper_params_file(game, "shaped")).exists()
+    setup = _paper_file(game, SETUP)
+    for screen, (section, key, value) in THE_OTHER_GAMES_SCREENS.items():
+        params = _paper_file(game, screen)
+        assert list(params.configs) == configs and all(params.configs[c] == setup.configs[c] for c in configs)
+        assert getattr(getattr(params, section), key) == value != getattr(getattr(setup, section), key)
+    screened = {(r.game, r.setup, r.config) for r in paper.planned().values() if r.game == game and r.setup != SETUP}
+    assert screened == {(game, s, c) for s in THE_OTHER_GAMES_SCREENS for c in configs}
+
+
 def test_revision_1_screens_cooperative_communication_with_every_screen_but_simple_tags_own():
     """data/paper_plan.md's revision 1: speaker-listener's figures lie outside our intervals, so its two
-    configurations get the screens that apply to it; ``shaped`` sets only simple_tag's reward key."""
+    configurations get the screens that apply to it; revision 2 screens cooperative navigation alike."""
     paper, _ = load_paper(ROOT / PAPER_FILE)
-    game = "simple_speaker_listener"
-    assert paper.screens_of(game) == ["discrete", "episodes_25k", "after_all"]
-    assert paper.screens_of("simple_tag") == list(paper.screens) and paper.screens_of("simple_crypto") == []
-    assert paper.screens_of("simple_spread") == paper.screens_of(game)  # revision 2
-    assert not (ROOT / paper_params_file(game, "shaped")).exists()
-    setup = _paper_file(game, "openai")
-    for screen, (section, key, value) in {"discrete": ("env", "action_input", "mpe2"),
-                                          "episodes_25k": ("train", "episodes", 25_000),
-                                          "after_all": ("train", "target_update", "after_all")}.items():  # fmt: skip
-        params = _paper_file(game, screen)
-        assert list(params.configs) == ["maddpg", "ddpg"] and getattr(getattr(params, section), key) == value
-        assert getattr(getattr(setup, section), key) != value
-    assert len(paper.planned()) == 16 + 4 * 2 + 3 * 2 * 2
-    assert set(paper.plan.screen_measures[game]) == {"target_reached", "distance"}
+    _assert_screened("simple_speaker_listener", ["maddpg", "ddpg"])
+    _assert_screened("simple_spread", ["maddpg", "ddpg"])  # revision 2
+    assert paper.screens_of("simple_tag") == list(paper.screens) and paper.screens_of("simple_adversary") == []
+    assert len(paper.planned()) == 16 + 4 * 2 + 3 * 2 * 2 + 3 * 1  # revision 4's three
+    assert set(paper.plan.screen_measures["simple_speaker_listener"]) == {"target_reached", "distance"}
+
+
+def test_revision_4_screens_covert_communications_maddpg_alone():
+    """data/paper_plan.md's revision 4: covert communication's MADDPG figure lies outside our interval, its
+    DDPG figure inside, so ``maddpg`` alone gets the screens that apply to the game, read on Bob − Eve."""
+    paper, _ = load_paper(ROOT / PAPER_FILE)
+    _assert_screened("simple_crypto", ["maddpg"])
+    assert paper.plan.screen_measures["simple_crypto"] == ["bob_over_eve"]
 
 
 def _bad(edit) -> str:
@@ -119,8 +138,8 @@ def test_a_mistyped_paper_file_is_one_line_naming_the_key():
         lambda r: r["screen_games"].update(simple_adversary=["maddpg"]))
     assert "plan.screen_measures.simple_tag: 'touchs' is not one of its figures' measures (touches)" in _bad(
         lambda r: r["plan"]["screen_measures"].update(simple_tag=["touchs"]))
-    assert "plan.screen_measures.simple_crypto is not one of screen_games" in _bad(
-        lambda r: r["plan"]["screen_measures"].update(simple_crypto=["bob_over_eve"]))
+    assert "plan.screen_measures.simple_adversary is not one of screen_games" in _bad(
+        lambda r: r["plan"]["screen_measures"].update(simple_adversary=["good_success"]))
 
 
 def test_a_screen_that_breaks_a_game_is_refused_before_any_file_is_written(tmp_path):

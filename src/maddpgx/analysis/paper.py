@@ -172,7 +172,7 @@ def screens(values: pd.DataFrame, plan: PaperPlan, game: str, screen_names: list
     ``values`` holds setup ``recipe_51`` on ``game`` (#51's recipe, read on its last training episodes)."""
     rows = []
     setup = _of_all(values, game, measure)
-    recipe = any(key[0] == "recipe_51" for key in setup)  # #51 trained simple_tag, not every game
+    recipe = any(key[0] == "recipe_51" for key in setup)  # #51 trained simple_tag and simple_crypto, not every game
     for config in configs:
         base = setup.get((SETUP, config, PRIMARY_WINDOW))
         changes = [(s, (s, config, PRIMARY_WINDOW)) for s in screen_names]

@@ -194,11 +194,10 @@ def reports_markdown(reports: pd.DataFrame, game: str) -> list[str]:
 def plot_curves(episodes: Mapping[str, pd.DataFrame], measures: list[str], game: str, window: int) -> Figure:
     """Each measure's learning curve per configuration: the rolling mean over ``window`` training episodes,
     the mean over runs with a 95 % band, so that convergence by the last episode can be seen."""
-    shown = [m for m in measures if m in CURVES]
-    fig, axes = plt.subplots(1, max(1, len(shown)), figsize=(4.6 * max(1, len(shown)), 3.6), squeeze=False)
+    curves = {measure: CURVES[measure] for measure in measures}  # a measure without a curve is a KeyError
+    fig, axes = plt.subplots(1, max(1, len(curves)), figsize=(4.6 * max(1, len(curves)), 3.6), squeeze=False)
     for i, (config, ep) in enumerate(episodes.items()):
-        for ax, measure in zip(axes[0], shown, strict=False):
-            column, scale = CURVES[measure]
+        for ax, (measure, (column, scale)) in zip(axes[0], curves.items(), strict=False):
             band = curve_band(ep, column, window)
             label = f"{config} ({ep.seed.nunique()})"
             ax.plot(band.episode, band["mean"] * scale, lw=1, color=f"C{i % 10}", label=label)

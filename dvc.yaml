@@ -288,6 +288,7 @@ stages:
       - stages/paper_params.py
       - src/maddpgx/__init__.py
       - src/maddpgx/atomic.py
+      - src/maddpgx/chance_runs.py
       - src/maddpgx/cli.py
       - src/maddpgx/config.py
       - src/maddpgx/errors.py
@@ -299,6 +300,8 @@ stages:
       - params.maddpg.yaml
     outs:
       - data/paper/params:
+          cache: false
+      - data/paper/chance_runs.yaml:
           cache: false
 
   # Issue #51's games grid (data/games_plan.md): one stage a trained configuration of a game, listed in
@@ -1586,6 +1589,7 @@ stages:
       - stages/paper_chance.py
       - src/maddpgx/__init__.py
       - src/maddpgx/atomic.py
+      - src/maddpgx/chance_runs.py
       - src/maddpgx/cli.py
       - src/maddpgx/config.py
       - src/maddpgx/envs/__init__.py
@@ -1619,10 +1623,10 @@ stages:
       - src/maddpgx/rng.py
       - src/maddpgx/summary.py
       - data/paper/params/simple_tag-openai.yaml
-      - data/paper/summary
+      - data/paper/chance_runs.yaml
+      - data/paper/summary/simple_tag-openai
     params:
       - params.paper.yaml:
-          - paper_runs
           - plan.greedy_episodes
     outs:
       - data/paper/chance/simple_tag.csv:

@@ -50,7 +50,8 @@ for key in ("paper_runs", "paper_extensions"):  # the extensions extend those ru
     text = re.sub(rf"^{key}:\n(?:  .*\n)*", f"{key}: {{}}\n", text, flags=re.M)
 open(sys.argv[1], "w").write(text)
 PY
-for folder in data/games/summary data/games/greedy data/paper/summary data/paper/eval; do
+# (paper_chance depends on the setup's predator-prey folder, data/paper/summary/simple_tag-openai, alone)
+for folder in data/games/summary data/games/greedy data/paper/summary/simple_tag-openai data/paper/eval; do
   mkdir -p "$dir/$folder" && touch "$dir/$folder/.gitkeep"
 done
 rm -f "$dir/dvc.lock"

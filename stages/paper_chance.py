@@ -1,11 +1,13 @@
 """DVC stage paper_chance: predator-prey's trained sides against opponents that do not learn (issue #62's
 diagnostic beside data/paper_plan.md; maddpgx.rl.chance).
 
-Each predator-prey run of the plan's setup in params.paper.yaml's paper_runs plays each of maddpgx.rl.chance's
-PAIRINGS with a side of its own (its predators against a prey that stands still or plays at chance; a scripted
-chaser and chance predators against its prey) for plan.greedy_episodes episodes a seed, from resets no training
-episode used; the environment's references (the chaser against a still prey, chance against chance, and the chaser
-against a still prey at the accelerations simple_tag.py leaves commented out) play once.
+Each predator-prey run of the plan's setup in params.paper.yaml's paper_runs (data/paper/chance_runs.yaml,
+which stage paper_params writes, lists them: this stage's dependency, so that another game's run does not
+replay it) plays each of maddpgx.rl.chance's PAIRINGS with a side of its own (its predators against a prey
+that stands still or plays at chance; a scripted chaser and chance predators against its prey) for
+plan.greedy_episodes episodes a seed, from resets no training episode used; the environment's references
+(the chaser against a still prey, chance against chance, and the chaser against a still prey at the
+accelerations simple_tag.py leaves commented out) play once.
 Writes data/paper/chance/simple_tag.csv (maddpgx.rl.chance.COLUMNS: a seed's mean touches an episode a row).
 """
 
@@ -18,22 +20,23 @@ import pandas as pd
 
 from maddpgx import summary
 from maddpgx.atomic import write_text
+from maddpgx.chance_runs import CHANCE_RUNS, read_chance_runs
 from maddpgx.cli import guarded, stage_args
 from maddpgx.config import load_params, read_yaml
 from maddpgx.errors import ParamsError
-from maddpgx.paper_params import PAPER_DIR, SETUP, parse_paper
+from maddpgx.paper_params import PAPER_DIR, parse_paper
 from maddpgx.rl.chance import COLUMNS, ENVIRONMENT, PAIRINGS, touches
 from maddpgx.rl.train import configure_process
 
 
 @guarded
 def main() -> None:
-    args = stage_args(__doc__, params=False, paper="params.paper.yaml", params_dir=PAPER_DIR,
+    args = stage_args(__doc__, params=False, paper="params.paper.yaml", runs=CHANCE_RUNS, params_dir=PAPER_DIR,
                       summary_dir="data/paper/summary", out="data/paper/chance/simple_tag.csv")  # fmt: skip
     paper = parse_paper(read_yaml(args.paper), source=args.paper)
     if paper.plan is None:
         raise ParamsError(f"{args.paper}: no plan: nothing says how many episodes to play")
-    runs = [key for key, r in paper.paper_runs.items() if r.game == "simple_tag" and r.setup == SETUP]
+    runs = read_chance_runs(args.runs, paper)
     configure_process()
     rows = []
     for i, key in enumerate(runs):

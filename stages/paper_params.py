@@ -3,7 +3,8 @@
     python stages/paper_params.py     # writes data/paper/params/<game>-<setup>.yaml
 
 and data/paper/params/<game>-<setup>-seeds<first>-<last>.yaml for each of paper_extensions (a committed run's
-further seeds, the plan's internal pilot's extension).
+further seeds, the plan's internal pilot's extension), and data/paper/chance_runs.yaml, the runs stage
+paper_chance plays (maddpgx.chance_runs).
 
 One file per game on the plan's setup (``openai``: data/paper_plan.md) and per screen of a screened game,
 each the grid's params file (params.maddpg.yaml: openai/maddpg's learner) with the game's env, the setup,
@@ -19,6 +20,8 @@ import argparse
 import sys
 from pathlib import Path
 
+from maddpgx.atomic import write_text
+from maddpgx.chance_runs import CHANCE_HEADER, CHANCE_RUNS, chance_runs_raw
 from maddpgx.cli import guarded
 from maddpgx.config import parse_params
 from maddpgx.grids import grid
@@ -41,6 +44,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--paper", default=PAPER_FILE)
     parser.add_argument("--out-dir", default=PAPER_DIR)
+    parser.add_argument("--chance-runs", default=CHANCE_RUNS)
     args = parser.parse_args()
     paper, base = load_paper(args.paper)
     texts, raws = {}, {}  # every file checked before the first write
@@ -57,6 +61,7 @@ def main() -> None:
         raw = extension_raw(run, ext, parse_params(run).train.seeds)
         texts[Path(extension_params_file(ext, args.out_dir)).name] = header + yaml_text(raw)
     write_folder_of_yaml(args.out_dir, texts)
+    write_text(args.chance_runs, CHANCE_HEADER.format(paper=args.paper) + yaml_text(chance_runs_raw(paper)))
 
 
 if __name__ == "__main__":

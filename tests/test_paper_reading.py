@@ -12,6 +12,7 @@ import yaml
 from maddpgx import summary
 from maddpgx.analysis import paper, paper_values
 from maddpgx.analysis.power import EQUIVALENT, HOLDS, REVERSED
+from maddpgx.chance_runs import CHANCE_RUNS, chance_runs, chance_runs_raw
 from maddpgx.config import load_params, read_yaml
 from maddpgx.envs import make_batched_env
 from maddpgx.errors import ParamsError
@@ -51,6 +52,7 @@ def _tiny_trained_run(tmp_path, game: str, config: str, seeds: list[int] | None 
     raw["paper_extensions"] = {}  # the committed ones extend runs not listed here
     raw["plan"].update(stochastic_episodes=3, greedy_episodes=2, window=2)
     (tmp_path / "params.paper.yaml").write_text(yaml.safe_dump(raw))
+    (tmp_path / "chance_runs.yaml").write_text(yaml.safe_dump(chance_runs_raw(parse_paper(raw))))  # paper_params'
     params = read_yaml(ROOT / paper_params_file(game, "openai"))
     params["train"].update({**TINY_PIPELINE_TRAIN, "episodes": 4, "checkpoint_every": 0,
                             **({"seeds": seeds} if seeds else {})})  # fmt: skip
@@ -170,7 +172,8 @@ def test_the_page_gives_each_figure_beside_ours_and_says_what_is_not_trained(tmp
     key = _tiny_trained_run(tmp_path, game, config)
     assert run_stage("paper_eval", tmp_path, "--run", key, "--paper", "params.paper.yaml", "--params-dir", "params",
                      "--summary-dir", "summary", "--out-dir", "eval").returncode == 0  # fmt: skip
-    assert run_stage("paper_chance", tmp_path, "--paper", "params.paper.yaml", "--params-dir", "params",
+    assert run_stage("paper_chance", tmp_path, "--paper", "params.paper.yaml", "--runs", "chance_runs.yaml",
+                     "--params-dir", "params",
                      "--summary-dir", "summary", "--out", "chance.csv").returncode == 0  # no predator-prey run: no rows
     args = ["--paper", "params.paper.yaml", "--games", str(ROOT / "params.games.yaml"), "--eval-dir", "eval",
             "--summary-dir", "summary", "--chance", "chance.csv",
@@ -354,12 +357,37 @@ def test_chance_play_refuses_what_it_cannot_play():
         chance.touches(spread, "maddpg", {}, 1, "trained", "still", np.random.default_rng(0))
 
 
+def test_the_chance_stage_plays_the_setups_predator_prey_runs_alone_and_refuses_a_stale_list(tmp_path):
+    """data/paper/chance_runs.yaml (stage paper_params) lists paper_runs' predator-prey runs of the setup, stage
+    paper_chance's dependency instead of paper_runs whole: a run of another game or screen leaves it as it is,
+    a predator-prey run of the setup changes it; a list that is not params.paper.yaml's is one line, exit 2."""
+    paper = parse_paper(RAW)
+    assert read_yaml(ROOT / CHANCE_RUNS) == chance_runs_raw(paper)  # the committed list is up to date
+    listed = list(chance_runs(paper))
+    assert listed and all(paper.paper_runs[k].game == "simple_tag" and k.startswith("simple_tag-openai-")
+                          for k in listed)  # fmt: skip
+    raw = copy.deepcopy(RAW)
+    raw["paper_extensions"] = {}  # the committed ones extend runs an edit may drop
+    raw["paper_runs"] = {k: v for k, v in raw["paper_runs"].items() if k in listed}  # every other run dropped
+    assert chance_runs_raw(parse_paper(raw)) == chance_runs_raw(paper)
+    del raw["paper_runs"][listed[0]]
+    assert list(chance_runs(parse_paper(raw))) == listed[1:]
+    (tmp_path / "params.paper.yaml").write_text(yaml.safe_dump(raw))
+    (tmp_path / "chance_runs.yaml").write_text(yaml.safe_dump(chance_runs_raw(paper)))  # before the edit
+    proc = run_stage("paper_chance", tmp_path, "--paper", "params.paper.yaml", "--runs", "chance_runs.yaml",
+                     "--out", "chance.csv")  # fmt: skip
+    assert proc.returncode == 2 and len(proc.stderr.strip().splitlines()) == 1, proc.stderr
+    assert "chance_runs.yaml is not params.paper.yaml's" in proc.stderr and "dvc repro -s paper_params" in proc.stderr
+    assert not (tmp_path / "chance.csv").exists()
+
+
 def test_the_chance_stage_plays_each_pairing_and_the_page_sets_the_paper_beside_the_chaser(tmp_path):
     """A tiny predator-prey run of the setup: stage paper_chance writes each pairing's seeds, its trained v trained
     play is the plan's stochastic evaluation exactly, and the page shows the table and the chaser's line."""
     game, config = "simple_tag", "adversary_maddpg"
     key = _tiny_trained_run(tmp_path, game, config, seeds=[0, 1])
-    proc = run_stage("paper_chance", tmp_path, "--paper", "params.paper.yaml", "--params-dir", "params",
+    proc = run_stage("paper_chance", tmp_path, "--paper", "params.paper.yaml", "--runs", "chance_runs.yaml",
+                     "--params-dir", "params",
                      "--summary-dir", "summary", "--out", "chance.csv")  # fmt: skip
     assert proc.returncode == 0, proc.stderr
     rows = pd.read_csv(tmp_path / "chance.csv")

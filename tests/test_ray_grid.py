@@ -76,9 +76,14 @@ class Cluster:
         self.address = f"127.0.0.1:{self.port}"
         self.node_raylet = 0
         # Every process `ray start` spawns inherits this: stop() finds them all by it (some rename themselves).
-        # The GCS checks nodes' health every 0.5 s, so that a killed node is seen dead within seconds.
-        self.env = {**_env(), "MADDPGX_RAY_TEST": str(temp_dir), "RAY_health_check_period_ms": "500",
-                    "RAY_health_check_timeout_ms": "500", "RAY_health_check_failure_threshold": "3"}  # fmt: skip
+        # The GCS checks nodes' health every 0.5 s, so that a killed node is seen dead within seconds. The
+        # tasks' scratch trees go under temp_dir too: a task killed with its node (or by stop()) leaves its
+        # tree behind, and the fixture's rmtree takes it (it was three of them in /tmp a run).
+        scratch = temp_dir / "scratch"
+        scratch.mkdir()
+        self.env = {**_env(), "MADDPGX_RAY_TEST": str(temp_dir), "TMPDIR": str(scratch),
+                    "RAY_health_check_period_ms": "500", "RAY_health_check_timeout_ms": "500",
+                    "RAY_health_check_failure_threshold": "3"}  # fmt: skip
 
     def _raylets(self) -> set[int]:
         return {pid for pid, (_, cmd) in _processes().items() if "/raylet/raylet " in cmd and str(self.temp_dir) in cmd}

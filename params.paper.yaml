@@ -70,6 +70,8 @@ paper_runs:
   simple_crypto-openai-maddpg: {game: simple_crypto, setup: openai, config: maddpg}
   simple_crypto-openai-adversary_maddpg: {game: simple_crypto, setup: openai, config: adversary_maddpg}
   simple_crypto-openai-good_maddpg: {game: simple_crypto, setup: openai, config: good_maddpg}
+  simple_spread-episodes_25k-maddpg: {game: simple_spread, setup: episodes_25k, config: maddpg}
+  simple_crypto-episodes_25k-maddpg: {game: simple_crypto, setup: episodes_25k, config: maddpg}
 # More seeds of a committed run (the plan's internal pilot extends a comparison to plan.max_runs pairs; dvc.yaml:
 # train_paper_extension@<game>-<setup>-<config>-seeds<first>-<last>), one line as each is committed.
 paper_extensions:

@@ -8,3 +8,7 @@ runs:
     game: simple_tag
     setup: openai
     config: adversary_maddpg
+  simple_tag-openai-ddpg:
+    game: simple_tag
+    setup: openai
+    config: ddpg

@@ -19,10 +19,8 @@ from __future__ import annotations
 
 import argparse
 import hashlib
-import json
 import os
 import shutil
-import subprocess
 import sys
 import tempfile
 from pathlib import Path
@@ -44,9 +42,22 @@ def bundle_name(stage: str) -> str:
     return stage.replace("@", "+")
 
 
-def _known_stages() -> set[str]:
-    listed = subprocess.run(["dvc", "stage", "list", "--name-only"], capture_output=True, text=True, check=True)
-    return set(listed.stdout.split())
+# DVC's Python API rather than its command line: each `dvc` command is a new interpreter that imports DVC
+# and parses dvc.yaml and dvc.lock again (1.7 s a `dvc stage list` here, against 0.9 s in this process).
+def _known_stages(root: Path = Path(".")) -> set[str]:
+    """The stages of ``root``'s dvc.yaml, as `dvc stage list --name-only` names them."""
+    from dvc.repo import Repo
+
+    with Repo(str(root)) as repo:
+        return {stage.addressing for stage in repo.index.stages}
+
+
+def dvc_status(stages: list[str], root: Path = Path(".")) -> dict[str, list]:
+    """What `dvc status --json STAGES` prints, read in this process: the stages DVC would run, and why."""
+    from dvc.repo import Repo
+
+    with Repo(str(root)) as repo:  # a new one each time: the lock may have changed since the last
+        return repo.status(targets=stages)
 
 
 def make(stages: list[str], out: Path) -> list[Path]:
@@ -55,8 +66,7 @@ def make(stages: list[str], out: Path) -> list[Path]:
     if unknown:
         raise ParamsError(f"{', '.join(unknown)}: not a stage of this checkout's dvc.yaml (dvc stage list)")
     locked = load_yaml(LOCK)["stages"] if LOCK.is_file() else {}
-    status = json.loads(subprocess.run(["dvc", "status", "--json", *stages], capture_output=True, text=True,
-                                       check=True).stdout or "{}")  # fmt: skip
+    status = dvc_status(stages)
     stale = [s for s in stages if s not in locked or s in status]
     if stale:
         raise ParamsError(f"{', '.join(stale)}: not trained or not up to date here (dvc repro -s {stale[0]} first)")
@@ -119,8 +129,7 @@ def assemble_one(bundle: Path, known: set[str]) -> str:
         with modify_yaml(LOCK) as lock:  # DVC's own reader and writer: the lock as DVC writes it
             lock.setdefault("schema", "2.0")
             lock.setdefault("stages", {})[stage] = entry
-        status = subprocess.run(["dvc", "status", "--json", stage], capture_output=True, text=True, check=True)
-        changed = json.loads(status.stdout or "{}").get(stage)
+        changed = dvc_status([stage]).get(stage)
         if changed:
             raise ParamsError(f"{bundle}: trained on other code or params than this checkout ({stage}: {changed})")
     except BaseException:

@@ -87,14 +87,16 @@ def stale_train_stages(requested: Iterable[str] = (), cwd: Path = ROOT) -> list[
     """The train stages ``dvc status`` lists (DVC would run them), in its order; of ``requested`` only, if
     given (each must be a train stage of this checkout)."""
     requested = list(requested)
-    known = bundles._known_stages()
+    known = bundles._known_stages(cwd)
     for stage in requested:
         if stage not in known or not stage.startswith(stage_prefixes()):
             raise ParamsError(f"{stage}: not a train stage of this checkout's dvc.yaml (dvc stage list)")
-    proc = _run(["dvc", "status", "--json", *requested], cwd)
-    if proc.returncode != 0:
-        raise ParamsError(f"dvc status failed: {(proc.stderr.strip().splitlines() or ['?'])[-1]}")
-    listed = json.loads(proc.stdout or "{}")
+    from dvc.exceptions import DvcException
+
+    try:
+        listed = bundles.dvc_status(requested, cwd)
+    except DvcException as err:
+        raise ParamsError(f"dvc status failed: {err}") from None
     return [s for s in listed if s.startswith(stage_prefixes()) and (not requested or s in requested)]
 
 
@@ -138,9 +140,13 @@ def train_stage(stage: str, archive: bytes, progress: object | None = None) -> d
         bindir = str(Path(sys.executable).parent)  # this node's environment: its python and dvc
         env = {**os.environ, "PYTHONPATH": str(tree / "src"), "PATH": f"{bindir}{os.pathsep}{os.environ['PATH']}",
                "DVC_NO_ANALYTICS": "1"}  # fmt: skip
+        from dvc.config import Config
+
+        with Config(dvc_dir=str(tree / ".dvc")).edit("local") as local:  # `dvc config --local`, in this process
+            local["core"]["no_scm"] = True
         log = []
-        for cmd in (["dvc", "config", "--local", "core.no_scm", "true"], ["dvc", "repro", "-s", stage],
-                    [sys.executable, "scripts/bundles.py", "make", "--out", str(out), stage]):  # fmt: skip
+        for cmd in (["dvc", "repro", "-s", stage], [sys.executable, "scripts/bundles.py", "make", "--out", str(out),
+                    stage]):  # fmt: skip
             proc = _run(cmd, tree, env)
             log += [f"$ {' '.join(cmd)}", proc.stdout, proc.stderr]
             if proc.returncode != 0:  # the stage's own one line if it wrote one, else DVC's last

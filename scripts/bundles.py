@@ -23,6 +23,7 @@ import os
 import shutil
 import sys
 import tempfile
+from collections.abc import Callable
 from pathlib import Path
 
 from dvc.utils.serialize import YAMLFileCorruptedError, dump_yaml, load_yaml, modify_yaml
@@ -60,13 +61,25 @@ def dvc_status(stages: list[str], root: Path = Path(".")) -> dict[str, list]:
         return repo.status(targets=stages)
 
 
+def checked_status(
+    stages: list[str], is_wanted: Callable[[str], bool], what: str, root: Path = Path(".")
+) -> dict[str, list]:
+    """`dvc status --json STAGES` after checking that each of ``stages`` is a stage of ``root``'s dvc.yaml
+    and ``is_wanted``, with one DVC index for both (building it is most of either's cost)."""
+    from dvc.repo import Repo
+
+    with Repo(str(root)) as repo:
+        known = {stage.addressing for stage in repo.index.stages}
+        wrong = [s for s in stages if s not in known or not is_wanted(s)]
+        if wrong:
+            raise ParamsError(f"{', '.join(wrong)}: not {what} of this checkout's dvc.yaml (dvc stage list)")
+        return repo.status(targets=stages)
+
+
 def make(stages: list[str], out: Path) -> list[Path]:
     """One bundle per stage, from this checkout's dvc.lock and outputs; each must be up to date."""
-    unknown = sorted(set(stages) - _known_stages())
-    if unknown:
-        raise ParamsError(f"{', '.join(unknown)}: not a stage of this checkout's dvc.yaml (dvc stage list)")
+    status = checked_status(stages, lambda _: True, "a stage")
     locked = load_yaml(LOCK)["stages"] if LOCK.is_file() else {}
-    status = dvc_status(stages)
     stale = [s for s in stages if s not in locked or s in status]
     if stale:
         raise ParamsError(f"{', '.join(stale)}: not trained or not up to date here (dvc repro -s {stale[0]} first)")

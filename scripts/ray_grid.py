@@ -87,14 +87,10 @@ def stale_train_stages(requested: Iterable[str] = (), cwd: Path = ROOT) -> list[
     """The train stages ``dvc status`` lists (DVC would run them), in its order; of ``requested`` only, if
     given (each must be a train stage of this checkout)."""
     requested = list(requested)
-    known = bundles._known_stages(cwd)
-    for stage in requested:
-        if stage not in known or not stage.startswith(stage_prefixes()):
-            raise ParamsError(f"{stage}: not a train stage of this checkout's dvc.yaml (dvc stage list)")
     from dvc.exceptions import DvcException
 
     try:
-        listed = bundles.dvc_status(requested, cwd)
+        listed = bundles.checked_status(requested, lambda s: s.startswith(stage_prefixes()), "a train stage", cwd)
     except DvcException as err:
         raise ParamsError(f"dvc status failed: {err}") from None
     return [s for s in listed if s.startswith(stage_prefixes()) and (not requested or s in requested)]

@@ -25,7 +25,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from .conftest import BIN, ROOT, pipeline_copy, sh
+from .conftest import BIN, ROOT, load_script, pipeline_copy, sh
 
 SCRIPT = "scripts/ray_grid.py"
 STAGES = ["train@normal", "train@pred", "train_maddpg@normal", "train_maddpg@pred"]
@@ -202,3 +202,11 @@ def test_an_unreachable_address_is_one_line_and_exit_2():
                               capture_output=True, text=True, timeout=60)  # fmt: skip
         assert proc.returncode == 2 and proc.stderr.startswith("error: ") and says in proc.stderr, proc.stderr
         assert len(proc.stderr.strip().splitlines()) == 1
+
+
+def test_a_stage_that_is_no_train_stage_is_refused_before_dvc_status():
+    from maddpgx.errors import ParamsError
+
+    ray_grid = load_script(ROOT / SCRIPT)
+    with pytest.raises(ParamsError, match=r"^counts, train@nope: not a train stage of this checkout's dvc.yaml"):
+        ray_grid.stale_train_stages(["train@normal", "counts", "train@nope"], cwd=ROOT)

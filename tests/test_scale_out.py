@@ -93,6 +93,15 @@ def test_a_worker_bundles_only_stages_that_are_up_to_date(tmp_path, mini_params_
     assert not (origin / "b").exists()
 
 
+def test_make_names_every_stage_that_is_not_one_in_one_line(tmp_path, mini_params_file):
+    origin = pipeline_copy(tmp_path / "origin", mini_params_file)
+    proc = sh(["bash", "-c", f"{BIN}/python scripts/bundles.py make --out b nope train@normal train@nope; echo rc=$?"],
+              cwd=origin)  # fmt: skip
+    assert "rc=2" in proc.stdout and "Traceback" not in proc.stderr and len(proc.stderr.strip().splitlines()) == 1
+    assert "nope, train@nope: not a stage of this checkout's dvc.yaml" in proc.stderr
+    assert not (origin / "b").exists()
+
+
 def test_worker_rejects_unknown_configs(tmp_path, mini_params_file):
     origin = pipeline_copy(tmp_path / "origin", mini_params_file)
     proc = _worker(origin, ["normal", "nope"], tmp_path / "shared")

@@ -75,6 +75,7 @@ paper_runs:
   simple_crypto-discrete-maddpg: {game: simple_crypto, setup: discrete, config: maddpg}
   simple_tag-openai-ddpg: {game: simple_tag, setup: openai, config: ddpg}
   simple_adversary-openai-adversary_maddpg: {game: simple_adversary, setup: openai, config: adversary_maddpg}
+  simple_tag-openai-maddpg: {game: simple_tag, setup: openai, config: maddpg}
 # More seeds of a committed run (the plan's internal pilot extends a comparison to plan.max_runs pairs; dvc.yaml:
 # train_paper_extension@<game>-<setup>-<config>-seeds<first>-<last>), one line as each is committed.
 paper_extensions:

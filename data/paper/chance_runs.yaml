@@ -12,3 +12,7 @@ runs:
     game: simple_tag
     setup: openai
     config: ddpg
+  simple_tag-openai-maddpg:
+    game: simple_tag
+    setup: openai
+    config: maddpg

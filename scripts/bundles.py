@@ -53,22 +53,15 @@ def _known_stages(root: Path = Path(".")) -> set[str]:
         return {stage.addressing for stage in repo.index.stages}
 
 
-def dvc_status(stages: list[str], root: Path = Path(".")) -> dict[str, list]:
-    """What `dvc status --json STAGES` prints, read in this process: the stages DVC would run, and why."""
+def dvc_status(
+    stages: list[str], root: Path = Path("."), is_wanted: Callable[[str], bool] = lambda _: True, what: str = "a stage"
+) -> dict[str, list]:
+    """What `dvc status --json STAGES` prints, read in this process: the stages DVC would run, and why; after
+    checking that each of ``stages`` is a stage of ``root``'s dvc.yaml and ``is_wanted`` (named ``what``), on
+    the same DVC index (building it is most of either's cost)."""
     from dvc.repo import Repo
 
     with Repo(str(root)) as repo:  # a new one each time: the lock may have changed since the last
-        return repo.status(targets=stages)
-
-
-def checked_status(
-    stages: list[str], is_wanted: Callable[[str], bool], what: str, root: Path = Path(".")
-) -> dict[str, list]:
-    """`dvc status --json STAGES` after checking that each of ``stages`` is a stage of ``root``'s dvc.yaml
-    and ``is_wanted``, with one DVC index for both (building it is most of either's cost)."""
-    from dvc.repo import Repo
-
-    with Repo(str(root)) as repo:
         known = {stage.addressing for stage in repo.index.stages}
         wrong = [s for s in stages if s not in known or not is_wanted(s)]
         if wrong:
@@ -78,7 +71,7 @@ def checked_status(
 
 def make(stages: list[str], out: Path) -> list[Path]:
     """One bundle per stage, from this checkout's dvc.lock and outputs; each must be up to date."""
-    status = checked_status(stages, lambda _: True, "a stage")
+    status = dvc_status(stages)
     locked = load_yaml(LOCK)["stages"] if LOCK.is_file() else {}
     stale = [s for s in stages if s not in locked or s in status]
     if stale:

@@ -90,7 +90,7 @@ def stale_train_stages(requested: Iterable[str] = (), cwd: Path = ROOT) -> list[
     from dvc.exceptions import DvcException
 
     try:
-        listed = bundles.checked_status(requested, lambda s: s.startswith(stage_prefixes()), "a train stage", cwd)
+        listed = bundles.dvc_status(requested, cwd, lambda s: s.startswith(stage_prefixes()), "a train stage")
     except DvcException as err:
         raise ParamsError(f"dvc status failed: {err}") from None
     return [s for s in listed if s.startswith(stage_prefixes()) and (not requested or s in requested)]

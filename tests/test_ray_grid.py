@@ -204,7 +204,7 @@ def test_an_unreachable_address_is_one_line_and_exit_2():
         assert len(proc.stderr.strip().splitlines()) == 1
 
 
-def test_a_stage_that_is_no_train_stage_is_refused_before_dvc_status():
+def test_every_stage_that_is_no_train_stage_is_named_in_one_refusal():
     from maddpgx.errors import ParamsError
 
     ray_grid = load_script(ROOT / SCRIPT)
